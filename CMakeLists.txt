@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+project(workbench VERSION 0.1.0 LANGUAGES CXX)
+
+# Trajectory optimization through contact: planar multibody models, collocation,
+# Ipopt, CVODE, mesh refinement, studies and figures.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(WORKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WORKBENCH_WERROR "Treat compiler warnings as errors" OFF)
+option(WORKBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+add_library(workbench_warnings INTERFACE)
+target_compile_options(workbench_warnings INTERFACE -Wall -Wextra -Wpedantic
+                                                    -Wshadow -Wnon-virtual-dtor)
+if(WORKBENCH_WERROR)
+  target_compile_options(workbench_warnings INTERFACE -Werror)
+endif()
+if(WORKBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options iostreams filesystem)
+find_package(tomlplusplus REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# Shipped model and task files, located at run time relative to this directory
+# unless WORKBENCH_DATA_DIR says otherwise.
+set(WORKBENCH_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(workbench)
+add_subdirectory(integrators)
+add_subdirectory(meshrefine)
+add_subdirectory(studies)
+add_subdirectory(plots)
+add_subdirectory(workbench/cli)
+
+if(WORKBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

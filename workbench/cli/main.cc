@@ -1,0 +1,74 @@
+// The workbench command: one executable, subcommands chosen by the first
+// words of the command line.
+
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "workbench/cli/commands.h"
+#include "workbench/common/input_error.h"
+
+namespace {
+
+struct Subcommand {
+  std::vector<std::string> words;  // e.g. {"model", "info"}
+  std::string summary;
+  std::function<int(const std::string&, const std::vector<std::string>&)> run;
+};
+
+const std::vector<Subcommand>& Subcommands() {
+  static const std::vector<Subcommand> subcommands = {
+      {{"model", "info"},
+       "print a model's coordinates, bodies, masses, contacts and limits",
+       workbench::cli::RunModelInfo},
+      {{"simulate"},
+       "integrate a passive model with CVODE and write its states as CSV",
+       workbench::cli::RunSimulate},
+  };
+  return subcommands;
+}
+
+void PrintUsage(std::ostream& out) {
+  out << "usage: workbench <command> [options]   (workbench <command> --help)\n"
+         "\ncommands:\n";
+  for (const Subcommand& s : Subcommands()) {
+    std::string name;
+    for (const std::string& w : s.words) name += (name.empty() ? "" : " ") + w;
+    out << "  " << name << std::string(name.size() < 14 ? 14 - name.size() : 1, ' ')
+        << s.summary << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" ||
+      args[0] == "help") {
+    PrintUsage(args.empty() ? std::cerr : std::cout);
+    return args.empty() ? workbench::kExitInputError : workbench::kExitOk;
+  }
+  for (const Subcommand& s : Subcommands()) {
+    if (args.size() < s.words.size()) continue;
+    if (!std::equal(s.words.begin(), s.words.end(), args.begin())) continue;
+    std::string program = "workbench";
+    for (const std::string& w : s.words) program += " " + w;
+    const std::vector<std::string> rest(args.begin() + s.words.size(),
+                                        args.end());
+    try {
+      return s.run(program, rest);
+    } catch (const workbench::InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return workbench::kExitInputError;
+    } catch (const std::exception& e) {
+      std::cerr << "internal error: " << e.what() << "\n";
+      return workbench::kExitRuntimeFailure;
+    }
+  }
+  std::cerr << "error: unknown command '" << args[0]
+            << "', expected one of the commands below\n";
+  PrintUsage(std::cerr);
+  return workbench::kExitInputError;
+}
