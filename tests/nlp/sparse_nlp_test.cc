@@ -1,0 +1,238 @@
+// SparseNlp's assembled derivatives against finite differences, and an
+// Ipopt solve of a problem with a published optimum.
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/finite_difference.h"
+#include "tests/support/random_state.h"
+#include "workbench/common/input_error.h"
+#include "workbench/nlp/ipopt_solver.h"
+#include "workbench/nlp/sparse_nlp.h"
+
+namespace workbench {
+namespace {
+
+using testing::CentralDifferenceJacobian;
+using testing::RelativeDifference;
+
+// A block nonlinear in its first three inputs and linear (with coefficients
+// depending on the nonlinear ones) in the last ten, so the Hessian uses the
+// declared split and chunks of 8 in both levels.
+struct MixedBlock {
+  template <typename T>
+  void operator()(const T* z, T* c) const {
+    using std::cos;
+    using std::sin;
+    const T s = sin(z[0]) * z[1] + z[2] * z[2] * z[2];
+    for (int r = 0; r < 4; ++r) {
+      T linear(0.0);
+      for (int i = 0; i < 10; ++i) {
+        linear += z[3 + i] * T(0.1 * (r + 1) + 0.01 * i);
+      }
+      c[r] = s * T(r + 1.0) + cos(z[1] * T(r + 1.0)) * linear + z[2] * linear;
+    }
+  }
+};
+
+struct Rosenbrock {
+  template <typename T>
+  void operator()(const T* z, T* f) const {
+    const T a = T(1.0) - z[0];
+    const T b = z[1] - z[0] * z[0];
+    f[0] = a * a + T(100.0) * b * b;
+  }
+};
+
+SparseNlp MakeMixedProblem() {
+  SparseNlp nlp;
+  nlp.AddVariables(20, -10.0, 10.0, 0.0);
+  auto mixed = MakeNlpFunction("mixed", 13, 4, MixedBlock{}, {0, 1, 2});
+  // Two overlapping blocks, variables in shuffled order.
+  nlp.AddConstraint(mixed, {5, 2, 7, 0, 1, 3, 4, 6, 8, 9, 10, 11, 12},
+                    Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), "a");
+  nlp.AddConstraint(mixed, {19, 7, 2, 13, 14, 15, 16, 17, 18, 1, 0, 11, 3},
+                    Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), "b");
+  auto rosen = MakeNlpFunction("rosenbrock", 2, 1, Rosenbrock{});
+  nlp.AddObjectiveTerm(rosen, {2, 7}, 2.0);
+  nlp.AddObjectiveTerm(rosen, {7, 19}, 0.5);
+  nlp.Finalize();
+  return nlp;
+}
+
+Eigen::MatrixXd DenseJacobian(const SparseNlp& nlp, const Eigen::VectorXd& x) {
+  std::vector<double> values(nlp.jacobian_rows().size());
+  nlp.JacobianValues(x.data(), values.data());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(nlp.num_constraints(),
+                                              nlp.num_variables());
+  for (size_t k = 0; k < values.size(); ++k) {
+    jac(nlp.jacobian_rows()[k], nlp.jacobian_cols()[k]) += values[k];
+  }
+  return jac;
+}
+
+Eigen::MatrixXd DenseHessian(const SparseNlp& nlp, const Eigen::VectorXd& x,
+                             double sigma, const Eigen::VectorXd& y) {
+  std::vector<double> values(nlp.hessian_rows().size());
+  nlp.HessianValues(x.data(), sigma, y.data(), values.data());
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(nlp.num_variables(),
+                                            nlp.num_variables());
+  for (size_t k = 0; k < values.size(); ++k) {
+    const int r = nlp.hessian_rows()[k], c = nlp.hessian_cols()[k];
+    EXPECT_GE(r, c);  // lower triangle only
+    h(r, c) += values[k];
+    if (r != c) h(c, r) += values[k];
+  }
+  return h;
+}
+
+TEST(SparseNlpTest, JacobianAndHessianMatchFiniteDifferences) {
+  const SparseNlp nlp = MakeMixedProblem();
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd x = testing::RandomVector(20, 1.5, &rng);
+    const Eigen::VectorXd y = testing::RandomVector(8, 1.0, &rng);
+    const double sigma = 0.7;
+    auto constraints = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd c(nlp.num_constraints());
+      nlp.Constraints(v.data(), c.data());
+      return c;
+    };
+    EXPECT_LE(RelativeDifference(DenseJacobian(nlp, x),
+                                 CentralDifferenceJacobian(constraints, x)),
+              1e-8);
+    auto objective = [&](const Eigen::VectorXd& v) {
+      return Eigen::VectorXd::Constant(1, nlp.Objective(v.data()));
+    };
+    Eigen::VectorXd gradient(20);
+    nlp.ObjectiveGradient(x.data(), gradient.data());
+    EXPECT_LE(RelativeDifference(
+                  gradient.transpose(),
+                  CentralDifferenceJacobian(objective, x)),
+              1e-7);
+    // Hessian of the Lagrangian = Jacobian of its exact gradient.
+    auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd g(20);
+      nlp.ObjectiveGradient(v.data(), g.data());
+      return Eigen::VectorXd(sigma * g + DenseJacobian(nlp, v).transpose() * y);
+    };
+    EXPECT_LE(RelativeDifference(DenseHessian(nlp, x, sigma, y),
+                                 CentralDifferenceJacobian(lagrangian_gradient,
+                                                           x, 1e-5)),
+              1e-7);
+  }
+}
+
+// Declaring linear inputs changes only the cost, not the Hessian.
+TEST(SparseNlpTest, NonlinearInputDeclarationGivesSameHessian) {
+  auto declared = MakeNlpFunction("mixed", 13, 4, MixedBlock{}, {0, 1, 2});
+  auto dense = MakeNlpFunction("mixed", 13, 4, MixedBlock{});
+  std::mt19937 rng(5);
+  const Eigen::VectorXd z = testing::RandomVector(13, 1.0, &rng);
+  const Eigen::VectorXd w = testing::RandomVector(4, 1.0, &rng);
+  const Eigen::MatrixXd h1 = BlockWeightedHessian(*declared, z, w);
+  const Eigen::MatrixXd h2 = BlockWeightedHessian(*dense, z, w);
+  EXPECT_LE((h1 - h2).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(h1.bottomRightCorner(10, 10).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(SparseNlpTest, RejectsInconsistentBlocks) {
+  SparseNlp nlp;
+  nlp.AddVariables(3, -1, 1, 0);
+  auto rosen = MakeNlpFunction("rosenbrock", 2, 1, Rosenbrock{});
+  EXPECT_THROW(nlp.AddObjectiveTerm(rosen, {0}), std::invalid_argument);
+  EXPECT_THROW(nlp.AddObjectiveTerm(rosen, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(nlp.AddObjectiveTerm(rosen, {0, 3}), std::invalid_argument);
+  EXPECT_THROW(nlp.AddConstraint(rosen, {0, 1}, Eigen::VectorXd::Zero(2),
+                                 Eigen::VectorXd::Zero(2), "c"),
+               std::invalid_argument);
+}
+
+// Hock & Schittkowski problem 71 (Hock, Schittkowski, "Test Examples for
+// Nonlinear Programming Codes", 1981; Ipopt's own C++ example):
+// f* = 17.0140173 at x* = (1, 4.7429994, 3.8211503, 1.3794082).
+struct Hs071Objective {
+  template <typename T>
+  void operator()(const T* x, T* f) const {
+    f[0] = x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
+  }
+};
+struct Hs071Constraints {
+  template <typename T>
+  void operator()(const T* x, T* c) const {
+    c[0] = x[0] * x[1] * x[2] * x[3];
+    c[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+  }
+};
+
+SparseNlp MakeHs071() {
+  SparseNlp nlp;
+  nlp.AddVariables(4, 1.0, 5.0, 1.0);
+  nlp.SetInitial(1, 5.0);
+  nlp.SetInitial(2, 5.0);
+  nlp.AddObjectiveTerm(MakeNlpFunction("hs071_f", 4, 1, Hs071Objective{}),
+                       {0, 1, 2, 3});
+  nlp.AddConstraint(MakeNlpFunction("hs071_c", 4, 2, Hs071Constraints{}),
+                    {0, 1, 2, 3}, Eigen::Vector2d(25.0, 40.0),
+                    Eigen::Vector2d(kInfinity, 40.0), "hs071");
+  nlp.Finalize();
+  return nlp;
+}
+
+TEST(IpoptSolverTest, SolvesHs071WithExactAndQuasiNewtonHessians) {
+  const SparseNlp nlp = MakeHs071();
+  const Eigen::Vector4d expected(1.0, 4.7429994, 3.8211503, 1.3794082);
+  for (bool exact : {true, false}) {
+    IpoptSettings settings;
+    settings.exact_hessian = exact;
+    const IpoptResult result = SolveWithIpopt(nlp, settings);
+    ASSERT_TRUE(result.converged) << result.status;
+    EXPECT_NEAR(result.objective, 17.0140173, 1e-6);
+    EXPECT_LE((result.x - expected).cwiseAbs().maxCoeff(), 1e-6);
+    // Ipopt relaxes bounds by bound_relax_factor = 1e-8 relative (25 * 1e-8).
+    EXPECT_LE(result.constraint_violation, 1e-6);
+    EXPECT_GT(result.iterations, 0);
+    if (exact) {
+      EXPECT_GT(result.hessian_evaluations, 0);
+    } else {
+      EXPECT_EQ(result.hessian_evaluations, 0);
+    }
+  }
+}
+
+TEST(IpoptSolverTest, ReportsFailureAsStatus) {
+  SparseNlp nlp = MakeHs071();
+  IpoptSettings settings;
+  settings.max_iterations = 2;
+  const IpoptResult result = SolveWithIpopt(nlp, settings);
+  EXPECT_FALSE(result.converged);
+  EXPECT_EQ(result.status, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(result.x.size(), 4);  // the last iterate is kept
+
+  // Infeasible: x1 x2 x3 x4 >= 25 with every x in [1, 2] (product <= 16).
+  SparseNlp infeasible;
+  infeasible.AddVariables(4, 1.0, 2.0, 1.5);
+  infeasible.AddObjectiveTerm(
+      MakeNlpFunction("hs071_f", 4, 1, Hs071Objective{}), {0, 1, 2, 3});
+  infeasible.AddConstraint(
+      MakeNlpFunction("hs071_c", 4, 2, Hs071Constraints{}), {0, 1, 2, 3},
+      Eigen::Vector2d(25.0, 0.0), Eigen::Vector2d(kInfinity, 40.0), "hs071");
+  infeasible.Finalize();
+  const IpoptResult failed = SolveWithIpopt(infeasible, IpoptSettings{});
+  EXPECT_FALSE(failed.converged);
+  EXPECT_EQ(failed.status, "Infeasible_Problem_Detected");
+}
+
+TEST(IpoptSolverTest, RejectsUnknownOption) {
+  const SparseNlp nlp = MakeHs071();
+  IpoptSettings settings;
+  settings.options = {{"no_such_option", "3"}};
+  EXPECT_THROW(SolveWithIpopt(nlp, settings), InputError);
+  settings.options = {{"mu_strategy", "adaptive"}, {"max_iter", "50"}};
+  EXPECT_TRUE(SolveWithIpopt(nlp, settings).converged);
+}
+
+}  // namespace
+}  // namespace workbench

@@ -1,0 +1,319 @@
+#include "workbench/nlp/ipopt_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <limits>
+#include <cmath>
+#include <string>
+
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include "workbench/common/input_error.h"
+
+namespace workbench {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+const char* StatusName(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+  }
+  return "Unknown_Status";
+}
+
+class Clock {
+ public:
+  explicit Clock(double* total)
+      : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~Clock() {
+    *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                             start_)
+                   .count();
+  }
+
+ private:
+  double* total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+class NlpAdapter : public Ipopt::TNLP {
+ public:
+  NlpAdapter(const SparseNlp& nlp, const IpoptSettings& settings,
+             IpoptResult* result)
+      : nlp_(nlp), settings_(settings), result_(result) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = nlp_.num_variables();
+    m = nlp_.num_constraints();
+    nnz_jac_g = static_cast<Index>(nlp_.jacobian_rows().size());
+    nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size());
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m,
+                       Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = ToIpopt(nlp_.variable_lower()[i]);
+      x_u[i] = ToIpopt(nlp_.variable_upper()[i]);
+    }
+    for (Index j = 0; j < m; ++j) {
+      g_l[j] = ToIpopt(nlp_.constraint_lower()[j]);
+      g_u[j] = ToIpopt(nlp_.constraint_upper()[j]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z,
+                          Number* z_L, Number* z_U, Index m, bool init_lambda,
+                          Number* lambda) override {
+    if (init_x) {
+      const Eigen::VectorXd& x0 =
+          settings_.x0.size() == n ? settings_.x0 : nlp_.initial();
+      for (Index i = 0; i < n; ++i) x[i] = x0[i];
+    }
+    if (init_z) {
+      if (settings_.z_lower0.size() != n || settings_.z_upper0.size() != n) {
+        return false;
+      }
+      for (Index i = 0; i < n; ++i) {
+        z_L[i] = settings_.z_lower0[i];
+        z_U[i] = settings_.z_upper0[i];
+      }
+    }
+    if (init_lambda) {
+      if (settings_.multipliers0.size() != m) return false;
+      for (Index j = 0; j < m; ++j) lambda[j] = settings_.multipliers0[j];
+    }
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
+    Clock clock(&result_->function_time);
+    obj_value = nlp_.Objective(x);
+    return std::isfinite(obj_value);
+  }
+
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad_f) override {
+    Clock clock(&result_->function_time);
+    nlp_.ObjectiveGradient(x, grad_f);
+    return true;
+  }
+
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    Clock clock(&result_->function_time);
+    nlp_.Constraints(x, g);
+    for (Index j = 0; j < m; ++j) {
+      if (!std::isfinite(g[j])) return false;
+    }
+    return true;
+  }
+
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index nele_jac,
+                  Index* iRow, Index* jCol, Number* values) override {
+    Clock clock(&result_->function_time);
+    if (values == nullptr) {
+      for (Index k = 0; k < nele_jac; ++k) {
+        iRow[k] = nlp_.jacobian_rows()[k];
+        jCol[k] = nlp_.jacobian_cols()[k];
+      }
+      return true;
+    }
+    ++result_->jacobian_evaluations;
+    nlp_.JacobianValues(x, values);
+    return true;
+  }
+
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index,
+              const Number* lambda, bool, Index nele_hess, Index* iRow,
+              Index* jCol, Number* values) override {
+    Clock clock(&result_->function_time);
+    if (values == nullptr) {
+      for (Index k = 0; k < nele_hess; ++k) {
+        iRow[k] = nlp_.hessian_rows()[k];
+        jCol[k] = nlp_.hessian_cols()[k];
+      }
+      return true;
+    }
+    ++result_->hessian_evaluations;
+    nlp_.HessianValues(x, obj_factor, lambda, values);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x,
+                         const Number* z_L, const Number* z_U, Index m,
+                         const Number* g, const Number* lambda,
+                         Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    result_->x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    result_->z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    result_->z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    result_->multipliers = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    result_->objective = obj_value;
+    double violation = 0.0;
+    for (Index j = 0; j < m; ++j) {
+      violation = std::max({violation, nlp_.constraint_lower()[j] - g[j],
+                            g[j] - nlp_.constraint_upper()[j]});
+    }
+    for (Index i = 0; i < n; ++i) {
+      violation = std::max({violation, nlp_.variable_lower()[i] - x[i],
+                            x[i] - nlp_.variable_upper()[i]});
+    }
+    result_->constraint_violation = violation;
+    if (ip_data != nullptr) {
+      Ipopt::TimingStatistics& timing =
+          const_cast<Ipopt::IpoptData*>(ip_data)->TimingStats();
+      result_->linear_solver_time =
+          timing.LinearSystemSymbolicFactorization().TotalWallclockTime() +
+          timing.LinearSystemFactorization().TotalWallclockTime() +
+          timing.LinearSystemBackSolve().TotalWallclockTime();
+    }
+  }
+
+ private:
+  static Number ToIpopt(double bound) {
+    // Ipopt treats |bound| >= 1e19 as infinite (nlp_lower/upper_bound_inf).
+    if (bound == kInfinityBound) return 2e19;
+    if (bound == -kInfinityBound) return -2e19;
+    return bound;
+  }
+  static constexpr double kInfinityBound = std::numeric_limits<double>::infinity();
+
+  const SparseNlp& nlp_;
+  const IpoptSettings& settings_;
+  IpoptResult* result_;
+};
+
+void SetOption(Ipopt::IpoptApplication* app, const std::string& name,
+               const std::string& value) {
+  Ipopt::OptionsList& options = *app->Options();
+  char* end = nullptr;
+  const long as_int = std::strtol(value.c_str(), &end, 10);
+  if (end != value.c_str() && *end == '\0' &&
+      options.SetIntegerValue(name, static_cast<Ipopt::Index>(as_int))) {
+    return;
+  }
+  const double as_double = std::strtod(value.c_str(), &end);
+  if (end != value.c_str() && *end == '\0' &&
+      options.SetNumericValue(name, as_double)) {
+    return;
+  }
+  if (options.SetStringValue(name, value)) return;
+  ThrowInputError("", 0, "ipopt." + name,
+                  "expected an Ipopt option name and a valid value, got '" +
+                      value + "'");
+}
+
+}  // namespace
+
+bool IpoptSettings::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (max_iterations < 0) return fail("max_iterations must be >= 0");
+  if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (!(acceptable_tolerance > 0.0)) {
+    return fail("acceptable_tolerance must be > 0");
+  }
+  if (!(max_wall_time >= 0.0)) return fail("max_wall_time must be >= 0 s");
+  if (print_level < 0 || print_level > 12) {
+    return fail("print_level must be in 0..12");
+  }
+  return true;
+}
+
+IpoptResult SolveWithIpopt(const SparseNlp& nlp,
+                           const IpoptSettings& settings) {
+  std::string why;
+  if (!settings.IsValid(&why)) ThrowInputError("", 0, "ipopt", why);
+  IpoptResult result;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", settings.print_level);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetNumericValue("acceptable_tol",
+                                  settings.acceptable_tolerance);
+  if (settings.max_wall_time > 0.0) {
+    // Ipopt 3.11 limits CPU time; single-threaded solves make it wall time.
+    app->Options()->SetNumericValue("max_cpu_time", settings.max_wall_time);
+  }
+  app->Options()->SetStringValue(
+      "hessian_approximation",
+      settings.exact_hessian ? "exact" : "limited-memory");
+  const bool warm = settings.z_lower0.size() == nlp.num_variables() &&
+                    settings.multipliers0.size() == nlp.num_constraints();
+  if (warm) app->Options()->SetStringValue("warm_start_init_point", "yes");
+  for (const auto& [name, value] : settings.options) {
+    SetOption(app.operator->(), name, value);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) {
+    Ipopt::SmartPtr<Ipopt::TNLP> adapter =
+        new NlpAdapter(nlp, settings, &result);
+    status = app->OptimizeTNLP(adapter);
+  }
+  result.wall_time = std::chrono::duration<double>(
+                         std::chrono::steady_clock::now() - start)
+                         .count();
+  result.status = StatusName(status);
+  result.status_code = static_cast<int>(status);
+  result.converged = status == Ipopt::Solve_Succeeded ||
+                     status == Ipopt::Solved_To_Acceptable_Level;
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+  if (Ipopt::IsValid(stats)) {
+    result.iterations = stats->IterationCount();
+    Number dual_inf, constr_viol, complementarity, kkt_error;
+    stats->Infeasibilities(dual_inf, constr_viol, complementarity, kkt_error);
+    result.dual_infeasibility = dual_inf;
+  }
+  return result;
+}
+
+}  // namespace workbench

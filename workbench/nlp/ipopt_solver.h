@@ -1,0 +1,59 @@
+#ifndef WORKBENCH_NLP_IPOPT_SOLVER_H_
+#define WORKBENCH_NLP_IPOPT_SOLVER_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "workbench/nlp/sparse_nlp.h"
+
+namespace workbench {
+
+struct IpoptSettings {
+  // Exact Hessian of the Lagrangian; false selects Ipopt's limited-memory
+  // quasi-Newton approximation (the thesis's setting).
+  bool exact_hessian = true;
+  int max_iterations = 3000;
+  double tolerance = 1e-8;             // Ipopt "tol"
+  double acceptable_tolerance = 1e-6;  // Ipopt "acceptable_tol"
+  double max_wall_time = 0.0;          // s; 0 = no limit
+  int print_level = 0;                 // Ipopt's 0..12
+  // Any other Ipopt option by name; the value is tried as an integer, a
+  // number, then a string, as Ipopt's option type requires.
+  std::vector<std::pair<std::string, std::string>> options;
+  // Warm start: primal point and, when given, bound and constraint
+  // multipliers (sizes n, n, n, m).
+  Eigen::VectorXd x0;
+  Eigen::VectorXd z_lower0, z_upper0, multipliers0;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct IpoptResult {
+  std::string status;   // Ipopt's status name, e.g. "Solve_Succeeded"
+  int status_code = 0;  // Ipopt's ApplicationReturnStatus value
+  bool converged = false;  // optimal or solved to acceptable level
+  int iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;  // max |violation| of c and bounds
+  double dual_infeasibility = 0.0;
+  Eigen::VectorXd x, z_lower, z_upper, multipliers;
+  // Wall-clock seconds: whole solve, in our callbacks (value + derivative
+  // evaluation), and in the linear solver (factorization + back-solves).
+  double wall_time = 0.0;
+  double function_time = 0.0;
+  double linear_solver_time = 0.0;
+  int hessian_evaluations = 0;
+  int jacobian_evaluations = 0;
+};
+
+// Solves the NLP with Ipopt (MUMPS). Never throws for solver failures:
+// they are reported in the status. Throws InputError for an option Ipopt
+// rejects.
+IpoptResult SolveWithIpopt(const SparseNlp& nlp, const IpoptSettings& settings);
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_NLP_IPOPT_SOLVER_H_

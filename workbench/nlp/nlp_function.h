@@ -1,0 +1,91 @@
+#ifndef WORKBENCH_NLP_NLP_FUNCTION_H_
+#define WORKBENCH_NLP_NLP_FUNCTION_H_
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "workbench/autodiff/scalar_types.h"
+
+namespace workbench {
+
+// A small vector function c(z) of a few NLP variables, the unit from which
+// SparseNlp assembles objective and constraints (the "components fill local
+// blocks, the framework assembles" pattern). Its first and second
+// derivatives come from forward-mode AD with the scalar types of
+// WORKBENCH_FOR_EACH_SCALAR; its structure is declared, never read off
+// numeric values.
+class NlpFunction {
+ public:
+  virtual ~NlpFunction() = default;
+
+  virtual int input_size() const = 0;
+  virtual int output_size() const = 0;
+  // A name for messages and profiles, e.g. "trapezoidal_defect".
+  virtual const std::string& name() const = 0;
+
+  // Inputs the function may depend on nonlinearly: d2c/dz_i dz_j = 0
+  // whenever neither i nor j is listed. Empty means "all inputs" (the safe
+  // default). Declaring the linear inputs (controls, contact forces,
+  // accelerations in most blocks) makes the exact Hessian much cheaper.
+  virtual std::vector<int> NonlinearInputs() const { return {}; }
+
+  // Structural dependence of output r on input i; the default is dense.
+  // Entries declared false must have a zero derivative everywhere.
+  virtual bool DependsOn(int /*output*/, int /*input*/) const { return true; }
+
+#define WORKBENCH_DECLARE_NLP_EVALUATE(T) \
+  virtual void Evaluate(const T* z, T* c) const = 0;
+  WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DECLARE_NLP_EVALUATE)
+#undef WORKBENCH_DECLARE_NLP_EVALUATE
+};
+
+// Wraps a functor written once for every scalar type:
+//
+//   struct Defect {
+//     template <typename T> void operator()(const T* z, T* c) const;
+//   };
+template <typename Functor>
+class FunctorNlpFunction final : public NlpFunction {
+ public:
+  FunctorNlpFunction(std::string name, int input_size, int output_size,
+                     Functor functor, std::vector<int> nonlinear_inputs = {})
+      : name_(std::move(name)),
+        input_size_(input_size),
+        output_size_(output_size),
+        functor_(std::move(functor)),
+        nonlinear_inputs_(std::move(nonlinear_inputs)) {}
+
+  int input_size() const override { return input_size_; }
+  int output_size() const override { return output_size_; }
+  const std::string& name() const override { return name_; }
+  std::vector<int> NonlinearInputs() const override {
+    return nonlinear_inputs_;
+  }
+
+#define WORKBENCH_DEFINE_NLP_EVALUATE(T)                  \
+  void Evaluate(const T* z, T* c) const override { functor_(z, c); }
+  WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DEFINE_NLP_EVALUATE)
+#undef WORKBENCH_DEFINE_NLP_EVALUATE
+
+ private:
+  std::string name_;
+  int input_size_;
+  int output_size_;
+  Functor functor_;
+  std::vector<int> nonlinear_inputs_;
+};
+
+template <typename Functor>
+std::shared_ptr<const NlpFunction> MakeNlpFunction(
+    std::string name, int input_size, int output_size, Functor functor,
+    std::vector<int> nonlinear_inputs = {}) {
+  return std::make_shared<const FunctorNlpFunction<Functor>>(
+      std::move(name), input_size, output_size, std::move(functor),
+      std::move(nonlinear_inputs));
+}
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_NLP_NLP_FUNCTION_H_

@@ -1,0 +1,324 @@
+#include "workbench/nlp/sparse_nlp.h"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace workbench {
+namespace {
+
+// Nonlinear inputs first (as declared, or all), then the linear ones.
+void SplitInputs(const NlpFunction& function, std::vector<int>* nonlinear,
+                 std::vector<int>* linear) {
+  const int n = function.input_size();
+  *nonlinear = function.NonlinearInputs();
+  if (nonlinear->empty()) {
+    nonlinear->resize(n);
+    std::iota(nonlinear->begin(), nonlinear->end(), 0);
+  }
+  std::sort(nonlinear->begin(), nonlinear->end());
+  nonlinear->erase(std::unique(nonlinear->begin(), nonlinear->end()),
+                   nonlinear->end());
+  linear->clear();
+  for (int i = 0; i < n; ++i) {
+    if (!std::binary_search(nonlinear->begin(), nonlinear->end(), i)) {
+      linear->push_back(i);
+    }
+  }
+}
+
+int ChunkCount(int n) { return (n + kJetChunk - 1) / kJetChunk; }
+
+}  // namespace
+
+Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
+                              const Eigen::VectorXd& z,
+                              Eigen::VectorXd* value) {
+  const int n = function.input_size();
+  const int m = function.output_size();
+  Eigen::MatrixXd jacobian(m, n);
+  VectorX<Jet1> zj(n);
+  VectorX<Jet1> cj(m);
+  for (int i = 0; i < n; ++i) zj[i] = Jet1(z[i]);
+  for (int start = 0; start < std::max(n, 1); start += kJetChunk) {
+    const int width = std::min(kJetChunk, n - start);
+    for (int k = 0; k < width; ++k) zj[start + k].v[k] = 1.0;
+    function.Evaluate(zj.data(), cj.data());
+    for (int r = 0; r < m; ++r) {
+      for (int k = 0; k < width; ++k) jacobian(r, start + k) = cj[r].v[k];
+    }
+    for (int k = 0; k < width; ++k) zj[start + k].v[k] = 0.0;
+    if (value != nullptr && start == 0) {
+      value->resize(m);
+      for (int r = 0; r < m; ++r) (*value)[r] = cj[r].a;
+    }
+  }
+  return jacobian;
+}
+
+Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
+                                     const Eigen::VectorXd& z,
+                                     const Eigen::VectorXd& weights) {
+  const int n = function.input_size();
+  const int m = function.output_size();
+  std::vector<int> nonlinear, linear;
+  SplitInputs(function, &nonlinear, &linear);
+  std::vector<int> ordered = nonlinear;
+  ordered.insert(ordered.end(), linear.begin(), linear.end());
+  const int nonlinear_chunks = ChunkCount(static_cast<int>(nonlinear.size()));
+  const int ordered_chunks = ChunkCount(n);
+
+  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
+  VectorX<Jet2> zj(n);
+  VectorX<Jet2> cj(m);
+  for (int i = 0; i < n; ++i) zj[i] = Jet2(Dual1(z[i]));
+  for (int a = 0; a < nonlinear_chunks; ++a) {
+    const int a0 = a * kJetChunk;
+    const int a_width =
+        std::min(kJetChunk, static_cast<int>(nonlinear.size()) - a0);
+    for (int b = 0; b < ordered_chunks; ++b) {
+      // Chunk pairs inside the nonlinear block are symmetric: do each once.
+      if (b < nonlinear_chunks && b < a) continue;
+      const int b0 = b * kJetChunk;
+      const int b_width = std::min(kJetChunk, n - b0);
+      for (int k = 0; k < a_width; ++k) zj[nonlinear[a0 + k]].v[k] = 1.0;
+      for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 1.0;
+      function.Evaluate(zj.data(), cj.data());
+      Jet2 s(0.0);
+      for (int r = 0; r < m; ++r) {
+        if (weights[r] != 0.0) s += cj[r] * Jet2(weights[r]);
+      }
+      for (int k = 0; k < a_width; ++k) {
+        for (int l = 0; l < b_width; ++l) {
+          const int i = nonlinear[a0 + k];
+          const int j = ordered[b0 + l];
+          hessian(i, j) = s.v[k].v[l];
+          hessian(j, i) = s.v[k].v[l];
+        }
+      }
+      for (int k = 0; k < a_width; ++k) zj[nonlinear[a0 + k]].v[k] = 0.0;
+      for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 0.0;
+    }
+  }
+  return hessian;
+}
+
+int SparseNlp::AddVariables(int count, double lower, double upper,
+                            double initial) {
+  if (finalized_) throw std::logic_error("SparseNlp: already finalized");
+  const int first = num_variables();
+  const int n = first + count;
+  x_lower_.conservativeResize(n);
+  x_upper_.conservativeResize(n);
+  x_initial_.conservativeResize(n);
+  x_lower_.tail(count).setConstant(lower);
+  x_upper_.tail(count).setConstant(upper);
+  x_initial_.tail(count).setConstant(initial);
+  return first;
+}
+
+void SparseNlp::SetBounds(int index, double lower, double upper) {
+  x_lower_[index] = lower;
+  x_upper_[index] = upper;
+}
+
+void SparseNlp::SetInitial(int index, double value) {
+  x_initial_[index] = value;
+}
+
+void SparseNlp::AddObjectiveTerm(std::shared_ptr<const NlpFunction> function,
+                                 std::vector<int> variables, double weight,
+                                 std::string group) {
+  if (finalized_) throw std::logic_error("SparseNlp: already finalized");
+  Block block{std::move(function), std::move(variables), -1, weight,
+              std::move(group)};
+  CheckBlock(block);
+  if (block.function->output_size() != 1) {
+    throw std::invalid_argument("objective term '" + block.function->name() +
+                                "' must have one output");
+  }
+  objective_.push_back(std::move(block));
+}
+
+int SparseNlp::AddConstraint(std::shared_ptr<const NlpFunction> function,
+                             std::vector<int> variables,
+                             const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, std::string group) {
+  if (finalized_) throw std::logic_error("SparseNlp: already finalized");
+  Block block{std::move(function), std::move(variables), num_constraints(),
+              1.0, std::move(group)};
+  CheckBlock(block);
+  const int m = block.function->output_size();
+  if (lower.size() != m || upper.size() != m) {
+    throw std::invalid_argument("constraint '" + block.function->name() +
+                                "': bounds do not match its outputs");
+  }
+  c_lower_.conservativeResize(block.first_row + m);
+  c_upper_.conservativeResize(block.first_row + m);
+  c_lower_.tail(m) = lower;
+  c_upper_.tail(m) = upper;
+  constraints_.push_back(std::move(block));
+  return constraints_.back().first_row;
+}
+
+void SparseNlp::CheckBlock(const Block& block) const {
+  const NlpFunction& f = *block.function;
+  if (static_cast<int>(block.variables.size()) != f.input_size()) {
+    throw std::invalid_argument("block '" + f.name() + "' has " +
+                                std::to_string(block.variables.size()) +
+                                " variables for " +
+                                std::to_string(f.input_size()) + " inputs");
+  }
+  std::vector<int> sorted = block.variables;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    throw std::invalid_argument("block '" + f.name() +
+                                "' lists a variable twice");
+  }
+  if (!sorted.empty() && (sorted.front() < 0 || sorted.back() >= num_variables())) {
+    throw std::invalid_argument("block '" + f.name() +
+                                "' uses a variable out of range");
+  }
+}
+
+SparseNlp::BlockStructure SparseNlp::BuildStructure(
+    const Block& block, bool is_constraint,
+    std::vector<long long>* hessian_keys) {
+  const NlpFunction& f = *block.function;
+  BlockStructure s;
+  SplitInputs(f, &s.nonlinear, &s.linear);
+  if (is_constraint) {
+    for (int r = 0; r < f.output_size(); ++r) {
+      for (int i = 0; i < f.input_size(); ++i) {
+        if (!f.DependsOn(r, i)) continue;
+        s.jacobian.push_back({r, i, static_cast<int>(jac_rows_.size())});
+        jac_rows_.push_back(block.first_row + r);
+        jac_cols_.push_back(block.variables[i]);
+      }
+    }
+  }
+  // Lower-triangle pairs with at least one nonlinear input.
+  std::vector<bool> is_nonlinear(f.input_size(), false);
+  for (int i : s.nonlinear) is_nonlinear[i] = true;
+  for (int a = 0; a < f.input_size(); ++a) {
+    for (int b = 0; b < f.input_size(); ++b) {
+      const int ga = block.variables[a], gb = block.variables[b];
+      if (ga < gb) continue;  // keep row >= col
+      if (!is_nonlinear[a] && !is_nonlinear[b]) continue;
+      const long long key = static_cast<long long>(ga) * num_variables() + gb;
+      s.hessian.push_back({a, b, -1});
+      hessian_keys->push_back(key);
+    }
+  }
+  return s;
+}
+
+void SparseNlp::Finalize() {
+  if (finalized_) return;
+  std::vector<std::vector<long long>> constraint_keys(constraints_.size());
+  std::vector<std::vector<long long>> objective_keys(objective_.size());
+  for (size_t b = 0; b < constraints_.size(); ++b) {
+    constraint_structure_.push_back(
+        BuildStructure(constraints_[b], true, &constraint_keys[b]));
+  }
+  for (size_t b = 0; b < objective_.size(); ++b) {
+    objective_structure_.push_back(
+        BuildStructure(objective_[b], false, &objective_keys[b]));
+  }
+  // One Hessian value per distinct (row, col), in first-seen order.
+  std::unordered_map<long long, int> index;
+  auto assign = [&](std::vector<BlockStructure>* structures,
+                    std::vector<std::vector<long long>>* keys) {
+    for (size_t b = 0; b < structures->size(); ++b) {
+      for (size_t e = 0; e < (*keys)[b].size(); ++e) {
+        const long long key = (*keys)[b][e];
+        auto [it, inserted] =
+            index.emplace(key, static_cast<int>(hes_rows_.size()));
+        if (inserted) {
+          hes_rows_.push_back(static_cast<int>(key / num_variables()));
+          hes_cols_.push_back(static_cast<int>(key % num_variables()));
+        }
+        (*structures)[b].hessian[e].value_index = it->second;
+      }
+    }
+  };
+  assign(&objective_structure_, &objective_keys);
+  assign(&constraint_structure_, &constraint_keys);
+  finalized_ = true;
+}
+
+namespace {
+Eigen::VectorXd Gather(const double* x, const std::vector<int>& variables) {
+  Eigen::VectorXd z(variables.size());
+  for (size_t i = 0; i < variables.size(); ++i) z[i] = x[variables[i]];
+  return z;
+}
+}  // namespace
+
+double SparseNlp::Objective(const double* x) const {
+  double total = 0.0;
+  for (const Block& term : objective_) {
+    const Eigen::VectorXd z = Gather(x, term.variables);
+    double value = 0.0;
+    term.function->Evaluate(z.data(), &value);
+    total += term.weight * value;
+  }
+  return total;
+}
+
+void SparseNlp::ObjectiveGradient(const double* x, double* gradient) const {
+  std::fill(gradient, gradient + num_variables(), 0.0);
+  for (const Block& term : objective_) {
+    const Eigen::MatrixXd jac =
+        BlockJacobian(*term.function, Gather(x, term.variables));
+    for (size_t i = 0; i < term.variables.size(); ++i) {
+      gradient[term.variables[i]] += term.weight * jac(0, i);
+    }
+  }
+}
+
+void SparseNlp::Constraints(const double* x, double* c) const {
+  for (const Block& block : constraints_) {
+    const Eigen::VectorXd z = Gather(x, block.variables);
+    block.function->Evaluate(z.data(), c + block.first_row);
+  }
+}
+
+void SparseNlp::JacobianValues(const double* x, double* values) const {
+  for (size_t b = 0; b < constraints_.size(); ++b) {
+    const Block& block = constraints_[b];
+    const Eigen::MatrixXd jac =
+        BlockJacobian(*block.function, Gather(x, block.variables));
+    for (const JacobianEntry& e : constraint_structure_[b].jacobian) {
+      values[e.value_index] = jac(e.output, e.input);
+    }
+  }
+}
+
+void SparseNlp::HessianValues(const double* x, double sigma, const double* y,
+                              double* values) const {
+  std::fill(values, values + hes_rows_.size(), 0.0);
+  auto accumulate = [&](const Block& block, const BlockStructure& structure,
+                        const Eigen::VectorXd& weights) {
+    if (weights.cwiseAbs().maxCoeff() == 0.0) return;
+    const Eigen::MatrixXd h = BlockWeightedHessian(
+        *block.function, Gather(x, block.variables), weights);
+    for (const HessianEntry& e : structure.hessian) {
+      values[e.value_index] += h(e.input_a, e.input_b);
+    }
+  };
+  for (size_t b = 0; b < objective_.size(); ++b) {
+    if (sigma == 0.0) break;
+    accumulate(objective_[b], objective_structure_[b],
+               Eigen::VectorXd::Constant(1, sigma * objective_[b].weight));
+  }
+  for (size_t b = 0; b < constraints_.size(); ++b) {
+    const Block& block = constraints_[b];
+    accumulate(block, constraint_structure_[b],
+               Eigen::Map<const Eigen::VectorXd>(
+                   y + block.first_row, block.function->output_size()));
+  }
+}
+
+}  // namespace workbench
