@@ -30,6 +30,8 @@ class NlpFunction {
   // default). Declaring the linear inputs (controls, contact forces,
   // accelerations in most blocks) makes the exact Hessian much cheaper.
   virtual std::vector<int> NonlinearInputs() const { return {}; }
+  // True when c is affine in z: no second derivatives at all.
+  virtual bool IsLinear() const { return false; }
 
   // Structural dependence of output r on input i; the default is dense.
   // Entries declared false must have a zero derivative everywhere.
@@ -50,12 +52,14 @@ template <typename Functor>
 class FunctorNlpFunction final : public NlpFunction {
  public:
   FunctorNlpFunction(std::string name, int input_size, int output_size,
-                     Functor functor, std::vector<int> nonlinear_inputs = {})
+                     Functor functor, std::vector<int> nonlinear_inputs = {},
+                     bool linear = false)
       : name_(std::move(name)),
         input_size_(input_size),
         output_size_(output_size),
         functor_(std::move(functor)),
-        nonlinear_inputs_(std::move(nonlinear_inputs)) {}
+        nonlinear_inputs_(std::move(nonlinear_inputs)),
+        linear_(linear) {}
 
   int input_size() const override { return input_size_; }
   int output_size() const override { return output_size_; }
@@ -63,6 +67,7 @@ class FunctorNlpFunction final : public NlpFunction {
   std::vector<int> NonlinearInputs() const override {
     return nonlinear_inputs_;
   }
+  bool IsLinear() const override { return linear_; }
 
 #define WORKBENCH_DEFINE_NLP_EVALUATE(T)                  \
   void Evaluate(const T* z, T* c) const override { functor_(z, c); }
@@ -75,15 +80,16 @@ class FunctorNlpFunction final : public NlpFunction {
   int output_size_;
   Functor functor_;
   std::vector<int> nonlinear_inputs_;
+  bool linear_;
 };
 
 template <typename Functor>
 std::shared_ptr<const NlpFunction> MakeNlpFunction(
     std::string name, int input_size, int output_size, Functor functor,
-    std::vector<int> nonlinear_inputs = {}) {
+    std::vector<int> nonlinear_inputs = {}, bool linear = false) {
   return std::make_shared<const FunctorNlpFunction<Functor>>(
       std::move(name), input_size, output_size, std::move(functor),
-      std::move(nonlinear_inputs));
+      std::move(nonlinear_inputs), linear);
 }
 
 }  // namespace workbench

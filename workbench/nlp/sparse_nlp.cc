@@ -198,6 +198,7 @@ SparseNlp::BlockStructure SparseNlp::BuildStructure(
       }
     }
   }
+  if (f.IsLinear()) return s;  // no second derivatives
   // Lower-triangle pairs with at least one nonlinear input.
   std::vector<bool> is_nonlinear(f.input_size(), false);
   for (int i : s.nonlinear) is_nonlinear[i] = true;
@@ -301,6 +302,7 @@ void SparseNlp::HessianValues(const double* x, double sigma, const double* y,
   std::fill(values, values + hes_rows_.size(), 0.0);
   auto accumulate = [&](const Block& block, const BlockStructure& structure,
                         const Eigen::VectorXd& weights) {
+    if (structure.hessian.empty()) return;
     if (weights.cwiseAbs().maxCoeff() == 0.0) return;
     const Eigen::MatrixXd h = BlockWeightedHessian(
         *block.function, Gather(x, block.variables), weights);

@@ -1,0 +1,975 @@
+#include "workbench/transcription/transcription.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include <Eigen/Cholesky>
+
+#include "workbench/common/input_error.h"
+#include "workbench/contact/contact_constraints.h"
+#include "workbench/model/multibody_algorithms.h"
+
+namespace workbench {
+namespace {
+
+constexpr const char* kOptions = "transcription";
+
+// coef * h^hpow * z[var .. var + width) in a linear combination.
+struct Term {
+  int var;
+  int hpow;
+  double coef;
+};
+
+// Distinct variable blocks of a term list, in first-seen order.
+std::vector<int> DistinctBlocks(const std::vector<Term>& terms) {
+  std::vector<int> blocks;
+  for (const Term& t : terms) {
+    if (std::find(blocks.begin(), blocks.end(), t.var) == blocks.end()) {
+      blocks.push_back(t.var);
+    }
+  }
+  return blocks;
+}
+
+// Terms with their block replaced by the block's local offset.
+struct LocalTerm {
+  int offset;
+  int hpow;
+  double coef;
+};
+
+std::vector<LocalTerm> Localize(const std::vector<Term>& terms,
+                                const std::vector<int>& blocks, int width,
+                                int base) {
+  std::vector<LocalTerm> local;
+  for (const Term& t : terms) {
+    const int b = static_cast<int>(
+        std::find(blocks.begin(), blocks.end(), t.var) - blocks.begin());
+    local.push_back({base + b * width, t.hpow, t.coef});
+  }
+  return local;
+}
+
+template <typename T>
+T Power(const T& h, int p) {
+  T result = FromDouble<T>(1.0);
+  for (int i = 0; i < p; ++i) result *= h;
+  return result;
+}
+
+// h of a segment: fixed (s), or the free horizon times the segment fraction.
+struct SegmentLength {
+  double fixed = 0.0;
+  double fraction = 0.0;
+  int t_local = -1;  // local input of T when free
+  template <typename T>
+  T Evaluate(const T* z) const {
+    return t_local >= 0 ? z[t_local] * FromDouble<T>(fraction)
+                        : FromDouble<T>(fixed);
+  }
+};
+
+template <typename T>
+void Accumulate(const std::vector<LocalTerm>& terms, const T* z, const T& h,
+                int width, T* out) {
+  for (const LocalTerm& t : terms) {
+    const T scale = FromDouble<T>(t.coef) * Power(h, t.hpow);
+    for (int r = 0; r < width; ++r) out[r] += scale * z[t.offset + r];
+  }
+}
+
+// A scheme defect (or any linear combination) over blocks of `width` rows.
+struct LinearCombinationFunctor {
+  std::vector<LocalTerm> terms;
+  int width;
+  SegmentLength h;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    for (int r = 0; r < width; ++r) out[r] = FromDouble<T>(0.0);
+    Accumulate(terms, z, h.Evaluate(z), width, out);
+  }
+};
+
+// Dynamics at one collocated point (see DynamicsForm), with the state
+// possibly derived from neighbouring points (compressed forms) and the
+// contact forces possibly interpolated from the knots.
+struct PointDynamicsFunctor {
+  const DynamicsModel* model;
+  const MultibodyModel* multibody;  // null for functor models
+  bool implicit;
+  int nq, nx, nu, na;
+  // State: first-order x rows (nq == 0), or q rows and v rows.
+  std::vector<LocalTerm> x_terms, q_terms, v_terms;
+  SegmentLength h;
+  int u_offset;
+  // Contact variables: sum_k weight_k * vars[offset_k ..].
+  std::vector<std::pair<int, double>> contact_terms;
+  std::vector<int> enabled;
+  bool slip;
+  double force_scale;
+  int a_offset;
+  // External generalized force at this point's time: sum of J_p^T F.
+  std::vector<std::tuple<int, Eigen::Vector2d, Eigen::Vector2d>> pushes;
+
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const T step = h.Evaluate(z);
+    VectorX<T> x = VectorX<T>::Constant(nx, FromDouble<T>(0.0));
+    if (nq > 0) {
+      Accumulate(q_terms, z, step, nq, x.data());
+      Accumulate(v_terms, z, step, nq, x.data() + nq);
+    } else {
+      Accumulate(x_terms, z, step, nx, x.data());
+    }
+    const Eigen::Map<const VectorX<T>> u(z + u_offset, nu);
+    const Eigen::Map<const VectorX<T>> a(z + a_offset, na);
+    const int nc = model->contact_count();
+    VectorX<T> lambda = VectorX<T>::Constant(2 * nc, FromDouble<T>(0.0));
+    const int ne = static_cast<int>(enabled.size());
+    for (const auto& [offset, weight] : contact_terms) {
+      const T w = FromDouble<T>(weight * force_scale);
+      for (int e = 0; e < ne; ++e) {
+        const int c = enabled[e];
+        lambda[c] += w * z[offset + e];
+        lambda[nc + c] += slip ? w * (z[offset + ne + e] - z[offset + 2 * ne + e])
+                               : w * z[offset + ne + e];
+      }
+    }
+    if (multibody == nullptr) {
+      VectorX<T> xdot;
+      model->StateDerivative(x, u, lambda, &xdot);
+      const int skip = nx - na;
+      for (int i = 0; i < na; ++i) out[i] = a[i] - xdot[skip + i];
+      return;
+    }
+    const auto q = x.head(nq);
+    const auto v = x.tail(nq);
+    VectorX<T> external = VectorX<T>::Constant(nq, FromDouble<T>(0.0));
+    for (const auto& [body, point, force] : pushes) {
+      external += PointJacobian<T>(*multibody, q, body, point).transpose() *
+                  Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
+    }
+    if (implicit) {
+      const VectorX<T> r =
+          InverseDynamicsResidual<T>(*multibody, q, v, a, u, lambda) - external;
+      for (int i = 0; i < nq; ++i) out[i] = r[i];
+    } else {
+      const VectorX<T> forces =
+          GeneralizedForces<T>(*multibody, q, v, u, lambda) + external;
+      const VectorX<T> qdd = MassMatrix<T>(*multibody, q).llt().solve(forces);
+      for (int i = 0; i < nq; ++i) out[i] = a[i] - qdd[i];
+    }
+  }
+};
+
+// Integrand of the objective at one point, times its weight:
+//   weight * (w_u |u|^2 + sum_e w_lambda w_e s^2 (forces_e^2)) [* T].
+struct PointEffortFunctor {
+  int nu;
+  std::vector<double> force_weights;  // per contact variable (0 for gamma)
+  double control_weight;
+  double weight;
+  int t_local;  // -1: fixed horizon
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    T sum = FromDouble<T>(0.0);
+    for (int i = 0; i < nu; ++i) sum += FromDouble<T>(control_weight) * z[i] * z[i];
+    for (size_t i = 0; i < force_weights.size(); ++i) {
+      if (force_weights[i] != 0.0) {
+        sum += FromDouble<T>(force_weights[i]) * z[nu + i] * z[nu + i];
+      }
+    }
+    sum *= FromDouble<T>(weight);
+    if (t_local >= 0) sum *= z[t_local];
+    out[0] = sum;
+  }
+};
+
+// w |u_b - u_a|^2 / dt, dt = fraction * T (or fixed).
+struct ControlRateFunctor {
+  int nu;
+  double weight;
+  SegmentLength dt;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    T sum = FromDouble<T>(0.0);
+    for (int i = 0; i < nu; ++i) {
+      const T d = z[nu + i] - z[i];
+      sum += d * d;
+    }
+    out[0] = FromDouble<T>(weight) * sum / dt.Evaluate(z);
+  }
+};
+
+// w sum_i (x_i - target_i)^2 over the listed entries.
+struct FinalStateFunctor {
+  std::vector<double> target;
+  double weight;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    T sum = FromDouble<T>(0.0);
+    for (size_t i = 0; i < target.size(); ++i) {
+      const T d = z[i] - FromDouble<T>(target[i]);
+      sum += d * d;
+    }
+    out[0] = FromDouble<T>(weight) * sum;
+  }
+};
+
+template <typename Functor>
+std::shared_ptr<const NlpFunction> Wrap(const std::string& name, int inputs,
+                                        int outputs, Functor f,
+                                        std::vector<int> nonlinear = {},
+                                        bool linear = false) {
+  return MakeNlpFunction(name, inputs, outputs, std::move(f),
+                         std::move(nonlinear), linear);
+}
+
+std::vector<int> Range(int first, int count) {
+  std::vector<int> r(count);
+  for (int i = 0; i < count; ++i) r[i] = first + i;
+  return r;
+}
+
+void Append(std::vector<int>* to, const std::vector<int>& from) {
+  to->insert(to->end(), from.begin(), from.end());
+}
+
+}  // namespace
+
+Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
+                             const TranscriptionOptions& options)
+    : model_(std::move(model)), options_(options) {
+  scheme_ = FindScheme(options_.scheme);
+  if (scheme_ == nullptr) {
+    std::string names;
+    for (const std::string& n : SchemeNames()) names += (names.empty() ? "" : ", ") + n;
+    ThrowInputError(kOptions, 0, "scheme",
+                    "unknown scheme '" + options_.scheme +
+                        "', expected one of: " + names);
+  }
+  nx_ = model_->state_size();
+  nq_ = model_->position_size();
+  nu_ = model_->control_size();
+  na_ = nq_ > 0 ? nq_ : nx_;
+  if (scheme_->second_order() && nq_ == 0) {
+    ThrowInputError(kOptions, 0, "scheme",
+                    "scheme '" + scheme_->name() +
+                        "' needs a second-order model x = (q, v)");
+  }
+  if (!(options_.duration > 0.0) || !std::isfinite(options_.duration)) {
+    ThrowInputError(kOptions, 0, "duration", "expected a positive horizon in s");
+  }
+  if (options_.free_final_time &&
+      !(options_.min_duration > 0.0 &&
+        options_.min_duration <= options_.duration &&
+        options_.duration <= options_.max_duration)) {
+    ThrowInputError(kOptions, 0, "free_final_time",
+                    "expected 0 < min_duration <= duration <= max_duration");
+  }
+  if (options_.form == DynamicsForm::kImplicit && model_->multibody() == nullptr) {
+    // A functor model has no inverse dynamics: its implicit form is xdot - f.
+    options_.form = DynamicsForm::kExplicit;
+  }
+  // Mesh.
+  mesh_ = options_.mesh;
+  if (mesh_.empty()) {
+    if (options_.knots < 2) {
+      ThrowInputError(kOptions, 0, "knots", "expected at least 2 knots");
+    }
+    for (int k = 0; k < options_.knots; ++k) {
+      mesh_.push_back(static_cast<double>(k) / (options_.knots - 1));
+    }
+  }
+  if (mesh_.size() < 2 || mesh_.front() != 0.0 || mesh_.back() != 1.0) {
+    ThrowInputError(kOptions, 0, "mesh",
+                    "expected at least 2 knot fractions from 0 to 1");
+  }
+  for (size_t k = 1; k < mesh_.size(); ++k) {
+    if (!(mesh_[k] > mesh_[k - 1])) {
+      ThrowInputError(kOptions, 0, "mesh", "expected increasing knot fractions");
+    }
+  }
+  const int segments = static_cast<int>(mesh_.size()) - 1;
+  degrees_ = options_.degrees;
+  if (degrees_.empty()) {
+    const int d = scheme_->max_degree() > 1 ? options_.degree : 1;
+    degrees_.assign(segments, d);
+  }
+  if (static_cast<int>(degrees_.size()) != segments) {
+    ThrowInputError(kOptions, 0, "degrees", "expected one degree per segment");
+  }
+  for (int d : degrees_) {
+    if (d < scheme_->min_degree() || d > scheme_->max_degree()) {
+      ThrowInputError(kOptions, 0, "degree",
+                      "degree " + std::to_string(d) + " outside " +
+                          std::to_string(scheme_->min_degree()) + ".." +
+                          std::to_string(scheme_->max_degree()) +
+                          " of scheme '" + scheme_->name() + "'");
+    }
+  }
+  // Contacts.
+  if (const MultibodyModel* mb = model_->multibody()) {
+    std::set<std::string> disabled(options_.contact.disabled.begin(),
+                                   options_.contact.disabled.end());
+    for (const std::string& name : disabled) {
+      if (mb->FindContact(name) < 0) {
+        ThrowInputError(kOptions, 0, "contact.disabled",
+                        "unknown contact point '" + name + "'");
+      }
+    }
+    for (int c = 0; c < mb->contact_count(); ++c) {
+      if (!disabled.count(mb->contacts()[c].name)) enabled_.push_back(c);
+    }
+    force_scale_ = options_.contact.force_scale > 0.0
+                       ? options_.contact.force_scale
+                       : mb->total_mass() * std::max(mb->gravity(), 1.0);
+  }
+  const int ne = static_cast<int>(enabled_.size());
+  contact_width_ = ne == 0 ? 0 : (options_.contact.slip ? 4 : 2) * ne;
+
+  BuildPoints();
+  ApplyBoundsAndBoxes();
+  AddDynamics();
+  AddDefects();
+  AddContacts();
+  AddObjective();
+  nlp_.Finalize();
+}
+
+void Transcription::BuildPoints() {
+  const int segments = static_cast<int>(degrees_.size());
+  const bool interpolate_forces = !options_.contact.at_collocation_points;
+  auto add_point = [&](double fraction, bool is_knot, bool has_state,
+                       bool collocated, bool own_forces) {
+    PointLayout p;
+    p.fraction = fraction;
+    p.is_knot = is_knot;
+    p.collocated = collocated;
+    if (has_state) p.x = nlp_.AddVariables(nx_, -kInfinity, kInfinity, 0.0);
+    p.u = nlp_.AddVariables(nu_, -kInfinity, kInfinity, 0.0);
+    if (own_forces && contact_width_ > 0) {
+      p.contact = nlp_.AddVariables(contact_width_, 0.0, kInfinity, 0.0);
+      if (!options_.contact.slip) {
+        // lambda_par is free in sign; the cone bounds it.
+        const int ne = static_cast<int>(enabled_.size());
+        for (int e = 0; e < ne; ++e) {
+          nlp_.SetBounds(p.contact + ne + e, -kInfinity, kInfinity);
+        }
+      }
+    }
+    if (collocated) p.a = nlp_.AddVariables(na_, -kInfinity, kInfinity, 0.0);
+    points_.push_back(p);
+    return static_cast<int>(points_.size()) - 1;
+  };
+  // Knot 0, then per segment its interior points and its end knot. Knot 0
+  // is collocated if the first segment's scheme collocates at tau = 0.
+  const std::vector<CollocationPoint> first = scheme_->Points(degrees_[0]);
+  knot_points_.push_back(add_point(0.0, true, true, first.front().collocated, true));
+  for (int s = 0; s < segments; ++s) {
+    const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
+    const double f0 = mesh_[s], f1 = mesh_[s + 1];
+    std::vector<int> ids = {knot_points_.back()};
+    if (pts.front().collocated && points_[ids[0]].a < 0) {
+      // A mixed mesh may need the shared knot collocated after the fact.
+      points_[ids[0]].collocated = true;
+      points_[ids[0]].a = nlp_.AddVariables(na_, -kInfinity, kInfinity, 0.0);
+    }
+    for (size_t i = 1; i + 1 < pts.size(); ++i) {
+      const bool own_forces = pts[i].has_state && !interpolate_forces;
+      ids.push_back(add_point(f0 + pts[i].tau * (f1 - f0), false,
+                              pts[i].has_state, pts[i].collocated, own_forces));
+    }
+    knot_points_.push_back(add_point(f1, true, true, pts.back().collocated, true));
+    ids.push_back(knot_points_.back());
+    segment_points_.push_back(ids);
+    // Quadrature weights (times T): integral over the segment.
+    const std::vector<double> w = scheme_->QuadratureWeights(degrees_[s]);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      points_[ids[i]].quadrature += w[i] * (f1 - f0);
+    }
+  }
+  if (options_.free_final_time) {
+    duration_var_ = nlp_.AddVariables(1, options_.min_duration,
+                                      options_.max_duration, options_.duration);
+  }
+}
+
+void Transcription::ApplyBoundsAndBoxes() {
+  Eigen::VectorXd x_lower = options_.state_lower.size() == nx_
+                                ? options_.state_lower
+                                : model_->StateLower();
+  Eigen::VectorXd x_upper = options_.state_upper.size() == nx_
+                                ? options_.state_upper
+                                : model_->StateUpper();
+  const Eigen::VectorXd u_lower = options_.control_lower.size() == nu_
+                                      ? options_.control_lower
+                                      : model_->ControlLower();
+  const Eigen::VectorXd u_upper = options_.control_upper.size() == nu_
+                                      ? options_.control_upper
+                                      : model_->ControlUpper();
+  auto check_box = [&](const Eigen::VectorXd& box, const char* key) {
+    if (box.size() != 0 && box.size() != nx_) {
+      ThrowInputError(kOptions, 0, key,
+                      "expected " + std::to_string(nx_) + " entries");
+    }
+  };
+  check_box(options_.initial_lower, "initial.lower");
+  check_box(options_.initial_upper, "initial.upper");
+  check_box(options_.final_lower, "final.lower");
+  check_box(options_.final_upper, "final.upper");
+  const std::vector<std::string> names = model_->StateNames();
+  for (size_t p = 0; p < points_.size(); ++p) {
+    const PointLayout& pt = points_[p];
+    for (int i = 0; i < nu_; ++i) nlp_.SetBounds(pt.u + i, u_lower[i], u_upper[i]);
+    if (pt.x < 0) continue;
+    const bool first = p == 0;
+    const bool last = p + 1 == points_.size();
+    for (int i = 0; i < nx_; ++i) {
+      double lo = x_lower[i], hi = x_upper[i];
+      const char* key = "state bounds";
+      if (first && options_.initial_lower.size() == nx_) {
+        lo = std::max(lo, options_.initial_lower[i]);
+        hi = std::min(hi, options_.initial_upper[i]);
+        key = "initial";
+      }
+      if (last && options_.final_lower.size() == nx_) {
+        lo = std::max(lo, options_.final_lower[i]);
+        hi = std::min(hi, options_.final_upper[i]);
+        key = "final";
+      }
+      if (std::isnan(lo) || std::isnan(hi) || lo > hi) {
+        ThrowInputError(kOptions, 0, std::string(key) + "." + names[i],
+                        "infeasible bounds [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) +
+                            "] after intersecting with the model's limits");
+      }
+      nlp_.SetBounds(pt.x + i, lo, hi);
+      nlp_.SetInitial(pt.x + i, std::clamp(0.0, lo, hi));
+    }
+  }
+}
+
+void Transcription::AddDynamics() {
+  const MultibodyModel* mb = model_->multibody();
+  for (size_t s = 0; s < segment_points_.size(); ++s) {
+    const std::vector<int>& ids = segment_points_[s];
+    const double f0 = mesh_[s], f1 = mesh_[s + 1];
+    const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const PointLayout& p = points_[ids[i]];
+      // Knots are shared: the dynamics of a knot belong to the segment that
+      // starts there (or, for the last knot, to the last segment).
+      if (!p.collocated) continue;
+      if (p.is_knot && i + 1 == ids.size() && s + 1 < segment_points_.size()) {
+        continue;
+      }
+      PointDynamicsFunctor f;
+      f.model = model_.get();
+      f.multibody = mb;
+      f.implicit = options_.form == DynamicsForm::kImplicit;
+      f.nq = nq_;
+      f.nx = nx_;
+      f.nu = nu_;
+      f.na = na_;
+      f.enabled = enabled_;
+      f.slip = options_.contact.slip;
+      f.force_scale = force_scale_;
+      // State terms (own state, or the scheme's derived combination).
+      std::vector<Term> q_terms, v_terms, x_terms;
+      if (p.x >= 0) {
+        if (nq_ > 0) {
+          q_terms.push_back({p.x, 0, 1.0});
+          v_terms.push_back({p.x + nq_, 0, 1.0});
+        } else {
+          x_terms.push_back({p.x, 0, 1.0});
+        }
+      } else {
+        const PointCombination c = scheme_->DerivedState(i, degrees_[s]);
+        for (size_t j = 0; j < ids.size(); ++j) {
+          const PointLayout& pj = points_[ids[j]];
+          const double val = j < c.value.size() ? c.value[j] : 0.0;
+          const double der = j < c.derivative.size() ? c.derivative[j] : 0.0;
+          if (nq_ > 0) {
+            if (val != 0.0) {
+              q_terms.push_back({pj.x, 0, val});
+              v_terms.push_back({pj.x + nq_, 0, val});
+            }
+            if (der != 0.0) {
+              q_terms.push_back({pj.x + nq_, 1, der});
+              v_terms.push_back({pj.a, 1, der});
+            }
+          } else {
+            if (val != 0.0) x_terms.push_back({pj.x, 0, val});
+            if (der != 0.0) x_terms.push_back({pj.a, 1, der});
+          }
+        }
+      }
+      std::vector<Term> all_state = q_terms;
+      all_state.insert(all_state.end(), v_terms.begin(), v_terms.end());
+      all_state.insert(all_state.end(), x_terms.begin(), x_terms.end());
+      const int width = nq_ > 0 ? nq_ : nx_;
+      const std::vector<int> blocks = DistinctBlocks(all_state);
+      std::vector<int> vars;
+      for (int b : blocks) Append(&vars, Range(b, width));
+      std::vector<int> nonlinear = Range(0, static_cast<int>(vars.size()));
+      f.q_terms = Localize(q_terms, blocks, width, 0);
+      f.v_terms = Localize(v_terms, blocks, width, 0);
+      f.x_terms = Localize(x_terms, blocks, width, 0);
+      const bool uses_h = std::any_of(all_state.begin(), all_state.end(),
+                                      [](const Term& t) { return t.hpow > 0; });
+      f.h.fixed = options_.duration * (f1 - f0);
+      f.h.fraction = f1 - f0;
+      if (uses_h && duration_var_ >= 0) {
+        f.h.t_local = static_cast<int>(vars.size());
+        nonlinear.push_back(f.h.t_local);
+        vars.push_back(duration_var_);
+      }
+      f.u_offset = static_cast<int>(vars.size());
+      Append(&vars, Range(p.u, nu_));
+      // Contact forces: own variables or the knots' interpolation.
+      if (contact_width_ > 0) {
+        std::vector<std::pair<int, double>> sources;
+        if (p.contact >= 0) {
+          sources.push_back({p.contact, 1.0});
+        } else {
+          const double tau = pts[i].tau;
+          sources.push_back({points_[ids.front()].contact, 1.0 - tau});
+          sources.push_back({points_[ids.back()].contact, tau});
+        }
+        for (const auto& [var, weight] : sources) {
+          f.contact_terms.push_back({static_cast<int>(vars.size()), weight});
+          Append(&vars, Range(var, contact_width_));
+        }
+      }
+      f.a_offset = static_cast<int>(vars.size());
+      Append(&vars, Range(p.a, na_));
+      // Perturbations active at this point's time (at the initial T).
+      const double t = p.fraction * options_.duration;
+      for (const Perturbation& push : options_.perturbations) {
+        if (mb == nullptr) continue;
+        const int body = mb->FindBody(push.body);
+        if (body < 0) {
+          ThrowInputError(kOptions, 0, "perturbation.body",
+                          "unknown body '" + push.body + "'");
+        }
+        if (t >= push.start && t <= push.end) {
+          f.pushes.push_back({body, push.point, push.force});
+        }
+      }
+      const int inputs = static_cast<int>(vars.size());
+      nlp_.AddConstraint(Wrap("dynamics", inputs, na_, std::move(f), nonlinear),
+                         vars, Eigen::VectorXd::Zero(na_),
+                         Eigen::VectorXd::Zero(na_), "dynamics");
+    }
+  }
+}
+
+void Transcription::AddDefects() {
+  for (size_t s = 0; s < segment_points_.size(); ++s) {
+    const std::vector<int>& ids = segment_points_[s];
+    const double fraction = mesh_[s + 1] - mesh_[s];
+    // Expands point p's q (kind 0), v (1), x (2) or a (3) into terms,
+    // substituting derived states.
+    std::function<void(int, int, double, int, std::vector<Term>*)> expand =
+        [&](int j, int kind, double coef, int hpow, std::vector<Term>* out) {
+          const PointLayout& p = points_[ids[j]];
+          if (kind == 3) {
+            out->push_back({p.a, hpow, coef});
+            return;
+          }
+          if (p.x >= 0) {
+            const int offset = kind == 1 ? nq_ : 0;
+            out->push_back({p.x + offset, hpow, coef});
+            return;
+          }
+          const PointCombination c = scheme_->DerivedState(j, degrees_[s]);
+          for (size_t i = 0; i < ids.size(); ++i) {
+            const double val = i < c.value.size() ? c.value[i] : 0.0;
+            const double der = i < c.derivative.size() ? c.derivative[i] : 0.0;
+            if (val != 0.0) expand(i, kind, coef * val, hpow, out);
+            if (der != 0.0) {
+              // d/dt of q is v, of v (or x) is a.
+              expand(i, kind == 0 ? 1 : 3, coef * der, hpow + 1, out);
+            }
+          }
+        };
+    for (const DefectEquation& d : scheme_->Defects(degrees_[s])) {
+      // Rows: q rows and v rows for kState on a mechanical model.
+      std::vector<std::pair<int, int>> row_kinds;  // (value kind, rate kind)
+      if (nq_ == 0) {
+        row_kinds = {{2, 3}};
+      } else if (d.rows == DefectRows::kState) {
+        row_kinds = {{0, 1}, {1, 3}};
+      } else if (d.rows == DefectRows::kPosition) {
+        row_kinds = {{0, 1}};
+      } else {
+        row_kinds = {{1, 3}};
+      }
+      for (const auto& [value_kind, rate_kind] : row_kinds) {
+        std::vector<Term> terms;
+        const PointCombination& c = d.combination;
+        for (size_t i = 0; i < ids.size(); ++i) {
+          if (i < c.value.size() && c.value[i] != 0.0) {
+            expand(i, value_kind, c.value[i], 0, &terms);
+          }
+          if (i < c.derivative.size() && c.derivative[i] != 0.0) {
+            expand(i, rate_kind, c.derivative[i], 1, &terms);
+          }
+          if (i < c.second.size() && c.second[i] != 0.0) {
+            expand(i, 3, c.second[i], 2, &terms);
+          }
+        }
+        const int width = nq_ > 0 ? nq_ : nx_;
+        const std::vector<int> blocks = DistinctBlocks(terms);
+        std::vector<int> vars;
+        for (int b : blocks) Append(&vars, Range(b, width));
+        LinearCombinationFunctor f;
+        f.terms = Localize(terms, blocks, width, 0);
+        f.width = width;
+        f.h.fixed = options_.duration * fraction;
+        f.h.fraction = fraction;
+        std::vector<int> nonlinear;
+        bool linear = true;
+        if (duration_var_ >= 0) {
+          f.h.t_local = static_cast<int>(vars.size());
+          nonlinear.push_back(f.h.t_local);
+          vars.push_back(duration_var_);
+          linear = false;
+        }
+        const int inputs = static_cast<int>(vars.size());
+        nlp_.AddConstraint(
+            Wrap("defect", inputs, width, std::move(f), nonlinear, linear),
+            vars, Eigen::VectorXd::Zero(width), Eigen::VectorXd::Zero(width),
+            "defect");
+      }
+    }
+  }
+}
+
+void Transcription::AddContacts() {
+  const MultibodyModel* mb = model_->multibody();
+  if (mb == nullptr || enabled_.empty()) return;
+  const int n = mb->dof();
+  const ContactOptions& opt = options_.contact;
+  const double epsilon =
+      opt.strategy == ComplementarityStrategy::kRelaxed ? opt.relaxation : 0.0;
+  // Points with a state, in time order, for the gap shift.
+  std::vector<int> state_points;
+  for (size_t p = 0; p < points_.size(); ++p) {
+    if (points_[p].x >= 0) state_points.push_back(static_cast<int>(p));
+  }
+  std::vector<bool> gap_covered(points_.size(), false);
+  for (size_t k = 0; k < state_points.size(); ++k) {
+    const int p = state_points[k];
+    const PointLayout& pt = points_[p];
+    if (pt.contact < 0) continue;
+    const bool shifted = opt.gap_shift && k + 1 < state_points.size();
+    const int gap_point = shifted ? state_points[k + 1] : p;
+    gap_covered[gap_point] = true;
+    std::vector<int> vars;
+    if (shifted) Append(&vars, Range(points_[gap_point].x, n));
+    Append(&vars, Range(pt.x, 2 * n));
+    Append(&vars, Range(pt.contact, contact_width_));
+    const int inputs = static_cast<int>(vars.size());
+    ContactPairs factors(mb, enabled_, opt.slip, shifted, force_scale_,
+                         ContactPairs::Output::kFactors);
+    const int pairs = factors.pair_count();
+    const int extras = factors.extra_count();
+    Eigen::VectorXd lo = Eigen::VectorXd::Zero(pairs + extras);
+    Eigen::VectorXd hi = Eigen::VectorXd::Constant(pairs + extras, kInfinity);
+    for (int e = 0; e < extras / 3; ++e) {
+      // Sticking: -eps <= lambda_perp v_t <= eps.
+      lo[pairs + 3 * e + 2] = -epsilon;
+      hi[pairs + 3 * e + 2] = epsilon;
+    }
+    nlp_.AddConstraint(Wrap("contact_factors", inputs, pairs + extras, factors),
+                       vars, lo, hi, "contact");
+    contact_blocks_.push_back({vars, shifted});
+    if (opt.strategy == ComplementarityStrategy::kPenalty) {
+      ContactPairs sum(mb, enabled_, opt.slip, shifted, force_scale_,
+                       ContactPairs::Output::kProductSum);
+      nlp_.AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum),
+                            vars, opt.penalty_weight, "penalty");
+    } else {
+      ContactPairs products(mb, enabled_, opt.slip, shifted, force_scale_,
+                            ContactPairs::Output::kProducts);
+      nlp_.AddConstraint(Wrap("complementarity", inputs, pairs, products), vars,
+                         Eigen::VectorXd::Constant(pairs, -kInfinity),
+                         Eigen::VectorXd::Constant(pairs, epsilon),
+                         "complementarity");
+    }
+  }
+  // phi(q) >= 0 wherever no complementarity block covers the gap.
+  for (int p : state_points) {
+    if (gap_covered[p]) continue;
+    const int ne = static_cast<int>(enabled_.size());
+    nlp_.AddConstraint(Wrap("gap", n, ne, GapFunction(mb, enabled_)),
+                       Range(points_[p].x, n), Eigen::VectorXd::Zero(ne),
+                       Eigen::VectorXd::Constant(ne, kInfinity), "gap");
+  }
+}
+
+void Transcription::AddObjective() {
+  const ObjectiveOptions& obj = options_.objective;
+  const int ne = static_cast<int>(enabled_.size());
+  // Weight of each contact variable in |lambda|^2 (N^2): w_lambda w_e s^2.
+  std::vector<double> force_weights(contact_width_, 0.0);
+  const int force_vars = options_.contact.slip ? 3 : 2;
+  for (int e = 0; e < ne; ++e) {
+    const int c = enabled_[e];
+    double we = 1.0;
+    if (!obj.contact_weights.empty()) {
+      if (static_cast<int>(obj.contact_weights.size()) !=
+          model_->contact_count()) {
+        ThrowInputError(kOptions, 0, "objective.contact_weights",
+                        "expected one weight per contact point");
+      }
+      we = obj.contact_weights[c];
+    }
+    for (int k = 0; k < force_vars; ++k) {
+      force_weights[k * ne + e] =
+          obj.force_weight * we * force_scale_ * force_scale_;
+    }
+  }
+  const int segments = static_cast<int>(degrees_.size());
+  for (size_t p = 0; p < points_.size(); ++p) {
+    const PointLayout& pt = points_[p];
+    double weight = obj.integral ? pt.quadrature : (pt.is_knot ? 1.0 : 0.0);
+    if (obj.integral && weight == 0.0) {
+      // A point outside the quadrature (knot 0 of backward Euler / Radau)
+      // would leave its u and lambda undetermined: a vanishing weight fixes
+      // them without changing the optimum measurably.
+      weight = 1e-6 / segments;
+    }
+    std::vector<int> vars = Range(pt.u, nu_);
+    PointEffortFunctor f;
+    f.nu = nu_;
+    f.control_weight = obj.control_weight;
+    f.weight = weight;
+    f.t_local = -1;
+    if (pt.contact >= 0) {
+      Append(&vars, Range(pt.contact, contact_width_));
+      f.force_weights = force_weights;
+    }
+    if (obj.integral && duration_var_ >= 0) {
+      f.t_local = static_cast<int>(vars.size());
+      vars.push_back(duration_var_);
+    } else if (obj.integral) {
+      f.weight *= options_.duration;
+    }
+    const int inputs = static_cast<int>(vars.size());
+    nlp_.AddObjectiveTerm(Wrap("effort", inputs, 1, f), vars, 1.0, "effort");
+  }
+  if (obj.control_rate_weight > 0.0 && nu_ > 0) {
+    for (size_t p = 0; p + 1 < points_.size(); ++p) {
+      std::vector<int> vars = Range(points_[p].u, nu_);
+      Append(&vars, Range(points_[p + 1].u, nu_));
+      ControlRateFunctor f;
+      f.nu = nu_;
+      f.weight = obj.control_rate_weight;
+      const double fraction = points_[p + 1].fraction - points_[p].fraction;
+      f.dt.fixed = options_.duration * fraction;
+      f.dt.fraction = fraction;
+      if (duration_var_ >= 0) {
+        f.dt.t_local = static_cast<int>(vars.size());
+        vars.push_back(duration_var_);
+      }
+      const int inputs = static_cast<int>(vars.size());
+      nlp_.AddObjectiveTerm(Wrap("control_rate", inputs, 1, f), vars, 1.0,
+                            "control_rate");
+    }
+  }
+  if (obj.final_state_weight > 0.0) {
+    if (obj.final_state_target.size() != nx_) {
+      ThrowInputError(kOptions, 0, "objective.final_state_target",
+                      "expected " + std::to_string(nx_) + " entries");
+    }
+    FinalStateFunctor f;
+    f.weight = obj.final_state_weight;
+    std::vector<int> vars;
+    for (int i = 0; i < nx_; ++i) {
+      if (std::isnan(obj.final_state_target[i])) continue;
+      vars.push_back(points_.back().x + i);
+      f.target.push_back(obj.final_state_target[i]);
+    }
+    const int inputs = static_cast<int>(vars.size());
+    if (inputs > 0) {
+      nlp_.AddObjectiveTerm(Wrap("final_state", inputs, 1, f), vars, 1.0,
+                            "final_state");
+    }
+  }
+}
+
+double Transcription::Duration(const Eigen::VectorXd& z) const {
+  return duration_var_ >= 0 ? z[duration_var_] : options_.duration;
+}
+
+Eigen::VectorXd Transcription::Pack(
+    const CollocationTrajectory& trajectory) const {
+  Eigen::VectorXd z = nlp_.initial();
+  if (duration_var_ >= 0) {
+    z[duration_var_] = trajectory.end_time() - trajectory.start_time();
+  }
+  const MultibodyModel* mb = model_->multibody();
+  const int ne = static_cast<int>(enabled_.size());
+  for (const PointLayout& p : points_) {
+    const double t = trajectory.start_time() +
+                     p.fraction * (trajectory.end_time() - trajectory.start_time());
+    const TrajectorySample s = trajectory.Evaluate(t);
+    if (p.x >= 0) z.segment(p.x, nx_) = s.x;
+    if (nu_ > 0 && s.u.size() == nu_) z.segment(p.u, nu_) = s.u;
+    if (p.a >= 0) z.segment(p.a, na_) = s.xdot.tail(na_);
+    if (p.contact >= 0 && mb != nullptr) {
+      const int nc = mb->contact_count();
+      const Eigen::VectorXd slip =
+          SlipVelocity<double>(*mb, s.x.head(nq_), s.x.tail(nq_));
+      for (int e = 0; e < ne; ++e) {
+        const int c = enabled_[e];
+        const double normal = s.lambda.size() == 2 * nc ? s.lambda[c] : 0.0;
+        const double tangent = s.lambda.size() == 2 * nc ? s.lambda[nc + c] : 0.0;
+        z[p.contact + e] = std::max(normal, 0.0) / force_scale_;
+        if (options_.contact.slip) {
+          z[p.contact + ne + e] = std::max(tangent, 0.0) / force_scale_;
+          z[p.contact + 2 * ne + e] = std::max(-tangent, 0.0) / force_scale_;
+          z[p.contact + 3 * ne + e] = std::abs(slip[c]);
+        } else {
+          z[p.contact + ne + e] = tangent / force_scale_;
+        }
+      }
+    }
+  }
+  // Keep the guess inside the variable bounds.
+  return z.cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
+}
+
+CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
+  const double duration = Duration(z);
+  const int nc = model_->contact_count();
+  const int ne = static_cast<int>(enabled_.size());
+  std::vector<TrajectoryPoint> out(points_.size());
+  auto forces = [&](int contact_var, Eigen::VectorXd* lambda,
+                    Eigen::VectorXd* gamma, double weight) {
+    for (int e = 0; e < ne; ++e) {
+      const int c = enabled_[e];
+      (*lambda)[c] += weight * force_scale_ * z[contact_var + e];
+      if (options_.contact.slip) {
+        (*lambda)[nc + c] += weight * force_scale_ *
+                             (z[contact_var + ne + e] - z[contact_var + 2 * ne + e]);
+        (*gamma)[c] += weight * z[contact_var + 3 * ne + e];
+      } else {
+        (*lambda)[nc + c] += weight * force_scale_ * z[contact_var + ne + e];
+      }
+    }
+  };
+  // Own values first.
+  for (size_t p = 0; p < points_.size(); ++p) {
+    const PointLayout& pt = points_[p];
+    TrajectoryPoint& o = out[p];
+    o.time = pt.fraction * duration;
+    o.is_knot = pt.is_knot;
+    o.collocated = pt.collocated;
+    o.u = z.segment(pt.u, nu_);
+    o.lambda = Eigen::VectorXd::Zero(2 * nc);
+    o.gamma = Eigen::VectorXd::Zero(nc);
+    if (pt.x >= 0) o.x = z.segment(pt.x, nx_);
+    if (pt.contact >= 0) forces(pt.contact, &o.lambda, &o.gamma, 1.0);
+  }
+  // Derived states and interpolated forces, then state derivatives.
+  for (size_t s = 0; s < segment_points_.size(); ++s) {
+    const std::vector<int>& ids = segment_points_[s];
+    const double h = duration * (mesh_[s + 1] - mesh_[s]);
+    const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const PointLayout& pt = points_[ids[i]];
+      TrajectoryPoint& o = out[ids[i]];
+      if (pt.contact < 0 && contact_width_ > 0) {
+        forces(points_[ids.front()].contact, &o.lambda, &o.gamma, 1.0 - pts[i].tau);
+        forces(points_[ids.back()].contact, &o.lambda, &o.gamma, pts[i].tau);
+      }
+      if (pt.x >= 0) continue;
+      const PointCombination c = scheme_->DerivedState(i, degrees_[s]);
+      o.x = Eigen::VectorXd::Zero(nx_);
+      for (size_t j = 0; j < ids.size(); ++j) {
+        const PointLayout& pj = points_[ids[j]];
+        const double val = j < c.value.size() ? c.value[j] : 0.0;
+        const double der = j < c.derivative.size() ? c.derivative[j] : 0.0;
+        Eigen::VectorXd xdot(nx_);
+        if (nq_ > 0) {
+          xdot << z.segment(pj.x + nq_, nq_), z.segment(pj.a, na_);
+        } else {
+          xdot = z.segment(pj.a, na_);
+        }
+        o.x += val * z.segment(pj.x, nx_) + h * der * xdot;
+      }
+    }
+  }
+  for (size_t p = 0; p < points_.size(); ++p) {
+    const PointLayout& pt = points_[p];
+    TrajectoryPoint& o = out[p];
+    if (pt.a >= 0) {
+      o.xdot.resize(nx_);
+      if (nq_ > 0) {
+        o.xdot << o.x.tail(nq_), z.segment(pt.a, na_);
+      } else {
+        o.xdot = z.segment(pt.a, na_);
+      }
+    } else {
+      model_->StateDerivative(o.x, o.u, o.lambda, &o.xdot);
+    }
+  }
+  std::vector<double> knot_times;
+  for (double f : mesh_) knot_times.push_back(f * duration);
+  return CollocationTrajectory(scheme_, knot_times, degrees_, segment_points_,
+                               out, nq_);
+}
+
+}  // namespace workbench
+
+namespace workbench {
+
+Transcription::ComplementarityReport Transcription::Complementarity(
+    const Eigen::VectorXd& z) const {
+  ComplementarityReport report;
+  const MultibodyModel* mb = model_->multibody();
+  if (mb == nullptr) return report;
+  const bool slip = options_.contact.slip;
+  const int ne = static_cast<int>(enabled_.size());
+  for (const ContactBlock& block : contact_blocks_) {
+    Eigen::VectorXd zl(block.vars.size());
+    for (size_t i = 0; i < block.vars.size(); ++i) zl[i] = z[block.vars[i]];
+    ContactPairs products(mb, enabled_, slip, block.shifted, force_scale_,
+                          ContactPairs::Output::kProducts);
+    Eigen::VectorXd out(products.output_size());
+    products(zl.data(), out.data());
+    for (int i = 0; i < out.size(); ++i) {
+      const double scaled = std::abs(out[i]);
+      report.max_scaled = std::max(report.max_scaled, scaled);
+      const bool normal_pair = !slip || i % 4 == 0;
+      if (normal_pair) {
+        report.normal = std::max(report.normal, scaled * force_scale_);
+      } else {
+        report.friction = std::max(report.friction, scaled * force_scale_);
+      }
+    }
+    if (!slip) {
+      ContactPairs factors(mb, enabled_, slip, block.shifted, force_scale_,
+                           ContactPairs::Output::kFactors);
+      Eigen::VectorXd f(factors.output_size());
+      factors(zl.data(), f.data());
+      for (int e = 0; e < ne; ++e) {
+        const double stick = std::abs(f[factors.pair_count() + 3 * e + 2]);
+        report.max_scaled = std::max(report.max_scaled, stick);
+        report.friction = std::max(report.friction, stick * force_scale_);
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace workbench

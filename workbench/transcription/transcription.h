@@ -1,0 +1,120 @@
+#ifndef WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
+#define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "workbench/collocation/collocation_scheme.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/nlp/sparse_nlp.h"
+#include "workbench/transcription/trajectory.h"
+#include "workbench/transcription/transcription_options.h"
+
+namespace workbench {
+
+// Direct collocation with implicit contacts: the NLP of thesis eqs.
+// 4.3.1a-k (Appendix C) for any scheme of the registry, on a non-uniform
+// mesh, with the dynamics imposed at every collocation point through
+// acceleration variables (see DynamicsForm).
+//
+// Variables, in time order of the points (knots and interior points):
+//   x (state, where the point has one), u, contact variables of the enabled
+//   contact points [lambda_perp, lambda_par+, lambda_par-, gamma] (slip) or
+//   [lambda_perp, lambda_par] (no slip), all forces in units of
+//   force_scale, and a (accelerations) where the point is collocated; then
+//   the horizon T when it is free.
+//
+// Constraints: the scheme's defects (linear in x and a, bilinear with a free
+// T), the dynamics at each collocated point, the gap phi(q) >= 0 at every
+// point with a state, and the contact complementarity of each point
+// carrying forces (see contact/contact_constraints.h).
+class Transcription {
+ public:
+  struct PointLayout {
+    double fraction = 0.0;  // t / T
+    bool is_knot = false;
+    bool collocated = false;
+    int x = -1;  // first state variable; -1 for a derived (compressed) state
+    int u = -1;
+    int contact = -1;  // first contact variable; -1 when forces are derived
+    int a = -1;        // first acceleration variable, -1 if not collocated
+    double quadrature = 0.0;  // weight in integral objectives (times T)
+  };
+
+  // Builds the NLP. Throws InputError for options the model or scheme
+  // cannot take (unknown scheme, bad mesh, wrong box sizes, a second-order
+  // scheme on a first-order model, an unknown disabled contact).
+  Transcription(std::shared_ptr<const DynamicsModel> model,
+                const TranscriptionOptions& options);
+
+  const SparseNlp& nlp() const { return nlp_; }
+  SparseNlp& mutable_nlp() { return nlp_; }
+  const TranscriptionOptions& options() const { return options_; }
+  const DynamicsModel& model() const { return *model_; }
+  const CollocationScheme& scheme() const { return *scheme_; }
+  const std::vector<PointLayout>& points() const { return points_; }
+  const std::vector<std::vector<int>>& segment_points() const {
+    return segment_points_;
+  }
+  const std::vector<double>& mesh() const { return mesh_; }
+  const std::vector<int>& degrees() const { return degrees_; }
+  // Enabled contact points (model contact indices).
+  const std::vector<int>& enabled_contacts() const { return enabled_; }
+  int contact_variables_per_point() const { return contact_width_; }
+  double force_scale() const { return force_scale_; }
+  int duration_variable() const { return duration_var_; }
+
+  // The NLP vector of a trajectory given on any mesh: every point's
+  // variables from the trajectory's interpolant at the point's time
+  // (contact forces converted to variables, gamma = |slip velocity|).
+  Eigen::VectorXd Pack(const CollocationTrajectory& trajectory) const;
+  // The trajectory of an NLP vector.
+  CollocationTrajectory Unpack(const Eigen::VectorXd& z) const;
+  // Horizon of an NLP vector (s).
+  double Duration(const Eigen::VectorXd& z) const;
+
+  // Largest complementarity products |a b| over the pairs imposed, by kind
+  // and unit, and in the NLP's own units (gap in m, forces in force_scale,
+  // slip speeds in m/s) for convergence tests.
+  struct ComplementarityReport {
+    double normal = 0.0;      // max |phi lambda_perp|, m N
+    double friction = 0.0;    // max of the cone and slip products, N m/s
+    double max_scaled = 0.0;  // max over every product, NLP units
+  };
+  ComplementarityReport Complementarity(const Eigen::VectorXd& z) const;
+
+ private:
+  void BuildPoints();
+  void AddDynamics();
+  void AddDefects();
+  void AddContacts();
+  void AddObjective();
+  void ApplyBoundsAndBoxes();
+
+  std::shared_ptr<const DynamicsModel> model_;
+  TranscriptionOptions options_;
+  std::shared_ptr<const CollocationScheme> scheme_;
+  SparseNlp nlp_;
+  std::vector<double> mesh_;  // knot fractions
+  std::vector<int> degrees_;
+  std::vector<PointLayout> points_;
+  std::vector<std::vector<int>> segment_points_;  // indices into points_
+  std::vector<int> knot_points_;                  // point index of each knot
+  std::vector<int> enabled_;
+  int contact_width_ = 0;
+  double force_scale_ = 1.0;
+  int duration_var_ = -1;
+  int nx_ = 0, nq_ = 0, nu_ = 0, na_ = 0;
+  struct ContactBlock {
+    std::vector<int> vars;
+    bool shifted;
+  };
+  std::vector<ContactBlock> contact_blocks_;
+};
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_

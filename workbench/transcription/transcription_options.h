@@ -1,0 +1,102 @@
+#ifndef WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
+#define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace workbench {
+
+// How the dynamics are imposed at each collocation point, with the
+// accelerations a as NLP variables in both cases:
+//   explicit: a - M(q)^-1 (B u + J^T lambda - C qd - g) = 0 (thesis eq. 3.3.2)
+//   implicit: M(q) a + C qd + g - B u - J^T lambda = 0 (no M^-1)
+enum class DynamicsForm { kExplicit, kImplicit };
+
+// Complementarity 0 <= a _|_ b >= 0 (thesis §3.2.2) is imposed as a, b >= 0
+// and
+//   strict:  a b <= 0 (eq. 3.2.6, the thesis);
+//   relaxed: a b <= epsilon, epsilon driven to 0 over warm-started solves
+//            (Posa, Cantu, Tedrake, IJRR 2014);
+//   penalty: a b moved into the objective with weight rho (a schedule of
+//            increasing rho over warm-started solves).
+enum class ComplementarityStrategy { kStrict, kRelaxed, kPenalty };
+
+struct ContactOptions {
+  ComplementarityStrategy strategy = ComplementarityStrategy::kStrict;
+  double relaxation = 0.0;      // epsilon of the relaxed form (units of a b)
+  double penalty_weight = 1e3;  // rho of the penalty form
+  // Slipping contacts (eqs. 4.3.1i-k with gamma); false keeps sticking
+  // contacts only (§6.4): lambda_par free in the cone, slip velocity zero
+  // while the normal force acts.
+  bool slip = true;
+  // Complementarity at every point carrying contact forces (collocation
+  // points, Patel et al. 2019) or only at knots, interior forces then being
+  // the linear interpolation of the knot forces.
+  bool at_collocation_points = true;
+  // Thesis eq. 4.3.1g: the force at a point is complementary to the gap at
+  // the next point (one step of force before impact), plus 4.3.1h at the
+  // final knot. False pairs force and gap at the same point (Posa et al.).
+  bool gap_shift = true;
+  // Contact points switched off by name.
+  std::vector<std::string> disabled;
+  // Newtons per unit of a contact-force variable; 0 selects the model's
+  // weight m g (forces in body weights, for conditioning).
+  double force_scale = 0.0;
+};
+
+struct ObjectiveOptions {
+  // Thesis eq. 4.3.1a: w_u u^T u + w_lambda lambda^T lambda, either as the
+  // plain sum over knots (as the thesis) or as the time integral with the
+  // scheme's quadrature (mesh-independent; the default).
+  double control_weight = 1.0;  // w_u, per (N m)^2
+  double force_weight = 1.0;    // w_lambda, per N^2
+  bool integral = true;
+  // Multiplier of w_lambda per contact point (empty = all 1).
+  std::vector<double> contact_weights;
+  // Control-rate regularization w_du sum ((u_{i+1} - u_i) / dt)^2 dt.
+  double control_rate_weight = 0.0;
+  // Final-state cost w_f |x_N - x_target|^2 (entries with NaN target skip).
+  double final_state_weight = 0.0;
+  Eigen::VectorXd final_state_target;
+};
+
+// An external force on a body point over a time window, not a contact
+// force (thesis §6.2.5.2).
+struct Perturbation {
+  std::string body;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // m, body frame
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();  // N, world frame
+  double start = 0.0;                               // s
+  double end = 0.0;                                 // s
+};
+
+struct TranscriptionOptions {
+  std::string scheme = "trapezoidal";
+  DynamicsForm form = DynamicsForm::kExplicit;
+  double duration = 1.0;  // s, the horizon T (initial value if free)
+  bool free_final_time = false;
+  double min_duration = 0.0;  // s, bounds of a free T
+  double max_duration = 0.0;
+  // Knot times as fractions of T, increasing from 0 to 1 (non-uniform
+  // meshes allowed); empty means `knots` uniform knots.
+  std::vector<double> mesh;
+  int knots = 10;
+  // Degree of each segment (Radau); empty means `degree` everywhere.
+  std::vector<int> degrees;
+  int degree = 3;
+  ContactOptions contact;
+  ObjectiveOptions objective;
+  // Boxes on the first and last state (size state_size, +-inf = free).
+  Eigen::VectorXd initial_lower, initial_upper;
+  Eigen::VectorXd final_lower, final_upper;
+  // Overrides of the model's state and control bounds (empty = model's).
+  Eigen::VectorXd state_lower, state_upper;
+  Eigen::VectorXd control_lower, control_upper;
+  std::vector<Perturbation> perturbations;
+};
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
