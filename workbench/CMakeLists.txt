@@ -1,15 +1,29 @@
 # Core library: models, (later) collocation, contact, transcription, NLP, tasks.
 add_library(workbench_core
   common/input_error.cc
+  common/file_output.cc
   model/multibody_model.cc
   model/multibody_algorithms.cc
   model/model_file.cc
   model/dynamics_model.cc
+  nlp/sparse_nlp.cc
+  collocation/collocation_scheme.cc
+  collocation/backward_euler.cc
+  collocation/trapezoidal.cc
+  collocation/hermite_simpson.cc
+  collocation/radau.cc
+  contact/contact_constraints.cc
+  transcription/trajectory.cc
+  transcription/transcription.cc
+  task/solve.cc
+  task/task_file.cc
+  nlp/ipopt_solver.cc
 )
 add_library(workbench::core ALIAS workbench_core)
 target_include_directories(workbench_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(workbench_core
   PUBLIC Eigen3::Eigen Ceres::ceres
-  PRIVATE workbench_warnings tomlplusplus::tomlplusplus)
+  PRIVATE nlohmann_json::nlohmann_json
+  PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT)
 target_compile_definitions(workbench_core PUBLIC
   WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}")

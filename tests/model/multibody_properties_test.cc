@@ -148,7 +148,9 @@ TEST_P(MultibodyPropertiesTest, MdotMinusTwoCIsSkewSymmetric) {
   }
   EXPECT_LE(worst_skew, 1e-12);
   EXPECT_LE(worst_form, 1e-12);
-  if (n() > 1) EXPECT_GT(least_asymmetry, 1e-3);  // A.0.3
+  if (n() > 1) {
+    EXPECT_GT(least_asymmetry, 1e-3);  // A.0.3
+  }
 }
 
 // Mdot from the one-direction Jet of M against a central difference of M

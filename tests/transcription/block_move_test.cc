@@ -61,6 +61,10 @@ struct Case {
   double state_tolerance;      // m, max |p - p*| over the points, 11 knots
 };
 
+void PrintTo(const Case& c, std::ostream* out) {
+  *out << c.scheme << "(degree " << c.degree << ")";
+}
+
 class BlockMoveTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(BlockMoveTest, MatchesAnalyticOptimum) {

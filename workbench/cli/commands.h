@@ -13,6 +13,7 @@ int RunModelInfo(const std::string& program,
                  const std::vector<std::string>& args);
 int RunSimulate(const std::string& program,
                 const std::vector<std::string>& args);
+int RunSolve(const std::string& program, const std::vector<std::string>& args);
 
 }  // namespace workbench::cli
 

@@ -26,6 +26,9 @@ const std::vector<Subcommand>& Subcommands() {
       {{"simulate"},
        "integrate a passive model with CVODE and write its states as CSV",
        workbench::cli::RunSimulate},
+      {{"solve"},
+       "solve a task (trajectory optimization through contact) with Ipopt",
+       workbench::cli::RunSolve},
   };
   return subcommands;
 }
@@ -67,8 +70,13 @@ int main(int argc, char** argv) {
       return workbench::kExitRuntimeFailure;
     }
   }
+  std::string names;
+  for (const Subcommand& s : Subcommands()) {
+    std::string name;
+    for (const std::string& w : s.words) name += (name.empty() ? "" : " ") + w;
+    names += (names.empty() ? "" : ", ") + name;
+  }
   std::cerr << "error: unknown command '" << args[0]
-            << "', expected one of the commands below\n";
-  PrintUsage(std::cerr);
+            << "', expected one of: " << names << "\n";
   return workbench::kExitInputError;
 }

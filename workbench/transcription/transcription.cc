@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 #include <Eigen/Cholesky>
@@ -812,16 +813,26 @@ double Transcription::Duration(const Eigen::VectorXd& z) const {
 
 Eigen::VectorXd Transcription::Pack(
     const CollocationTrajectory& trajectory) const {
+  const double t0 = trajectory.start_time();
+  const double span = trajectory.end_time() - t0;
+  return Pack([&](double f) { return trajectory.Evaluate(t0 + f * span); },
+              span);
+}
+
+Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
+                                    double duration) const {
   Eigen::VectorXd z = nlp_.initial();
   if (duration_var_ >= 0) {
-    z[duration_var_] = trajectory.end_time() - trajectory.start_time();
+    z[duration_var_] = std::clamp(duration, options_.min_duration,
+                                  options_.max_duration);
   }
   const MultibodyModel* mb = model_->multibody();
   const int ne = static_cast<int>(enabled_.size());
   for (const PointLayout& p : points_) {
-    const double t = trajectory.start_time() +
-                     p.fraction * (trajectory.end_time() - trajectory.start_time());
-    const TrajectorySample s = trajectory.Evaluate(t);
+    const TrajectorySample s = sampler(p.fraction);
+    if (s.x.size() != nx_ || s.xdot.size() != nx_) {
+      throw std::invalid_argument("Transcription::Pack: sample of wrong size");
+    }
     if (p.x >= 0) z.segment(p.x, nx_) = s.x;
     if (nu_ > 0 && s.u.size() == nu_) z.segment(p.u, nu_) = s.u;
     if (p.a >= 0) z.segment(p.a, na_) = s.xdot.tail(na_);
@@ -899,13 +910,14 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
         const PointLayout& pj = points_[ids[j]];
         const double val = j < c.value.size() ? c.value[j] : 0.0;
         const double der = j < c.derivative.size() ? c.derivative[j] : 0.0;
-        Eigen::VectorXd xdot(nx_);
+        if (val != 0.0) o.x += val * z.segment(pj.x, nx_);
+        if (der == 0.0) continue;
         if (nq_ > 0) {
-          xdot << z.segment(pj.x + nq_, nq_), z.segment(pj.a, na_);
+          o.x.head(nq_) += h * der * z.segment(pj.x + nq_, nq_);
+          o.x.tail(nq_) += h * der * z.segment(pj.a, na_);
         } else {
-          xdot = z.segment(pj.a, na_);
+          o.x += h * der * z.segment(pj.a, na_);
         }
-        o.x += val * z.segment(pj.x, nx_) + h * der * xdot;
       }
     }
   }
@@ -915,7 +927,8 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
     if (pt.a >= 0) {
       o.xdot.resize(nx_);
       if (nq_ > 0) {
-        o.xdot << o.x.tail(nq_), z.segment(pt.a, na_);
+        o.xdot.head(nq_) = o.x.tail(nq_);
+        o.xdot.tail(nq_) = z.segment(pt.a, na_);
       } else {
         o.xdot = z.segment(pt.a, na_);
       }

@@ -1,6 +1,7 @@
 #ifndef WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
 #define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,6 +72,10 @@ class Transcription {
   // variables from the trajectory's interpolant at the point's time
   // (contact forces converted to variables, gamma = |slip velocity|).
   Eigen::VectorXd Pack(const CollocationTrajectory& trajectory) const;
+  // The same from any sampler of fraction f = t / T in [0, 1]; `duration`
+  // initializes a free horizon.
+  using Sampler = std::function<TrajectorySample(double fraction)>;
+  Eigen::VectorXd Pack(const Sampler& sampler, double duration) const;
   // The trajectory of an NLP vector.
   CollocationTrajectory Unpack(const Eigen::VectorXd& z) const;
   // Horizon of an NLP vector (s).

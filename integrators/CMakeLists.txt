@@ -1,0 +1,12 @@
+# Time integration of the real dynamics (SUNDIALS CVODE).
+add_library(workbench_integrators STATIC
+  cvode_integrator.cc
+  multibody_ode.cc
+  trajectory_csv.cc
+)
+add_library(workbench::integrators ALIAS workbench_integrators)
+target_link_libraries(workbench_integrators
+  PUBLIC workbench_core
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
+          workbench_warnings)

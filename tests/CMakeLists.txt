@@ -1,0 +1,57 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# workbench_add_test(NAME SOURCE... [LIBS lib...]): one GoogleTest executable,
+# its tests registered with CTest and run from the source tree's root so that
+# shipped files are found by relative path.
+function(workbench_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE workbench_test_support workbench_core
+                        ${ARG_LIBS} GTest::gtest_main workbench_warnings)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_library(workbench_test_support INTERFACE)
+target_include_directories(workbench_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(workbench_test_support INTERFACE
+  WORKBENCH_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WORKBENCH_BINARY="$<TARGET_FILE:workbench>")
+
+# Autodiff
+workbench_add_test(dual_test autodiff/dual_test.cc)
+
+# Model
+workbench_add_test(multibody_properties_test model/multibody_properties_test.cc)
+workbench_add_test(dynamics_model_test model/dynamics_model_test.cc)
+
+# NLP
+workbench_add_test(sparse_nlp_test nlp/sparse_nlp_test.cc)
+
+# Model file
+workbench_add_test(model_file_test model/model_file_test.cc)
+workbench_add_test(cli_errors_test cli/cli_errors_test.cc)
+add_dependencies(cli_errors_test workbench)
+
+# Collocation
+workbench_add_test(collocation_scheme_test collocation/collocation_scheme_test.cc)
+
+# Integrators
+workbench_add_test(cvode_integrator_test integrators/cvode_integrator_test.cc LIBS workbench_integrators)
+workbench_add_test(multibody_ode_test integrators/multibody_ode_test.cc LIBS workbench_integrators)
+workbench_add_test(energy_test integrators/energy_test.cc LIBS workbench_integrators)
+workbench_add_test(closed_form_test integrators/closed_form_test.cc LIBS workbench_integrators)
+workbench_add_test(trajectory_csv_test integrators/trajectory_csv_test.cc LIBS workbench_integrators)
+workbench_add_test(simulate_command_test integrators/simulate_command_test.cc LIBS workbench_integrators)
+add_dependencies(simulate_command_test workbench)
+
+# Transcription
+workbench_add_test(block_move_test transcription/block_move_test.cc)
+workbench_add_test(sliding_block_test transcription/sliding_block_test.cc)
+
+# Poses
+workbench_add_test(kneeling_pose_test model/kneeling_pose_test.cc)
+
+# Task file
+workbench_add_test(task_file_test task/task_file_test.cc)

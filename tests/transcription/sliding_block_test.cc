@@ -1,0 +1,133 @@
+// A block sliding on the floor with Coulomb friction: the contact-implicit
+// transcription must find the closed-form motion
+//   x(t) = v0 t - mu g t^2 / 2 until t_stop = v0 / (mu g), then rest,
+// with the friction force opposing the slip (lambda_par = -mu lambda_perp
+// while sliding) and the normal force m g. This checks the slip pairing of
+// contact/contact_constraints.h: the printed thesis eqs. 4.3.1j-k would let
+// friction push along the slip.
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "workbench/collocation/collocation_scheme.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/nlp/ipopt_solver.h"
+#include "workbench/transcription/transcription.h"
+
+namespace workbench {
+namespace {
+
+constexpr double kMass = 2.0;      // kg
+constexpr double kMu = 0.5;        // friction coefficient
+constexpr double kGravity = 9.81;  // m/s^2
+constexpr double kV0 = 2.0;        // m/s
+
+std::shared_ptr<const MultibodyModel> BlockModel() {
+  ModelSpec spec;
+  spec.name = "block";
+  spec.source = "<test>";
+  spec.gravity = kGravity;
+  spec.friction = kMu;
+  BodySpec block;
+  block.name = "block";
+  block.parent = "world";
+  block.mass = kMass;
+  block.inertia = 0.1;
+  block.joint.type = JointType::kFloating;
+  for (const char* name : {"x", "y", "theta"}) {
+    CoordinateSpec c;
+    c.name = name;
+    block.joint.coordinates.push_back(c);
+  }
+  spec.bodies = {block};
+  // One contact point at the CoM: the floor exerts no moment.
+  spec.contacts = {ContactPointSpec{"bottom", "block", {0.0, 0.0}, 0}};
+  return std::make_shared<const MultibodyModel>(spec);
+}
+
+double ClosedFormX(double t) {
+  const double stop = kV0 / (kMu * kGravity);
+  const double s = std::min(t, stop);
+  return kV0 * s - 0.5 * kMu * kGravity * s * s;
+}
+
+class SlidingBlockTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
+  auto multibody = BlockModel();
+  auto model = std::make_shared<const MultibodyDynamics>(multibody);
+  TranscriptionOptions options;
+  options.scheme = GetParam();
+  options.duration = 0.6;  // s, past t_stop = 0.408 s
+  options.knots = 31;
+  // The forces follow from physics; a small force cost picks the smooth
+  // split among knot forces the trapezoid leaves free (its alternating
+  // null-space mode, the oscillations of thesis §6.2.3).
+  options.objective.force_weight = 1e-2;
+  options.objective.control_weight = 0.0;
+  Eigen::VectorXd x0(6);
+  x0 << 0, 0, 0, kV0, 0, 0;
+  options.initial_lower = options.initial_upper = x0;
+  const Transcription transcription(model, options);
+  IpoptSettings settings;
+  settings.tolerance = 1e-9;
+
+  // Guess: the block resting in place, the normal force m g.
+  const Eigen::VectorXd z0 = transcription.Pack(
+      [&](double) {
+        TrajectorySample s;
+        s.x = Eigen::VectorXd::Zero(6);
+        s.xdot = Eigen::VectorXd::Zero(6);
+        s.u = Eigen::VectorXd(0);
+        s.lambda = Eigen::Vector2d(kMass * kGravity, 0.0);
+        return s;
+      },
+      options.duration);
+  settings.x0 = z0;
+  const IpoptResult result = SolveWithIpopt(transcription.nlp(), settings);
+  ASSERT_TRUE(result.converged) << result.status << " after " << result.iterations << " iterations";
+  const CollocationTrajectory trajectory = transcription.Unpack(result.x);
+  double worst_x = 0.0;
+  for (const TrajectoryPoint& p : trajectory.points()) {
+    if (!p.is_knot) continue;
+    worst_x = std::max(worst_x, std::abs(p.x[0] - ClosedFormX(p.time)));
+    EXPECT_NEAR(p.x[1], 0.0, 1e-6);  // stays on the floor
+  }
+  // Per segment, the scheme's quadrature of the forces (its impulse / h)
+  // is what the dynamics see: m g upwards, and -mu m g while sliding.
+  // Point values may oscillate in the scheme's null space (the
+  // trapezoid's alternating mode after the stop).
+  for (int seg = 0; seg < trajectory.segment_count(); ++seg) {
+    const std::vector<int>& ids = trajectory.segment_points()[seg];
+    double normal = 0.0, tangential = 0.0;
+    const std::vector<double> weights =
+        trajectory.scheme().QuadratureWeights(trajectory.degrees()[seg]);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      normal += weights[i] * trajectory.points()[ids[i]].lambda[0];
+      tangential += weights[i] * trajectory.points()[ids[i]].lambda[1];
+    }
+    EXPECT_NEAR(normal, kMass * kGravity, 1e-3 * kMass * kGravity)
+        << "segment " << seg;
+    const double v_end = trajectory.points()[ids.back()].x[3];
+    if (v_end > 0.1) {
+      EXPECT_NEAR(tangential, -kMu * kMass * kGravity, 1e-3 * kMass * kGravity)
+          << "segment " << seg;
+    }
+  }
+  // Discretization error over h = 0.02 s: first order for backward Euler
+  // (about v0 h / 2), and the stop event limits the others.
+  const bool first_order = std::string(GetParam()) == "backward_euler";
+  EXPECT_LE(worst_x, first_order ? 3e-2 : 5e-3);
+  EXPECT_LE(transcription.Complementarity(result.x).max_scaled, 1e-6);
+  RecordProperty("max_position_error_m", std::to_string(worst_x));
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, SlidingBlockTest,
+                         ::testing::Values("trapezoidal", "backward_euler",
+                                           "hermite_simpson", "radau"));
+
+}  // namespace
+}  // namespace workbench

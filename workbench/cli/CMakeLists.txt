@@ -1,0 +1,9 @@
+# The workbench command. Each subcommand lives in its own *_command.cc.
+add_executable(workbench
+  main.cc
+  model_info_command.cc
+  simulate_command.cc
+  solve_command.cc
+)
+target_link_libraries(workbench PRIVATE workbench_core workbench_integrators
+  Boost::program_options workbench_warnings)

@@ -1,0 +1,168 @@
+// workbench solve TASK: transcribes and solves a task with Ipopt and writes
+// the trajectory (points and dense interpolant) and a summary.
+
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "workbench/cli/commands.h"
+#include "workbench/collocation/collocation_scheme.h"
+#include "workbench/common/input_error.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+
+namespace workbench::cli {
+namespace {
+
+namespace po = boost::program_options;
+
+std::vector<int> ParseKnots(const std::string& program, const std::string& text) {
+  std::vector<int> knots;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || value < 2) {
+      ThrowInputError(program, 0, "--knots",
+                      "expected comma-separated knot counts >= 2, got '" +
+                          text + "'");
+    }
+    knots.push_back(value);
+  }
+  if (knots.empty()) {
+    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
+  }
+  return knots;
+}
+
+}  // namespace
+
+int RunSolve(const std::string& program, const std::vector<std::string>& args) {
+  po::options_description options("options");
+  std::string scheme, knots, strategy, form, hessian, out;
+  int degree = 0;
+  options.add_options()("help,h", "show this help")(
+      "scheme", po::value(&scheme),
+      "collocation scheme (overrides the task file)")(
+      "degree", po::value(&degree), "Radau degree 1..9")(
+      "knots", po::value(&knots), "knot counts of successive solves, e.g. 4,49")(
+      "strategy", po::value(&strategy),
+      "complementarity: strict | relaxed | penalty")(
+      "form", po::value(&form), "dynamics: explicit | implicit")(
+      "hessian", po::value(&hessian), "exact | limited-memory")(
+      "out", po::value(&out), "result directory (default results/<task>)");
+  po::options_description hidden;
+  std::string task_name;
+  hidden.add_options()("task", po::value(&task_name));
+  po::positional_options_description positional;
+  positional.add("task", 1);
+  po::options_description all;
+  all.add(options).add(hidden);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args)
+                  .options(all)
+                  .positional(positional)
+                  .run(),
+              vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    ThrowInputError(program, 0, "", std::string(e.what()));
+  }
+  if (vm.count("help")) {
+    std::cout << "usage: " << program
+              << " TASK [options]\n"
+                 "Solves a task file (or shipped task name) and writes "
+                 "trajectory.csv, dense.csv and summary.json.\n"
+              << options;
+    return kExitOk;
+  }
+  if (task_name.empty()) {
+    ThrowInputError(program, 0, "TASK", "expected a task file or name");
+  }
+  TaskSpec task = LoadTask(task_name);
+  if (vm.count("scheme")) {
+    if (FindScheme(scheme) == nullptr) {
+      std::string names;
+      for (const std::string& n : SchemeNames()) {
+        names += (names.empty() ? "" : ", ") + n;
+      }
+      ThrowInputError(program, 0, "--scheme",
+                      "unknown scheme '" + scheme + "', expected one of: " + names);
+    }
+    task.transcription.scheme = scheme;
+  }
+  if (vm.count("degree")) task.transcription.degree = degree;
+  if (vm.count("knots")) task.knots = ParseKnots(program, knots);
+  if (vm.count("strategy")) {
+    if (strategy == "strict") {
+      task.transcription.contact.strategy = ComplementarityStrategy::kStrict;
+    } else if (strategy == "relaxed") {
+      task.transcription.contact.strategy = ComplementarityStrategy::kRelaxed;
+      if (task.homotopy.empty()) {
+        task.homotopy = {1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8};
+      }
+    } else if (strategy == "penalty") {
+      task.transcription.contact.strategy = ComplementarityStrategy::kPenalty;
+      if (task.homotopy.empty()) task.homotopy = {1.0, 10.0, 100.0, 1000.0};
+    } else {
+      ThrowInputError(program, 0, "--strategy",
+                      "expected strict, relaxed or penalty, got '" + strategy + "'");
+    }
+  }
+  if (vm.count("form")) {
+    if (form == "explicit") {
+      task.transcription.form = DynamicsForm::kExplicit;
+    } else if (form == "implicit") {
+      task.transcription.form = DynamicsForm::kImplicit;
+    } else {
+      ThrowInputError(program, 0, "--form",
+                      "expected explicit or implicit, got '" + form + "'");
+    }
+  }
+  if (vm.count("hessian")) {
+    if (hessian != "exact" && hessian != "limited-memory") {
+      ThrowInputError(program, 0, "--hessian",
+                      "expected exact or limited-memory, got '" + hessian + "'");
+    }
+    task.ipopt.exact_hessian = hessian == "exact";
+  }
+  if (out.empty()) out = "results/" + task.name;
+  // Validate the transcription before the (long) solve: a bad mesh or box
+  // fails here with exit code 2 and nothing written.
+  {
+    TranscriptionOptions check = task.transcription;
+    check.knots = task.knots.front();
+    Transcription probe(task.model, check);
+  }
+
+  const TaskSolution solution = SolveTask(task);
+  WriteSolution(task, solution, out);
+  for (const SolveStage& st : solution.stages) {
+    std::printf(
+        "  knots %3d%s: %-28s %4d iterations, objective %.6g, "
+        "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
+        st.knots,
+        st.homotopy > 0
+            ? (" (homotopy " + std::to_string(st.homotopy) + ")").c_str()
+            : "",
+        st.result.status.c_str(), st.result.iterations, st.result.objective,
+        st.result.constraint_violation, st.complementarity.normal,
+        st.complementarity.friction, st.result.wall_time);
+  }
+  std::printf("%s: %s in %.2f s; results in %s\n", task.name.c_str(),
+              solution.converged ? "converged" : "FAILED", solution.wall_time,
+              out.c_str());
+  return solution.converged ? kExitOk : kExitSolverFailure;
+}
+
+}  // namespace workbench::cli

@@ -1,0 +1,952 @@
+#include "workbench/model/model_file.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "workbench/common/input_error.h"
+
+namespace workbench {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// How a real value may be written and what it means.
+struct Quantity {
+  const char* unit;        // for messages, e.g. "m" or "kg"
+  bool expression = true;  // a pi expression string is accepted
+  bool infinite = false;   // inf and -inf are accepted (limits)
+};
+
+constexpr Quantity kMeters{"m"};
+constexpr Quantity kRadians{"rad"};
+
+const char* TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
+  }
+}
+
+int LineOf(const toml::node& node) {
+  return static_cast<int>(node.source().begin.line);
+}
+
+std::string Join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+std::string FormatValue(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// The key written at the start of line `line` (1-based) of `text`, for
+// syntax errors: the text before '=' or inside a [header].
+std::string KeyOnLine(std::string_view text, int line) {
+  size_t begin = 0;
+  for (int l = 1; l < line && begin != std::string_view::npos; ++l) {
+    begin = text.find('\n', begin);
+    if (begin != std::string_view::npos) ++begin;
+  }
+  if (begin == std::string_view::npos || begin >= text.size()) return "";
+  std::string_view row = text.substr(begin, text.find('\n', begin) - begin);
+  auto trim = [](std::string_view s) {
+    const size_t a = s.find_first_not_of(" \t\r");
+    if (a == std::string_view::npos) return std::string_view();
+    const size_t b = s.find_last_not_of(" \t\r");
+    return s.substr(a, b - a + 1);
+  };
+  row = trim(row);
+  std::string_view key;
+  if (!row.empty() && row.front() == '[') {
+    const size_t close = row.find(']');
+    key =
+        row.substr(0, close == std::string_view::npos ? row.size() : close + 1);
+    if (key.size() > 1 && key[1] == '[' && close != std::string_view::npos &&
+        close + 1 < row.size() && row[close + 1] == ']') {
+      key = row.substr(0, close + 2);
+    }
+  } else {
+    const size_t eq = row.find('=');
+    if (eq == std::string_view::npos) return "";
+    key = trim(row.substr(0, eq));
+  }
+  std::string out;
+  for (char c : key) {
+    if (static_cast<unsigned char>(c) >= 0x20 && c != '\'') out += c;
+  }
+  return out.size() > 60 ? out.substr(0, 60) : out;
+}
+
+// Reads a TOML document into ModelSpec, checking every key and value.
+class ModelFileParser {
+ public:
+  ModelFileParser(std::string_view text, const std::string& source)
+      : text_(text), source_(source) {}
+
+  ModelSpec Parse() {
+    toml::table root;
+    try {
+      root = toml::parse(text_, std::string_view(source_));
+    } catch (const toml::parse_error& e) {
+      const int line = static_cast<int>(e.source().begin.line);
+      Fail(line, KeyOnLine(text_, line),
+           "expected valid TOML (" + std::string(e.description()) + ")");
+    }
+    ModelSpec spec;
+    spec.source = source_;
+    CheckKeys(root, "", 1,
+              {"name", "description", "gravity", "friction", "floor", "body",
+               "contact", "pose"});
+    spec.name = RequireString(root, "name", "", 1, "the model name");
+    if (const toml::node* n = root.get("description")) {
+      spec.description = String(*n, "description", "a description");
+    }
+    if (const toml::node* n = root.get("gravity")) {
+      spec.gravity = Real(*n, "gravity", {"m/s^2", false, false});
+    }
+    if (const toml::node* n = root.get("friction")) {
+      spec.friction = Real(*n, "friction", {"Coulomb mu", false, false});
+      if (spec.friction < 0.0) {
+        Fail(LineOf(*n), "friction",
+             "expected a non-negative friction coefficient, got " +
+                 FormatValue(spec.friction));
+      }
+    }
+    if (const toml::node* n = root.get("floor")) ParseFloor(*n, &spec.floor);
+
+    const toml::node* bodies = root.get("body");
+    if (bodies == nullptr) {
+      Fail(1, "body", "expected at least one [[body]] table");
+    }
+    const toml::array* body_array = bodies->as_array();
+    if (body_array == nullptr || !body_array->is_array_of_tables()) {
+      Fail(LineOf(*bodies), "body",
+           std::string("expected an array of tables [[body]], got ") +
+               TypeName(*bodies));
+    }
+    if (body_array->empty()) {
+      Fail(LineOf(*bodies), "body", "expected at least one [[body]] table");
+    }
+    for (size_t i = 0; i < body_array->size(); ++i) {
+      spec.bodies.push_back(
+          ParseBody(*(*body_array)[i].as_table(), static_cast<int>(i)));
+    }
+    CheckTree(spec);
+
+    if (const toml::node* contacts = root.get("contact")) {
+      const toml::array* array = contacts->as_array();
+      if (array == nullptr || !array->is_array_of_tables()) {
+        Fail(LineOf(*contacts), "contact",
+             std::string("expected an array of tables [[contact]], got ") +
+                 TypeName(*contacts));
+      }
+      for (size_t i = 0; i < array->size(); ++i) {
+        spec.contacts.push_back(
+            ParseContact(*(*array)[i].as_table(), static_cast<int>(i)));
+      }
+    }
+
+    if (const toml::node* poses = root.get("pose")) {
+      const toml::table* table = poses->as_table();
+      if (table == nullptr) {
+        Fail(LineOf(*poses), "pose",
+             std::string("expected tables [pose.NAME], got ") +
+                 TypeName(*poses));
+      }
+      for (auto&& [key, node] : *table) {
+        spec.poses.push_back(ParsePose(std::string(key.str()), node));
+      }
+      // toml++ keeps keys sorted; restore the order of the file.
+      std::stable_sort(
+          spec.poses.begin(), spec.poses.end(),
+          [](const PoseSpec& a, const PoseSpec& b) { return a.line < b.line; });
+    }
+    return spec;
+  }
+
+ private:
+  [[noreturn]] void Fail(int line, const std::string& key,
+                         const std::string& expected) const {
+    ThrowInputError(source_, line, key, expected);
+  }
+
+  // "body.NAME" when the table has a string name, else "body[INDEX]".
+  static std::string DisplayName(const toml::table& table,
+                                 const std::string& kind, int index) {
+    const auto* name = table.get_as<std::string>("name");
+    if (name != nullptr && !name->get().empty()) {
+      return kind + "." + name->get();
+    }
+    return kind + "[" + std::to_string(index) + "]";
+  }
+
+  static std::string Path(const std::string& prefix, std::string_view key) {
+    return prefix.empty() ? std::string(key) : prefix + "." + std::string(key);
+  }
+
+  // Rejects keys of `table` outside `allowed`, naming the first by line.
+  void CheckKeys(const toml::table& table, const std::string& prefix,
+                 int fallback_line,
+                 const std::vector<std::string>& allowed) const {
+    const toml::key* bad = nullptr;
+    for (auto&& [key, node] : table) {
+      if (std::find(allowed.begin(), allowed.end(), key.str()) !=
+          allowed.end()) {
+        continue;
+      }
+      if (bad == nullptr ||
+          key.source().begin.line < bad->source().begin.line) {
+        bad = &key;
+      }
+    }
+    if (bad != nullptr) {
+      int line = static_cast<int>(bad->source().begin.line);
+      if (line <= 0) line = fallback_line;
+      Fail(line, Path(prefix, bad->str()),
+           "unknown key, expected one of: " + Join(allowed));
+    }
+  }
+
+  std::string String(const toml::node& node, const std::string& key,
+                     const std::string& what) const {
+    const auto* s = node.as_string();
+    if (s == nullptr) {
+      Fail(LineOf(node), key,
+           "expected a string (" + what + "), got " + TypeName(node));
+    }
+    return s->get();
+  }
+
+  std::string RequireString(const toml::table& table, std::string_view key,
+                            const std::string& prefix, int table_line,
+                            const std::string& what) const {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) {
+      Fail(table_line, Path(prefix, key),
+           "missing required key, expected a string (" + what + ")");
+    }
+    std::string value = String(*node, Path(prefix, key), what);
+    if (value.empty()) {
+      Fail(LineOf(*node), Path(prefix, key),
+           "expected a non-empty string (" + what + ")");
+    }
+    return value;
+  }
+
+  const toml::node& Require(const toml::table& table, std::string_view key,
+                            const std::string& prefix, int table_line,
+                            const std::string& what) const {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) {
+      Fail(table_line, Path(prefix, key),
+           "missing required key, expected " + what);
+    }
+    return *node;
+  }
+
+  bool Bool(const toml::node& node, const std::string& key) const {
+    const auto* b = node.as_boolean();
+    if (b == nullptr) {
+      Fail(LineOf(node), key,
+           std::string("expected true or false, got ") + TypeName(node));
+    }
+    return b->get();
+  }
+
+  double Real(const toml::node& node, const std::string& key,
+              const Quantity& quantity) const {
+    const std::string unit = quantity.unit;
+    double value = 0.0;
+    if (const auto* i = node.as_integer()) {
+      value = static_cast<double>(i->get());
+    } else if (const auto* f = node.as_floating_point()) {
+      value = f->get();
+    } else if (const auto* s = node.as_string(); s && quantity.expression) {
+      const std::optional<double> parsed = ParsePiExpression(s->get());
+      if (!parsed) {
+        Fail(LineOf(node), key,
+             "expected a number or a pi expression such as \"-pi/4\" or "
+             "\"0.8*pi\" (" +
+                 unit + "), got \"" + s->get() + "\"");
+      }
+      value = *parsed;
+    } else {
+      Fail(LineOf(node), key,
+           std::string("expected a number") +
+               (quantity.expression ? " or a pi expression" : "") + " (" +
+               unit + "), got " + TypeName(node) +
+               (node.is_string() ? " \"" + *node.value<std::string>() + "\""
+                                 : ""));
+    }
+    if (std::isnan(value)) {
+      Fail(LineOf(node), key, "expected a number (" + unit + "), got nan");
+    }
+    if (std::isinf(value) && !quantity.infinite) {
+      Fail(
+          LineOf(node), key,
+          "expected a finite number (" + unit + "), got " + FormatValue(value));
+    }
+    return value;
+  }
+
+  // The array at `node`, which must have exactly `count` elements.
+  const toml::array& Array(const toml::node& node, const std::string& key,
+                           size_t count, const std::string& what) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) {
+      Fail(LineOf(node), key,
+           "expected an array of " + std::to_string(count) + " " + what +
+               ", got " + TypeName(node));
+    }
+    if (array->size() != count) {
+      Fail(LineOf(node), key,
+           "expected an array of " + std::to_string(count) + " " + what +
+               ", got " + std::to_string(array->size()) + " element(s)");
+    }
+    return *array;
+  }
+
+  Eigen::Vector2d Vector2(const toml::node& node, const std::string& key,
+                          const Quantity& quantity) const {
+    const toml::array& array = Array(
+        node, key, 2, std::string("numbers [x, y] (") + quantity.unit + ")");
+    return {Real(array[0], key + "[0]", quantity),
+            Real(array[1], key + "[1]", quantity)};
+  }
+
+  void ParseFloor(const toml::node& node, FloorSpec* floor) const {
+    const toml::table* table = node.as_table();
+    if (table == nullptr) {
+      Fail(LineOf(node), "floor",
+           std::string("expected a table [floor], got ") + TypeName(node));
+    }
+    CheckKeys(*table, "floor", LineOf(node), {"height", "slope"});
+    if (const toml::node* n = table->get("height")) {
+      floor->height = Real(*n, "floor.height", kMeters);
+    }
+    if (const toml::node* n = table->get("slope")) {
+      floor->slope = Real(*n, "floor.slope", kRadians);
+      if (std::abs(floor->slope) >= kPi / 2) {
+        Fail(LineOf(*n), "floor.slope",
+             "expected a slope in (-pi/2, pi/2) rad, got " +
+                 FormatValue(floor->slope));
+      }
+    }
+  }
+
+  BodySpec ParseBody(const toml::table& table, int index) {
+    BodySpec body;
+    body.line = LineOf(table);
+    const std::string anonymous = DisplayName(table, "body", index);
+    CheckKeys(table, anonymous, body.line,
+              {"name", "parent", "mass", "inertia", "com", "joint"});
+    body.name =
+        RequireString(table, "name", anonymous, body.line, "the body name");
+    const toml::node& name_node = *table.get("name");
+    if (body.name == "world") {
+      Fail(LineOf(name_node), anonymous + ".name",
+           "expected a body name other than 'world' (the fixed frame)");
+    }
+    if (auto [it, inserted] = body_lines_.emplace(body.name, LineOf(name_node));
+        !inserted) {
+      Fail(LineOf(name_node), anonymous + ".name",
+           "duplicate body name '" + body.name + "' (first on line " +
+               std::to_string(it->second) + "), expected a unique name");
+    }
+    const std::string prefix = "body." + body.name;
+    body.parent = RequireString(table, "parent", prefix, body.line,
+                                "'world' or the name of a body");
+    parent_lines_.push_back(LineOf(*table.get("parent")));
+
+    const toml::node& mass =
+        Require(table, "mass", prefix, body.line, "a mass in kg");
+    body.mass = Real(mass, prefix + ".mass", {"kg", false, false});
+    if (body.mass < 0.0) {
+      Fail(LineOf(mass), prefix + ".mass",
+           "expected a non-negative mass in kg, got " + FormatValue(body.mass));
+    }
+    const toml::node& inertia = Require(table, "inertia", prefix, body.line,
+                                        "an inertia in kg m^2 about the CoM");
+    body.inertia = Real(inertia, prefix + ".inertia", {"kg m^2", false, false});
+    if (body.inertia < 0.0) {
+      Fail(LineOf(inertia), prefix + ".inertia",
+           "expected a non-negative inertia in kg m^2, got " +
+               FormatValue(body.inertia));
+    }
+    if (const toml::node* n = table.get("com")) {
+      body.com = Vector2(*n, prefix + ".com", kMeters);
+    }
+    const toml::node& joint = Require(table, "joint", prefix, body.line,
+                                      "a [body.joint] table with a type");
+    ParseJoint(joint, body, prefix + ".joint");
+    return body;
+  }
+
+  void ParseJoint(const toml::node& node, BodySpec& body,
+                  const std::string& prefix) {
+    const toml::table* table = node.as_table();
+    if (table == nullptr) {
+      Fail(LineOf(node), prefix,
+           std::string("expected a table [body.joint], got ") + TypeName(node));
+    }
+    const int line = LineOf(node);
+    JointSpec& joint = body.joint;
+    const std::string type =
+        RequireString(*table, "type", prefix, line,
+                      "the joint type: floating, revolute, prismatic or fixed");
+    const toml::node& type_node = *table->get("type");
+    std::vector<std::string> allowed = {"type", "name", "offset",
+                                        "angle_offset"};
+    const std::vector<std::string> limits = {"lower", "upper", "velocity_limit",
+                                             "effort_limit", "actuated"};
+    if (type == "floating") {
+      joint.type = JointType::kFloating;
+      allowed.push_back("coordinates");
+      allowed.insert(allowed.end(), limits.begin(), limits.end());
+    } else if (type == "revolute") {
+      joint.type = JointType::kRevolute;
+      allowed.insert(allowed.end(), limits.begin(), limits.end());
+    } else if (type == "prismatic") {
+      joint.type = JointType::kPrismatic;
+      allowed.push_back("axis");
+      allowed.insert(allowed.end(), limits.begin(), limits.end());
+    } else if (type == "fixed") {
+      joint.type = JointType::kFixed;
+    } else {
+      Fail(LineOf(type_node), prefix + ".type",
+           "unknown joint type '" + type +
+               "', expected floating, revolute, prismatic or fixed");
+    }
+    CheckKeys(*table, prefix, line, allowed);
+    if (joint.type == JointType::kFloating && body.parent != "world") {
+      Fail(LineOf(type_node), prefix + ".type",
+           "expected parent 'world' for a floating joint, got parent '" +
+               body.parent + "'");
+    }
+
+    joint.name = body.name;
+    int name_line = line;
+    if (const toml::node* n = table->get("name")) {
+      joint.name = String(*n, prefix + ".name", "the joint name");
+      name_line = LineOf(*n);
+      if (joint.name.empty()) {
+        Fail(name_line, prefix + ".name", "expected a non-empty joint name");
+      }
+    }
+    if (auto [it, inserted] = joint_lines_.emplace(joint.name, name_line);
+        !inserted) {
+      Fail(name_line, prefix + ".name",
+           "duplicate joint name '" + joint.name + "' (first on line " +
+               std::to_string(it->second) + "), expected a unique name");
+    }
+    if (const toml::node* n = table->get("offset")) {
+      joint.offset = Vector2(*n, prefix + ".offset", kMeters);
+    }
+    if (const toml::node* n = table->get("angle_offset")) {
+      joint.angle_offset = Real(*n, prefix + ".angle_offset", kRadians);
+    }
+    if (const toml::node* n = table->get("axis")) {
+      joint.axis = Vector2(*n, prefix + ".axis", {"unit vector"});
+      if (joint.axis.norm() < 1e-12) {
+        Fail(LineOf(*n), prefix + ".axis", "expected a non-zero axis");
+      }
+    }
+
+    // Coordinates: names, units, then limits.
+    std::vector<int> coordinate_lines;
+    if (joint.type == JointType::kFloating) {
+      std::vector<std::string> names = {"x", "y", "theta"};
+      int names_line = line;
+      if (const toml::node* n = table->get("coordinates")) {
+        const toml::array& array = Array(*n, prefix + ".coordinates", 3,
+                                         "coordinate names [x, y, theta]");
+        names_line = LineOf(*n);
+        for (size_t i = 0; i < 3; ++i) {
+          names[i] = String(array[i],
+                            prefix + ".coordinates[" + std::to_string(i) + "]",
+                            "a coordinate name");
+          if (names[i].empty()) {
+            Fail(names_line, prefix + ".coordinates",
+                 "expected non-empty coordinate names");
+          }
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        CoordinateSpec c;
+        c.name = names[i];
+        c.angular = i == 2;
+        joint.coordinates.push_back(c);
+        coordinate_lines.push_back(names_line);
+      }
+    } else if (joint.type != JointType::kFixed) {
+      CoordinateSpec c;
+      c.name = joint.name;
+      c.angular = joint.type == JointType::kRevolute;
+      joint.coordinates.push_back(c);
+      coordinate_lines.push_back(name_line);
+    }
+    for (size_t i = 0; i < joint.coordinates.size(); ++i) {
+      const std::string& name = joint.coordinates[i].name;
+      if (joint.coordinates[i].angular) angular_.insert(name);
+      if (auto [it, inserted] =
+              coordinate_lines_.emplace(name, coordinate_lines[i]);
+          !inserted) {
+        Fail(coordinate_lines[i],
+             prefix + (joint.type == JointType::kFloating ? ".coordinates"
+                                                          : ".name"),
+             "duplicate coordinate name '" + name + "' (first on line " +
+                 std::to_string(it->second) + "), expected a unique name");
+      }
+    }
+    ParseLimits(*table, prefix, &joint);
+  }
+
+  // Applies `set(coordinate, element, key)` to each coordinate: a scalar
+  // for one coordinate, an array of 3 for a floating joint.
+  template <typename Set>
+  void ForEachCoordinate(const toml::table& table, std::string_view key,
+                         const std::string& prefix, JointSpec* joint,
+                         const std::string& what, Set set) const {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return;
+    const std::string path = Path(prefix, key);
+    if (joint->type == JointType::kFloating) {
+      const toml::array& array =
+          Array(*node, path, 3, what + " for (x, y, theta)");
+      for (size_t i = 0; i < 3; ++i) {
+        set(joint->coordinates[i], array[i],
+            path + "[" + std::to_string(i) + "]");
+      }
+    } else {
+      if (node->is_array()) {
+        Fail(LineOf(*node), path,
+             "expected a single value (" + what + "), got an array");
+      }
+      set(joint->coordinates[0], *node, path);
+    }
+  }
+
+  void ParseLimits(const toml::table& table, const std::string& prefix,
+                   JointSpec* joint) const {
+    auto position = [](const CoordinateSpec& c) {
+      return Quantity{c.angular ? "rad" : "m", true, true};
+    };
+    ForEachCoordinate(
+        table, "lower", prefix, joint, "position limits in rad or m",
+        [&](CoordinateSpec& c, const toml::node& n, const std::string& key) {
+          c.lower = Real(n, key, position(c));
+          if (c.lower == kInfinity) {
+            Fail(LineOf(n), key, "expected a lower limit below inf");
+          }
+        });
+    ForEachCoordinate(
+        table, "upper", prefix, joint, "position limits in rad or m",
+        [&](CoordinateSpec& c, const toml::node& n, const std::string& key) {
+          c.upper = Real(n, key, position(c));
+          if (c.upper == -kInfinity) {
+            Fail(LineOf(n), key, "expected an upper limit above -inf");
+          }
+          if (c.lower > c.upper) {
+            Fail(LineOf(n), key,
+                 "expected lower <= upper for coordinate '" + c.name +
+                     "', got lower " + FormatValue(c.lower) + " > upper " +
+                     FormatValue(c.upper) + " " + position(c).unit);
+          }
+        });
+    ForEachCoordinate(
+        table, "velocity_limit", prefix, joint,
+        "velocity limits in rad/s or m/s",
+        [&](CoordinateSpec& c, const toml::node& n, const std::string& key) {
+          const char* unit = c.angular ? "rad/s" : "m/s";
+          c.velocity_limit = Real(n, key, {unit, true, true});
+          if (!(c.velocity_limit > 0.0)) {
+            Fail(LineOf(n), key,
+                 std::string("expected a positive velocity limit (") + unit +
+                     "), got " + FormatValue(c.velocity_limit));
+          }
+        });
+    ForEachCoordinate(
+        table, "effort_limit", prefix, joint, "effort limits in N m or N",
+        [&](CoordinateSpec& c, const toml::node& n, const std::string& key) {
+          const char* unit = c.angular ? "N m" : "N";
+          c.effort_limit = Real(n, key, {unit, false, true});
+          if (c.effort_limit < 0.0) {
+            Fail(LineOf(n), key,
+                 std::string("expected a non-negative effort limit (") + unit +
+                     "), got " + FormatValue(c.effort_limit));
+          }
+        });
+    ForEachCoordinate(
+        table, "actuated", prefix, joint, "booleans",
+        [&](CoordinateSpec& c, const toml::node& n, const std::string& key) {
+          c.actuated = Bool(n, key);
+        });
+  }
+
+  // Parents exist without loops, and every moving joint moves some mass or
+  // inertia.
+  void CheckTree(const ModelSpec& spec) const {
+    const int n = static_cast<int>(spec.bodies.size());
+    std::map<std::string, int> index;
+    for (int b = 0; b < n; ++b) index.emplace(spec.bodies[b].name, b);
+    std::vector<int> parent(n, -1);
+    for (int b = 0; b < n; ++b) {
+      const BodySpec& body = spec.bodies[b];
+      if (body.parent == "world") continue;
+      auto it = index.find(body.parent);
+      if (it == index.end()) {
+        Fail(
+            parent_lines_[b], "body." + body.name + ".parent",
+            "unknown parent '" + body.parent +
+                "', expected 'world' or one of the bodies: " + BodyNames(spec));
+      }
+      if (it->second == b) {
+        Fail(parent_lines_[b], "body." + body.name + ".parent",
+             "expected a parent other than the body itself");
+      }
+      parent[b] = it->second;
+    }
+    // Mass and inertia carried by each body's subtree; no loops.
+    std::vector<double> carried(n, 0.0);
+    for (int b = 0; b < n; ++b) {
+      const double own = spec.bodies[b].mass + spec.bodies[b].inertia;
+      int steps = 0;
+      for (int a = b; a >= 0 && steps <= n; a = parent[a], ++steps) {
+        carried[a] += own;
+      }
+      if (steps > n) {
+        Fail(parent_lines_[b], "body." + spec.bodies[b].name + ".parent",
+             "the parents of body '" + spec.bodies[b].name +
+                 "' form a loop, expected a chain of parents ending at "
+                 "'world'");
+      }
+    }
+    bool any_moving = false;
+    for (int b = 0; b < n; ++b) {
+      const BodySpec& body = spec.bodies[b];
+      if (body.joint.type == JointType::kFixed) continue;
+      any_moving = true;
+      if (!(carried[b] > 0.0)) {
+        Fail(body.line, "body." + body.name + ".mass",
+             "joint '" + body.joint.name +
+                 "' moves no mass or inertia, expected a positive mass or "
+                 "inertia in body '" +
+                 body.name + "' or its descendants");
+      }
+    }
+    if (!any_moving) {
+      Fail(spec.bodies.front().line,
+           "body." + spec.bodies.front().name + ".joint.type",
+           "expected at least one moving joint, got only fixed joints");
+    }
+  }
+
+  static std::string BodyNames(const ModelSpec& spec) {
+    std::vector<std::string> names;
+    for (const BodySpec& b : spec.bodies) names.push_back(b.name);
+    return Join(names);
+  }
+
+  ContactPointSpec ParseContact(const toml::table& table, int index) {
+    ContactPointSpec contact;
+    contact.line = LineOf(table);
+    const std::string anonymous = DisplayName(table, "contact", index);
+    CheckKeys(table, anonymous, contact.line, {"name", "body", "position"});
+    contact.name = RequireString(table, "name", anonymous, contact.line,
+                                 "the contact point name");
+    const int name_line = LineOf(*table.get("name"));
+    if (auto [it, inserted] = contact_lines_.emplace(contact.name, name_line);
+        !inserted) {
+      Fail(name_line, anonymous + ".name",
+           "duplicate contact name '" + contact.name + "' (first on line " +
+               std::to_string(it->second) + "), expected a unique name");
+    }
+    const std::string prefix = "contact." + contact.name;
+    contact.body = RequireString(table, "body", prefix, contact.line,
+                                 "the name of a body");
+    if (body_lines_.count(contact.body) == 0) {
+      Fail(LineOf(*table.get("body")), prefix + ".body",
+           "unknown body '" + contact.body + "', expected a body name");
+    }
+    contact.position =
+        Vector2(Require(table, "position", prefix, contact.line,
+                        "a position [x, y] in m in the body frame"),
+                prefix + ".position", kMeters);
+    return contact;
+  }
+
+  PoseSpec ParsePose(const std::string& name, const toml::node& node) const {
+    PoseSpec pose;
+    pose.name = name;
+    pose.line = LineOf(node);
+    const std::string prefix = "pose." + name;
+    const toml::table* table = node.as_table();
+    if (table == nullptr) {
+      Fail(pose.line, prefix,
+           std::string("expected a table [pose.NAME], got ") + TypeName(node));
+    }
+    CheckKeys(*table, prefix, pose.line, {"q", "v"});
+    auto read = [&](std::string_view key, const char* what,
+                    std::vector<std::pair<std::string, double>>* out) {
+      const toml::node* values = table->get(key);
+      if (values == nullptr) return;
+      const std::string path = Path(prefix, key);
+      const toml::table* entries = values->as_table();
+      if (entries == nullptr) {
+        Fail(LineOf(*values), path,
+             std::string("expected an inline table { coordinate = ") + what +
+                 ", ... }, got " + TypeName(*values));
+      }
+      for (auto&& [coordinate, value] : *entries) {
+        const std::string c(coordinate.str());
+        const std::string entry = path + "." + c;
+        auto it = coordinate_lines_.find(c);
+        if (it == coordinate_lines_.end()) {
+          std::vector<std::string> names;
+          for (const auto& [known, line] : coordinate_lines_) {
+            names.push_back(known);
+          }
+          int line = static_cast<int>(coordinate.source().begin.line);
+          if (line <= 0) line = LineOf(value);
+          Fail(line, entry,
+               "unknown coordinate '" + c +
+                   "', expected one of: " + Join(names));
+        }
+        // Units follow the coordinate: rad for angles, m for lengths.
+        const bool angular = IsAngular(c);
+        const Quantity quantity{key == "q" ? (angular ? "rad" : "m")
+                                           : (angular ? "rad/s" : "m/s")};
+        out->emplace_back(c, Real(value, entry, quantity));
+      }
+    };
+    read("q", "position", &pose.positions);
+    read("v", "velocity", &pose.velocities);
+    return pose;
+  }
+
+  bool IsAngular(const std::string& coordinate) const {
+    return angular_.count(coordinate) > 0;
+  }
+
+  std::string_view text_;
+  std::string source_;
+  std::map<std::string, int> body_lines_;        // name -> line
+  std::map<std::string, int> joint_lines_;       // name -> line
+  std::map<std::string, int> coordinate_lines_;  // name -> line
+  std::map<std::string, int> contact_lines_;     // name -> line
+  std::vector<int> parent_lines_;                // by body index
+  std::set<std::string> angular_;
+};
+
+std::shared_ptr<const MultibodyModel> BuildModel(const ModelSpec& spec) {
+  try {
+    return std::make_shared<const MultibodyModel>(spec);
+  } catch (const InputError& e) {
+    // The few checks the model cannot place on a line (e.g. a singular mass
+    // matrix) are reported at the first body.
+    const std::string prefix = FormatInputError(spec.source, 0, "", "");
+    const std::string message = e.what();
+    if (!spec.bodies.empty() && message.rfind(prefix, 0) == 0) {
+      throw InputError(FormatInputError(spec.source, spec.bodies.front().line,
+                                        "", message.substr(prefix.size())));
+    }
+    throw;
+  }
+}
+
+}  // namespace
+
+std::optional<double> ParsePiExpression(std::string_view text) {
+  size_t i = 0;
+  auto skip_space = [&] {
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+  };
+  auto is_digit = [&](size_t k) {
+    return k < text.size() && text[k] >= '0' && text[k] <= '9';
+  };
+  // One factor: a decimal number or the word pi.
+  auto factor = [&]() -> std::optional<double> {
+    skip_space();
+    if (text.substr(i, 2) == "pi") {
+      i += 2;
+      return kPi;
+    }
+    const size_t begin = i;
+    while (is_digit(i)) ++i;
+    if (i < text.size() && text[i] == '.') {
+      ++i;
+      while (is_digit(i)) ++i;
+    }
+    const size_t mantissa = i - begin;
+    if (mantissa == 0 || (mantissa == 1 && text[begin] == '.')) {
+      return std::nullopt;
+    }
+    if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+      size_t k = i + 1;
+      if (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+      if (!is_digit(k)) return std::nullopt;
+      while (is_digit(k)) ++k;
+      i = k;
+    }
+    double value = 0.0;
+    const auto [end, error] =
+        std::from_chars(text.data() + begin, text.data() + i, value);
+    if (error != std::errc() || end != text.data() + i) return std::nullopt;
+    return value;
+  };
+
+  skip_space();
+  double sign = 1.0;
+  if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
+    sign = text[i] == '-' ? -1.0 : 1.0;
+    ++i;
+  }
+  std::optional<double> value = factor();
+  if (!value) return std::nullopt;
+  double result = *value;
+  while (true) {
+    skip_space();
+    if (i == text.size()) break;
+    const char op = text[i];
+    if (op != '*' && op != '/') return std::nullopt;
+    ++i;
+    value = factor();
+    if (!value) return std::nullopt;
+    result = op == '*' ? result * *value : result / *value;
+  }
+  result *= sign;
+  if (!std::isfinite(result)) return std::nullopt;
+  return result;
+}
+
+ModelSpec ParseModelSpec(std::string_view text,
+                         const std::string& source_name) {
+  ModelFileParser parser(text, source_name);
+  return parser.Parse();
+}
+
+ModelSpec LoadModelSpec(const std::string& path) {
+  std::error_code error;
+  if (!fs::exists(path, error)) {
+    ThrowInputError(path, 0, "", "no such file, expected a model file");
+  }
+  if (!fs::is_regular_file(path, error)) {
+    ThrowInputError(path, 0, "", "not a regular file, expected a model file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || in.bad()) {
+    ThrowInputError(path, 0, "",
+                    "cannot read the file, expected a readable "
+                    "model file");
+  }
+  return ParseModelSpec(text.str(), path);
+}
+
+std::shared_ptr<const MultibodyModel> ParseModel(
+    std::string_view text, const std::string& source_name) {
+  return BuildModel(ParseModelSpec(text, source_name));
+}
+
+std::shared_ptr<const MultibodyModel> LoadModel(
+    const std::string& name_or_path) {
+  return BuildModel(
+      LoadModelSpec(ResolveShippedFile("models", name_or_path, ".toml")));
+}
+
+std::string DataDirectory() {
+  const char* env = std::getenv("WORKBENCH_DATA_DIR");
+  if (env != nullptr && *env != '\0') return env;
+  return WORKBENCH_SOURCE_DATA_DIR;
+}
+
+std::vector<std::string> ShippedFileNames(const std::string& subdir,
+                                          const std::string& extension) {
+  std::vector<std::string> names;
+  const fs::path dir = fs::path(DataDirectory()) / "workbench" / subdir;
+  std::error_code error;
+  for (fs::directory_iterator it(dir, error), end; !error && it != end;
+       it.increment(error)) {
+    const std::string file = it->path().filename().string();
+    if (!it->is_regular_file(error) || file.size() <= extension.size() ||
+        file.compare(file.size() - extension.size(), extension.size(),
+                     extension) != 0) {
+      continue;
+    }
+    names.push_back(file.substr(0, file.size() - extension.size()));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> ShippedModelNames() {
+  return ShippedFileNames("models", ".toml");
+}
+
+std::string ResolveShippedFile(const std::string& subdir,
+                               const std::string& name_or_path,
+                               const std::string& extension) {
+  std::error_code error;
+  if (name_or_path.empty()) {
+    ThrowInputError("", 0, "", "expected a file path or a shipped name");
+  }
+  if (fs::exists(name_or_path, error)) return name_or_path;
+  const bool bare = name_or_path.find('/') == std::string::npos;
+  if (bare) {
+    const fs::path dir = fs::path(DataDirectory()) / "workbench" / subdir;
+    const bool has_extension =
+        name_or_path.size() > extension.size() &&
+        name_or_path.compare(name_or_path.size() - extension.size(),
+                             extension.size(), extension) == 0;
+    const fs::path candidate =
+        dir / (has_extension ? name_or_path : name_or_path + extension);
+    if (fs::is_regular_file(candidate, error)) return candidate.string();
+  }
+  const std::vector<std::string> names = ShippedFileNames(subdir, extension);
+  ThrowInputError(
+      name_or_path, 0, "",
+      "no such file, expected a path to an existing file or a "
+      "shipped name (" +
+          (names.empty() ? std::string("none found") : Join(names)) + " in " +
+          (fs::path(DataDirectory()) / "workbench" / subdir).string() + ")");
+}
+
+}  // namespace workbench

@@ -1,0 +1,73 @@
+#ifndef WORKBENCH_TASK_TASK_H_
+#define WORKBENCH_TASK_TASK_H_
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "workbench/model/dynamics_model.h"
+#include "workbench/model/multibody_model.h"
+#include "workbench/nlp/ipopt_solver.h"
+#include "workbench/transcription/transcription_options.h"
+
+namespace workbench {
+
+// How the first solve of a task is initialized (thesis §4.5, §6.2.2.1).
+enum class GuessMethod {
+  kLinear,  // linear interpolation from the initial to the final state
+  kHold,    // the initial state held over the horizon
+  kFile,    // a trajectory CSV written by `workbench solve`
+};
+
+struct GuessSpec {
+  GuessMethod method = GuessMethod::kLinear;
+  // Standard deviation of the white noise added to the guessed controls
+  // (N m) and contact forces (units of the model's weight), seeded.
+  double noise = 0.0;
+  unsigned seed = 1;
+  std::string file;  // kFile: path of a trajectory.csv
+};
+
+// A state given as a box: lower == upper where fixed, +-inf where free,
+// and a nominal value inside the box for guesses.
+struct StateBox {
+  Eigen::VectorXd lower, upper, nominal;  // size state_size
+};
+
+// Everything needed to solve one trajectory-optimization problem.
+struct TaskSpec {
+  std::string name;
+  std::string description;
+  std::string source;  // file it was read from
+  std::string model_name;
+  std::shared_ptr<const DynamicsModel> model;
+  // Scheme, form, horizon, contact, objective, bounds. Its mesh is unset;
+  // `knots` below drives the solves.
+  TranscriptionOptions transcription;
+  // Knot counts of successive solves, each warm-started from the previous
+  // solution's interpolant (thesis §4.5: "4, 49").
+  std::vector<int> knots = {20};
+  StateBox initial, final;
+  GuessSpec guess;
+  IpoptSettings ipopt;
+  // Relaxed strategy: the epsilon of each warm-started solve of the last
+  // mesh (e.g. 1, 0.1, ..., 1e-8); penalty: the rho of each solve.
+  std::vector<double> homotopy;
+};
+
+// Reads a task file (TOML). Throws InputError with file, line and key.
+TaskSpec ParseTask(std::string_view text, const std::string& source_name);
+TaskSpec LoadTask(const std::string& name_or_path);
+// Shipped task names (workbench/tasks/*.toml).
+std::vector<std::string> ShippedTaskNames();
+
+// Models defined in C++ rather than in a model file, by name
+// ("double_integrator"); nullptr when unknown.
+std::shared_ptr<const DynamicsModel> FindBuiltinModel(const std::string& name);
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_TASK_TASK_H_
