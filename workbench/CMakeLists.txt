@@ -12,7 +12,6 @@ add_library(workbench_core
   collocation/trapezoidal.cc
   collocation/hermite_simpson.cc
   collocation/radau.cc
-  contact/contact_constraints.cc
   transcription/trajectory.cc
   transcription/transcription.cc
   task/solve.cc

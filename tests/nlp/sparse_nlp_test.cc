@@ -125,6 +125,50 @@ TEST(SparseNlpTest, JacobianAndHessianMatchFiniteDifferences) {
   }
 }
 
+// A constraint written as the sum of two terms has the derivatives of the
+// sum (Jacobian entries of shared variables accumulate).
+TEST(SparseNlpTest, ConstraintTermsAddIntoTheirRows) {
+  SparseNlp nlp;
+  nlp.AddVariables(15, -10.0, 10.0, 0.0);
+  auto mixed = MakeNlpFunction("mixed", 13, 4, MixedBlock{}, {0, 1, 2});
+  const int row = nlp.AddConstraint(
+      mixed, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12},
+      Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), "sum");
+  nlp.AddConstraintTerm(row, mixed,
+                        {2, 13, 14, 0, 1, 5, 6, 7, 8, 9, 10, 3, 4});
+  nlp.Finalize();
+  std::mt19937 rng(9);
+  const Eigen::VectorXd x = testing::RandomVector(15, 1.0, &rng);
+  const Eigen::VectorXd y = testing::RandomVector(4, 1.0, &rng);
+  auto constraints = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd c(nlp.num_constraints());
+    nlp.Constraints(v.data(), c.data());
+    return c;
+  };
+  // The value is the sum of the two blocks evaluated separately.
+  Eigen::VectorXd first(4), second(4);
+  const std::vector<int> a = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  const std::vector<int> b = {2, 13, 14, 0, 1, 5, 6, 7, 8, 9, 10, 3, 4};
+  Eigen::VectorXd za(13), zb(13);
+  for (int i = 0; i < 13; ++i) {
+    za[i] = x[a[i]];
+    zb[i] = x[b[i]];
+  }
+  mixed->Evaluate(za.data(), first.data());
+  mixed->Evaluate(zb.data(), second.data());
+  EXPECT_LE((constraints(x) - first - second).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE(RelativeDifference(DenseJacobian(nlp, x),
+                               CentralDifferenceJacobian(constraints, x)),
+            1e-8);
+  auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd(DenseJacobian(nlp, v).transpose() * y);
+  };
+  EXPECT_LE(RelativeDifference(DenseHessian(nlp, x, 0.0, y),
+                               CentralDifferenceJacobian(lagrangian_gradient,
+                                                         x, 1e-5)),
+            1e-7);
+}
+
 // Declaring linear inputs changes only the cost, not the Hessian.
 TEST(SparseNlpTest, NonlinearInputDeclarationGivesSameHessian) {
   auto declared = MakeNlpFunction("mixed", 13, 4, MixedBlock{}, {0, 1, 2});

@@ -15,6 +15,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/ipopt_solver.h"
+#include "workbench/task/solve.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench {
@@ -54,15 +55,36 @@ double ClosedFormX(double t) {
   return kV0 * s - 0.5 * kMu * kGravity * s * s;
 }
 
-class SlidingBlockTest : public ::testing::TestWithParam<const char*> {};
+struct Case {
+  const char* scheme;
+  DynamicsForm form;
+  ComplementarityStrategy strategy;
+};
+void PrintTo(const Case& c, std::ostream* out) {
+  const char* strategies[] = {"strict", "relaxed", "penalty"};
+  *out << c.scheme
+       << (c.form == DynamicsForm::kImplicit ? " implicit " : " explicit ")
+       << strategies[static_cast<int>(c.strategy)];
+}
+
+class SlidingBlockTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
   auto multibody = BlockModel();
-  auto model = std::make_shared<const MultibodyDynamics>(multibody);
-  TranscriptionOptions options;
-  options.scheme = GetParam();
+  TaskSpec task;
+  task.name = "sliding_block";
+  task.model = std::make_shared<const MultibodyDynamics>(multibody);
+  TranscriptionOptions& options = task.transcription;
+  options.scheme = GetParam().scheme;
+  options.form = GetParam().form;
+  options.contact.strategy = GetParam().strategy;
   options.duration = 0.6;  // s, past t_stop = 0.408 s
-  options.knots = 31;
+  task.knots = {31};
+  if (GetParam().strategy == ComplementarityStrategy::kRelaxed) {
+    task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
+  } else if (GetParam().strategy == ComplementarityStrategy::kPenalty) {
+    task.homotopy = {1.0, 10.0, 100.0, 1000.0};
+  }
   // The forces follow from physics; a small force cost picks the smooth
   // split among knot forces the trapezoid leaves free (its alternating
   // null-space mode, the oscillations of thesis §6.2.3).
@@ -71,25 +93,18 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
   Eigen::VectorXd x0(6);
   x0 << 0, 0, 0, kV0, 0, 0;
   options.initial_lower = options.initial_upper = x0;
-  const Transcription transcription(model, options);
-  IpoptSettings settings;
-  settings.tolerance = 1e-9;
-
-  // Guess: the block resting in place, the normal force m g.
-  const Eigen::VectorXd z0 = transcription.Pack(
-      [&](double) {
-        TrajectorySample s;
-        s.x = Eigen::VectorXd::Zero(6);
-        s.xdot = Eigen::VectorXd::Zero(6);
-        s.u = Eigen::VectorXd(0);
-        s.lambda = Eigen::Vector2d(kMass * kGravity, 0.0);
-        return s;
-      },
-      options.duration);
-  settings.x0 = z0;
-  const IpoptResult result = SolveWithIpopt(transcription.nlp(), settings);
-  ASSERT_TRUE(result.converged) << result.status << " after " << result.iterations << " iterations";
-  const CollocationTrajectory trajectory = transcription.Unpack(result.x);
+  task.initial = {x0, x0, x0};
+  task.final = {Eigen::VectorXd::Constant(6, -kInfinity),
+                Eigen::VectorXd::Constant(6, kInfinity), x0};
+  task.guess.method = GuessMethod::kHold;
+  task.ipopt.tolerance = 1e-9;
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged)
+      << solution.stages.back().result.status << " after "
+      << solution.stages.back().result.iterations << " iterations";
+  const Transcription& transcription = *solution.transcription;
+  const Eigen::VectorXd& z = solution.z;
+  const CollocationTrajectory trajectory = transcription.Unpack(z);
   double worst_x = 0.0;
   for (const TrajectoryPoint& p : trajectory.points()) {
     if (!p.is_knot) continue;
@@ -109,25 +124,41 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
       normal += weights[i] * trajectory.points()[ids[i]].lambda[0];
       tangential += weights[i] * trajectory.points()[ids[i]].lambda[1];
     }
-    EXPECT_NEAR(normal, kMass * kGravity, 1e-3 * kMass * kGravity)
-        << "segment " << seg;
+    // Away from the stop event (which the schemes resolve differently).
+    const double v_start = trajectory.points()[ids.front()].x[3];
     const double v_end = trajectory.points()[ids.back()].x[3];
-    if (v_end > 0.1) {
+    if (v_start > 0.1 && v_end > 0.1) {
+      EXPECT_NEAR(normal, kMass * kGravity, 1e-3 * kMass * kGravity)
+          << "segment " << seg;
       EXPECT_NEAR(tangential, -kMu * kMass * kGravity, 1e-3 * kMass * kGravity)
           << "segment " << seg;
     }
   }
   // Discretization error over h = 0.02 s: first order for backward Euler
   // (about v0 h / 2), and the stop event limits the others.
-  const bool first_order = std::string(GetParam()) == "backward_euler";
+  const bool first_order = std::string(GetParam().scheme) == "backward_euler";
   EXPECT_LE(worst_x, first_order ? 3e-2 : 5e-3);
-  EXPECT_LE(transcription.Complementarity(result.x).max_scaled, 1e-6);
+  EXPECT_LE(transcription.Complementarity(z).max_scaled, 1e-6);
   RecordProperty("max_position_error_m", std::to_string(worst_x));
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes, SlidingBlockTest,
-                         ::testing::Values("trapezoidal", "backward_euler",
-                                           "hermite_simpson", "radau"));
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, SlidingBlockTest,
+    ::testing::Values(
+        Case{"trapezoidal", DynamicsForm::kExplicit,
+             ComplementarityStrategy::kRelaxed},
+        Case{"trapezoidal", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kRelaxed},
+        Case{"trapezoidal", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kPenalty},
+        Case{"backward_euler", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kRelaxed},
+        Case{"hermite_simpson", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kRelaxed},
+        Case{"hermite_simpson_2nd", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kRelaxed},
+        Case{"radau", DynamicsForm::kImplicit,
+             ComplementarityStrategy::kRelaxed}));
 
 }  // namespace
 }  // namespace workbench

@@ -34,15 +34,21 @@
 
 namespace workbench {
 
-// Evaluates the factor pairs (a_i, b_i) of one mesh point's complementarity
-// constraints, and the sticking-mode extras.
+// Evaluates the factor pairs (a_i, b_i) of one contact point's
+// complementarity constraints at one mesh point, and the sticking-mode
+// extras. One block per contact point keeps each block's derivatives small
+// (its kinematics is one point's).
 //
-// Inputs z: [q' (n) if separate] [q (n), v (n)] [contact variables], where
-// the contact variables are, per enabled contact e (ne of them):
-//   slip:    [lambda_perp (ne), lambda_par+ (ne), lambda_par- (ne), gamma (ne)]
-//   no slip: [lambda_perp (ne), lambda_par (ne)]
-// in units of force_scale (N) for forces, m/s for gamma.
-class ContactPairs {
+// Inputs z: [q' (n) if separate] [q (n), v (n)] [contact variables]:
+//   slip:    [lambda_perp, lambda_par+, lambda_par-, gamma]
+//   no slip: [lambda_perp, lambda_par]
+// forces in units of the transcription's force scale, gamma in m/s.
+// Pairs (slip): (phi, lambda_perp), (mu lambda_perp - lambda_par+ -
+// lambda_par-, gamma), (gamma + v_t, lambda_par+), (gamma - v_t,
+// lambda_par-); no slip: (phi, lambda_perp) and the extras
+// mu lambda_perp - lambda_par >= 0, mu lambda_perp + lambda_par >= 0,
+// lambda_perp v_t = 0.
+class ContactPointPairs {
  public:
   enum class Output {
     kFactors,     // the non-variable factors a_i (>= 0), then extras
@@ -50,89 +56,103 @@ class ContactPairs {
     kProductSum,  // sum_i a_i * b_i (penalty objective)
   };
 
-  ContactPairs(const MultibodyModel* model, std::vector<int> enabled,
-               bool slip, bool separate_gap_configuration, double force_scale,
-               Output output);
+  ContactPointPairs(const MultibodyModel* model, int contact, bool slip,
+                    bool separate_gap_configuration, Output output)
+      : model_(model),
+        contact_(contact),
+        slip_(slip),
+        separate_(separate_gap_configuration),
+        output_(output) {}
 
-  int input_size() const;
-  int output_size() const;
-  int pair_count() const;   // pairs per point
-  int extra_count() const;  // no-slip extras (cone x2, sticking) in kFactors
+  int variables() const { return slip_ ? 4 : 2; }
+  int input_size() const {
+    return (separate_ ? 1 : 0) * model_->dof() + 2 * model_->dof() +
+           variables();
+  }
+  int pair_count() const { return slip_ ? 4 : 1; }
+  int extra_count() const { return slip_ ? 0 : 3; }
+  int output_size() const {
+    switch (output_) {
+      case Output::kFactors:
+        return pair_count() + extra_count();
+      case Output::kProducts:
+        return pair_count();
+      case Output::kProductSum:
+        return 1;
+    }
+    return 0;
+  }
+  // Inputs entering nonlinearly (configurations, velocities, gamma); the
+  // forces enter only bilinearly with them.
+  std::vector<int> NonlinearInputs() const {
+    std::vector<int> nonlinear;
+    const int kinematic = (separate_ ? 3 : 2) * model_->dof();
+    for (int i = 0; i < kinematic; ++i) nonlinear.push_back(i);
+    if (slip_) nonlinear.push_back(kinematic + 3);  // gamma
+    return nonlinear;
+  }
 
   template <typename T>
-  void operator()(const T* z, T* out) const;
+  void operator()(const T* z, T* out) const {
+    const int n = model_->dof();
+    const int offset = separate_ ? n : 0;
+    using ConstMap = Eigen::Map<const VectorX<T>>;
+    const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
+    const Eigen::Vector2d normal = FloorNormal(model_->floor());
+    const Eigen::Vector2d tangent = FloorTangent(model_->floor());
+    const Vector2<T> p =
+        PointPosition<T>(*model_, ConstMap(z, n), point.body, point.position);
+    const T gap = FromDouble<T>(normal.x()) * p.x() +
+                  FromDouble<T>(normal.y()) *
+                      (p.y() - FromDouble<T>(model_->floor().height));
+    const Vector2<T> velocity =
+        PointJacobian<T>(*model_, ConstMap(z + offset, n), point.body,
+                         point.position) *
+        ConstMap(z + offset + n, n);
+    const T slip = FromDouble<T>(tangent.x()) * velocity.x() +
+                   FromDouble<T>(tangent.y()) * velocity.y();
+    const T* vars = z + offset + 2 * n;
+    const T mu = FromDouble<T>(model_->friction());
+    T a[4], b[4];
+    a[0] = gap;
+    b[0] = vars[0];
+    if (slip_) {
+      a[1] = mu * vars[0] - vars[1] - vars[2];
+      b[1] = vars[3];
+      a[2] = vars[3] + slip;
+      b[2] = vars[1];
+      a[3] = vars[3] - slip;
+      b[3] = vars[2];
+    }
+    const int pairs = pair_count();
+    switch (output_) {
+      case Output::kFactors:
+        for (int i = 0; i < pairs; ++i) out[i] = a[i];
+        if (!slip_) {
+          out[1] = mu * vars[0] - vars[1];
+          out[2] = mu * vars[0] + vars[1];
+          out[3] = vars[0] * slip;
+        }
+        break;
+      case Output::kProducts:
+        for (int i = 0; i < pairs; ++i) out[i] = a[i] * b[i];
+        break;
+      case Output::kProductSum: {
+        T sum = FromDouble<T>(0.0);
+        for (int i = 0; i < pairs; ++i) sum += a[i] * b[i];
+        out[0] = sum;
+        break;
+      }
+    }
+  }
 
  private:
   const MultibodyModel* model_;
-  std::vector<int> enabled_;
+  int contact_;
   bool slip_;
   bool separate_;
-  double force_scale_;
   Output output_;
 };
-
-template <typename T>
-void ContactPairs::operator()(const T* z, T* out) const {
-  const int n = model_->dof();
-  const int ne = static_cast<int>(enabled_.size());
-  const int offset = separate_ ? n : 0;
-  using ConstMap = Eigen::Map<const VectorX<T>>;
-  const ConstMap q_gap(z, n);
-  const ConstMap q(z + offset, n);
-  const ConstMap v(z + offset + n, n);
-  const T* vars = z + offset + 2 * n;
-  const VectorX<T> gap = Gap<T>(*model_, q_gap);
-  const VectorX<T> slip = SlipVelocity<T>(*model_, q, v);
-  const T mu = FromDouble<T>(model_->friction());
-  // Collect pairs (a_i, b_i).
-  std::vector<T> a, b;
-  a.reserve(4 * ne);
-  b.reserve(4 * ne);
-  for (int e = 0; e < ne; ++e) {
-    const int c = enabled_[e];
-    a.push_back(gap[c]);
-    b.push_back(vars[e]);
-    if (slip_) {
-      const T& normal = vars[e];
-      const T& plus = vars[ne + e];
-      const T& minus = vars[2 * ne + e];
-      const T& gamma = vars[3 * ne + e];
-      // Forces in units of force_scale, slip speeds in m/s: the cone factor
-      // is in force units, the slip factors in m/s.
-      a.push_back(mu * normal - plus - minus);
-      b.push_back(gamma);
-      a.push_back(gamma + slip[c]);
-      b.push_back(plus);
-      a.push_back(gamma - slip[c]);
-      b.push_back(minus);
-    }
-  }
-  const int pairs = static_cast<int>(a.size());
-  switch (output_) {
-    case Output::kFactors: {
-      for (int i = 0; i < pairs; ++i) out[i] = a[i];
-      if (!slip_) {
-        for (int e = 0; e < ne; ++e) {
-          const T& normal = vars[e];
-          const T& tangential = vars[ne + e];
-          out[pairs + 3 * e] = mu * normal - tangential;
-          out[pairs + 3 * e + 1] = mu * normal + tangential;
-          out[pairs + 3 * e + 2] = normal * slip[enabled_[e]];
-        }
-      }
-      break;
-    }
-    case Output::kProducts:
-      for (int i = 0; i < pairs; ++i) out[i] = a[i] * b[i];
-      break;
-    case Output::kProductSum: {
-      T sum = FromDouble<T>(0.0);
-      for (int i = 0; i < pairs; ++i) sum += a[i] * b[i];
-      out[0] = sum;
-      break;
-    }
-  }
-}
 
 // The gap phi(q) >= 0 of the enabled contacts at a point that carries no
 // contact forces (C.0.1m). Input q (n), output ne.

@@ -162,6 +162,21 @@ int SparseNlp::AddConstraint(std::shared_ptr<const NlpFunction> function,
   return constraints_.back().first_row;
 }
 
+void SparseNlp::AddConstraintTerm(int first_row,
+                                  std::shared_ptr<const NlpFunction> function,
+                                  std::vector<int> variables) {
+  if (finalized_) throw std::logic_error("SparseNlp: already finalized");
+  Block block{std::move(function), std::move(variables), first_row, 1.0,
+              "term"};
+  CheckBlock(block);
+  if (first_row < 0 ||
+      first_row + block.function->output_size() > num_constraints()) {
+    throw std::invalid_argument("constraint term '" + block.function->name() +
+                                "' adds into rows that do not exist");
+  }
+  constraints_.push_back(std::move(block));
+}
+
 void SparseNlp::CheckBlock(const Block& block) const {
   const NlpFunction& f = *block.function;
   if (static_cast<int>(block.variables.size()) != f.input_size()) {
@@ -184,17 +199,26 @@ void SparseNlp::CheckBlock(const Block& block) const {
 
 SparseNlp::BlockStructure SparseNlp::BuildStructure(
     const Block& block, bool is_constraint,
-    std::vector<long long>* hessian_keys) {
+    std::vector<long long>* hessian_keys,
+    std::unordered_map<long long, int>* jacobian_index) {
   const NlpFunction& f = *block.function;
   BlockStructure s;
   SplitInputs(f, &s.nonlinear, &s.linear);
   if (is_constraint) {
+    // Terms adding into the same rows share Jacobian entries.
     for (int r = 0; r < f.output_size(); ++r) {
       for (int i = 0; i < f.input_size(); ++i) {
         if (!f.DependsOn(r, i)) continue;
-        s.jacobian.push_back({r, i, static_cast<int>(jac_rows_.size())});
-        jac_rows_.push_back(block.first_row + r);
-        jac_cols_.push_back(block.variables[i]);
+        const long long key =
+            static_cast<long long>(block.first_row + r) * num_variables() +
+            block.variables[i];
+        auto [it, inserted] =
+            jacobian_index->emplace(key, static_cast<int>(jac_rows_.size()));
+        if (inserted) {
+          jac_rows_.push_back(block.first_row + r);
+          jac_cols_.push_back(block.variables[i]);
+        }
+        s.jacobian.push_back({r, i, it->second});
       }
     }
   }
@@ -219,13 +243,14 @@ void SparseNlp::Finalize() {
   if (finalized_) return;
   std::vector<std::vector<long long>> constraint_keys(constraints_.size());
   std::vector<std::vector<long long>> objective_keys(objective_.size());
+  std::unordered_map<long long, int> jacobian_index;
   for (size_t b = 0; b < constraints_.size(); ++b) {
-    constraint_structure_.push_back(
-        BuildStructure(constraints_[b], true, &constraint_keys[b]));
+    constraint_structure_.push_back(BuildStructure(
+        constraints_[b], true, &constraint_keys[b], &jacobian_index));
   }
   for (size_t b = 0; b < objective_.size(); ++b) {
-    objective_structure_.push_back(
-        BuildStructure(objective_[b], false, &objective_keys[b]));
+    objective_structure_.push_back(BuildStructure(
+        objective_[b], false, &objective_keys[b], &jacobian_index));
   }
   // One Hessian value per distinct (row, col), in first-seen order.
   std::unordered_map<long long, int> index;
@@ -280,19 +305,24 @@ void SparseNlp::ObjectiveGradient(const double* x, double* gradient) const {
 }
 
 void SparseNlp::Constraints(const double* x, double* c) const {
+  std::fill(c, c + num_constraints(), 0.0);
+  Eigen::VectorXd out;
   for (const Block& block : constraints_) {
     const Eigen::VectorXd z = Gather(x, block.variables);
-    block.function->Evaluate(z.data(), c + block.first_row);
+    out.resize(block.function->output_size());
+    block.function->Evaluate(z.data(), out.data());
+    for (int r = 0; r < out.size(); ++r) c[block.first_row + r] += out[r];
   }
 }
 
 void SparseNlp::JacobianValues(const double* x, double* values) const {
+  std::fill(values, values + jac_rows_.size(), 0.0);
   for (size_t b = 0; b < constraints_.size(); ++b) {
     const Block& block = constraints_[b];
     const Eigen::MatrixXd jac =
         BlockJacobian(*block.function, Gather(x, block.variables));
     for (const JacobianEntry& e : constraint_structure_[b].jacobian) {
-      values[e.value_index] = jac(e.output, e.input);
+      values[e.value_index] += jac(e.output, e.input);
     }
   }
 }

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +46,13 @@ class SparseNlp {
   int AddConstraint(std::shared_ptr<const NlpFunction> function,
                     std::vector<int> variables, const Eigen::VectorXd& lower,
                     const Eigen::VectorXd& upper, std::string group);
+  // Adds another function's outputs into existing rows
+  // [first_row, first_row + outputs): a constraint written as a sum of
+  // terms with their own variables, so each term's derivatives cost only
+  // its own inputs (e.g. the contact forces of each point separately).
+  void AddConstraintTerm(int first_row,
+                         std::shared_ptr<const NlpFunction> function,
+                         std::vector<int> variables);
 
   // Builds the derivative structures; no blocks may be added afterwards.
   // Throws std::invalid_argument on inconsistent blocks (wrong sizes,
@@ -92,8 +100,10 @@ class SparseNlp {
   };
 
   void CheckBlock(const Block& block) const;
-  BlockStructure BuildStructure(const Block& block, bool is_constraint,
-                                std::vector<long long>* hessian_keys);
+  BlockStructure BuildStructure(
+      const Block& block, bool is_constraint,
+      std::vector<long long>* hessian_keys,
+      std::unordered_map<long long, int>* jacobian_index);
 
   Eigen::VectorXd x_lower_, x_upper_, x_initial_;
   Eigen::VectorXd c_lower_, c_upper_;

@@ -168,6 +168,63 @@ struct PointDynamicsFunctor {
   }
 };
 
+// The implicit dynamics of one point split into terms (summed into the same
+// rows): RNEA(q, v, a) - B u - J_push^T F_push here, and one
+// ContactForceTerm per contact point, so the Hessian of each term costs only
+// its own inputs.
+struct InverseDynamicsTerm {
+  const MultibodyModel* model;
+  int nu;
+  std::vector<std::tuple<int, Eigen::Vector2d, Eigen::Vector2d>> pushes;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const int n = model->dof();
+    using ConstMap = Eigen::Map<const VectorX<T>>;
+    const ConstMap q(z, n), v(z + n, n), a(z + 2 * n, n), u(z + 3 * n, nu);
+    VectorX<T> tau = InverseDynamics<T>(*model, q, v, a);
+    const std::vector<int>& actuated = model->actuated_coordinates();
+    for (int j = 0; j < nu; ++j) tau[actuated[j]] -= u[j];
+    for (const auto& [body, point, force] : pushes) {
+      tau -= PointJacobian<T>(*model, q, body, point).transpose() *
+             Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
+    }
+    for (int i = 0; i < n; ++i) out[i] = tau[i];
+  }
+};
+
+// -J_c(q)^T s (n lambda_perp + t lambda_par) of one contact point, the
+// forces a weighted sum of one or two points' variables.
+struct ContactForceTerm {
+  const MultibodyModel* model;
+  int contact;
+  bool slip;
+  double force_scale;
+  std::vector<double> weights;  // per source, each `slip ? 3 : 2` inputs
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const int n = model->dof();
+    const Eigen::Map<const VectorX<T>> q(z, n);
+    const int width = slip ? 3 : 2;
+    T normal = FromDouble<T>(0.0), tangential = FromDouble<T>(0.0);
+    for (size_t k = 0; k < weights.size(); ++k) {
+      const T* vars = z + n + width * k;
+      const T w = FromDouble<T>(weights[k] * force_scale);
+      normal += w * vars[0];
+      tangential += slip ? w * (vars[1] - vars[2]) : w * vars[1];
+    }
+    const Eigen::Vector2d nd = FloorNormal(model->floor());
+    const Eigen::Vector2d td = FloorTangent(model->floor());
+    const Vector2<T> force(
+        FromDouble<T>(nd.x()) * normal + FromDouble<T>(td.x()) * tangential,
+        FromDouble<T>(nd.y()) * normal + FromDouble<T>(td.y()) * tangential);
+    const MultibodyModel::ContactPoint& point = model->contacts()[contact];
+    const VectorX<T> generalized =
+        PointJacobian<T>(*model, q, point.body, point.position).transpose() *
+        force;
+    for (int i = 0; i < n; ++i) out[i] = -generalized[i];
+  }
+};
+
 // Integrand of the objective at one point, times its weight:
 //   weight * (w_u |u|^2 + sum_e w_lambda w_e s^2 (forces_e^2)) [* T].
 struct PointEffortFunctor {
@@ -470,6 +527,11 @@ void Transcription::AddDynamics() {
       if (p.is_knot && i + 1 == ids.size() && s + 1 < segment_points_.size()) {
         continue;
       }
+      if (mb != nullptr && options_.form == DynamicsForm::kImplicit &&
+          p.x >= 0) {
+        AddImplicitDynamics(ids, static_cast<int>(i), pts[i].tau);
+        continue;
+      }
       PointDynamicsFunctor f;
       f.model = model_.get();
       f.multibody = mb;
@@ -571,6 +633,57 @@ void Transcription::AddDynamics() {
   }
 }
 
+void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
+                                        double tau) {
+  const MultibodyModel* mb = model_->multibody();
+  const PointLayout& p = points_[ids[i]];
+  const int n = nq_;
+  InverseDynamicsTerm body{mb, nu_, {}};
+  const double t = p.fraction * options_.duration;
+  for (const Perturbation& push : options_.perturbations) {
+    const int b = mb->FindBody(push.body);
+    if (b < 0) {
+      ThrowInputError(kOptions, 0, "perturbation.body",
+                      "unknown body '" + push.body + "'");
+    }
+    if (t >= push.start && t <= push.end) {
+      body.pushes.push_back({b, push.point, push.force});
+    }
+  }
+  std::vector<int> vars = Range(p.x, 2 * n);
+  Append(&vars, Range(p.a, n));
+  Append(&vars, Range(p.u, nu_));
+  const int row = nlp_.AddConstraint(
+      Wrap("inverse_dynamics", static_cast<int>(vars.size()), n, body,
+           Range(0, 2 * n)),
+      vars, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), "dynamics");
+  if (contact_width_ == 0) return;
+  // Force sources: the point's own variables or the knots' interpolation.
+  std::vector<std::pair<int, double>> sources;
+  if (p.contact >= 0) {
+    sources.push_back({p.contact, 1.0});
+  } else {
+    sources.push_back({points_[ids.front()].contact, 1.0 - tau});
+    sources.push_back({points_[ids.back()].contact, tau});
+  }
+  const int ne = static_cast<int>(enabled_.size());
+  const bool slip = options_.contact.slip;
+  const int width = slip ? 3 : 2;
+  for (int e = 0; e < ne; ++e) {
+    ContactForceTerm term{mb, enabled_[e], slip, force_scale_, {}};
+    std::vector<int> term_vars = Range(p.x, n);
+    for (const auto& [first, weight] : sources) {
+      term.weights.push_back(weight);
+      for (int j = 0; j < width; ++j) term_vars.push_back(first + j * ne + e);
+    }
+    nlp_.AddConstraintTerm(
+        row,
+        Wrap("contact_force", static_cast<int>(term_vars.size()), n, term,
+             Range(0, n)),
+        term_vars);
+  }
+}
+
 void Transcription::AddDefects() {
   for (size_t s = 0; s < segment_points_.size(); ++s) {
     const std::vector<int>& ids = segment_points_[s];
@@ -657,6 +770,7 @@ void Transcription::AddContacts() {
   const MultibodyModel* mb = model_->multibody();
   if (mb == nullptr || enabled_.empty()) return;
   const int n = mb->dof();
+  const int ne = static_cast<int>(enabled_.size());
   const ContactOptions& opt = options_.contact;
   const double epsilon =
       opt.strategy == ComplementarityStrategy::kRelaxed ? opt.relaxation : 0.0;
@@ -673,43 +787,48 @@ void Transcription::AddContacts() {
     const bool shifted = opt.gap_shift && k + 1 < state_points.size();
     const int gap_point = shifted ? state_points[k + 1] : p;
     gap_covered[gap_point] = true;
-    std::vector<int> vars;
-    if (shifted) Append(&vars, Range(points_[gap_point].x, n));
-    Append(&vars, Range(pt.x, 2 * n));
-    Append(&vars, Range(pt.contact, contact_width_));
-    const int inputs = static_cast<int>(vars.size());
-    ContactPairs factors(mb, enabled_, opt.slip, shifted, force_scale_,
-                         ContactPairs::Output::kFactors);
-    const int pairs = factors.pair_count();
-    const int extras = factors.extra_count();
-    Eigen::VectorXd lo = Eigen::VectorXd::Zero(pairs + extras);
-    Eigen::VectorXd hi = Eigen::VectorXd::Constant(pairs + extras, kInfinity);
-    for (int e = 0; e < extras / 3; ++e) {
-      // Sticking: -eps <= lambda_perp v_t <= eps.
-      lo[pairs + 3 * e + 2] = -epsilon;
-      hi[pairs + 3 * e + 2] = epsilon;
-    }
-    nlp_.AddConstraint(Wrap("contact_factors", inputs, pairs + extras, factors),
-                       vars, lo, hi, "contact");
-    contact_blocks_.push_back({vars, shifted});
-    if (opt.strategy == ComplementarityStrategy::kPenalty) {
-      ContactPairs sum(mb, enabled_, opt.slip, shifted, force_scale_,
-                       ContactPairs::Output::kProductSum);
-      nlp_.AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum),
-                            vars, opt.penalty_weight, "penalty");
-    } else {
-      ContactPairs products(mb, enabled_, opt.slip, shifted, force_scale_,
-                            ContactPairs::Output::kProducts);
-      nlp_.AddConstraint(Wrap("complementarity", inputs, pairs, products), vars,
-                         Eigen::VectorXd::Constant(pairs, -kInfinity),
-                         Eigen::VectorXd::Constant(pairs, epsilon),
-                         "complementarity");
+    for (int e = 0; e < ne; ++e) {
+      const int c = enabled_[e];
+      std::vector<int> vars;
+      if (shifted) Append(&vars, Range(points_[gap_point].x, n));
+      Append(&vars, Range(pt.x, 2 * n));
+      const int per_contact = opt.slip ? 4 : 2;
+      for (int j = 0; j < per_contact; ++j) vars.push_back(pt.contact + j * ne + e);
+      using Pairs = ContactPointPairs;
+      const Pairs factors(mb, c, opt.slip, shifted, Pairs::Output::kFactors);
+      const int inputs = factors.input_size();
+      const int pairs = factors.pair_count();
+      const int outputs = factors.output_size();
+      Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
+      Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
+      if (!opt.slip) {
+        // Sticking: -eps <= lambda_perp v_t <= eps.
+        lo[pairs + 2] = -epsilon;
+        hi[pairs + 2] = epsilon;
+      }
+      nlp_.AddConstraint(Wrap("contact_factors", inputs, outputs, factors,
+                              factors.NonlinearInputs()),
+                         vars, lo, hi, "contact");
+      contact_blocks_.push_back({vars, shifted, c});
+      if (opt.strategy == ComplementarityStrategy::kPenalty) {
+        const Pairs sum(mb, c, opt.slip, shifted, Pairs::Output::kProductSum);
+        nlp_.AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum,
+                                   sum.NonlinearInputs()),
+                              vars, opt.penalty_weight, "penalty");
+      } else {
+        const Pairs products(mb, c, opt.slip, shifted,
+                             Pairs::Output::kProducts);
+        nlp_.AddConstraint(Wrap("complementarity", inputs, pairs, products,
+                                products.NonlinearInputs()),
+                           vars, Eigen::VectorXd::Constant(pairs, -kInfinity),
+                           Eigen::VectorXd::Constant(pairs, epsilon),
+                           "complementarity");
+      }
     }
   }
   // phi(q) >= 0 wherever no complementarity block covers the gap.
   for (int p : state_points) {
     if (gap_covered[p]) continue;
-    const int ne = static_cast<int>(enabled_.size());
     nlp_.AddConstraint(Wrap("gap", n, ne, GapFunction(mb, enabled_)),
                        Range(points_[p].x, n), Eigen::VectorXd::Zero(ne),
                        Eigen::VectorXd::Constant(ne, kInfinity), "gap");
@@ -952,34 +1071,31 @@ Transcription::ComplementarityReport Transcription::Complementarity(
   const MultibodyModel* mb = model_->multibody();
   if (mb == nullptr) return report;
   const bool slip = options_.contact.slip;
-  const int ne = static_cast<int>(enabled_.size());
+  using Pairs = ContactPointPairs;
   for (const ContactBlock& block : contact_blocks_) {
     Eigen::VectorXd zl(block.vars.size());
     for (size_t i = 0; i < block.vars.size(); ++i) zl[i] = z[block.vars[i]];
-    ContactPairs products(mb, enabled_, slip, block.shifted, force_scale_,
-                          ContactPairs::Output::kProducts);
+    const Pairs products(mb, block.contact, slip, block.shifted,
+                         Pairs::Output::kProducts);
     Eigen::VectorXd out(products.output_size());
     products(zl.data(), out.data());
     for (int i = 0; i < out.size(); ++i) {
       const double scaled = std::abs(out[i]);
       report.max_scaled = std::max(report.max_scaled, scaled);
-      const bool normal_pair = !slip || i % 4 == 0;
-      if (normal_pair) {
+      if (i == 0) {
         report.normal = std::max(report.normal, scaled * force_scale_);
       } else {
         report.friction = std::max(report.friction, scaled * force_scale_);
       }
     }
     if (!slip) {
-      ContactPairs factors(mb, enabled_, slip, block.shifted, force_scale_,
-                           ContactPairs::Output::kFactors);
+      const Pairs factors(mb, block.contact, slip, block.shifted,
+                          Pairs::Output::kFactors);
       Eigen::VectorXd f(factors.output_size());
       factors(zl.data(), f.data());
-      for (int e = 0; e < ne; ++e) {
-        const double stick = std::abs(f[factors.pair_count() + 3 * e + 2]);
-        report.max_scaled = std::max(report.max_scaled, stick);
-        report.friction = std::max(report.friction, stick * force_scale_);
-      }
+      const double stick = std::abs(f[factors.pair_count() + 2]);
+      report.max_scaled = std::max(report.max_scaled, stick);
+      report.friction = std::max(report.friction, stick * force_scale_);
     }
   }
   return report;

@@ -94,6 +94,8 @@ class Transcription {
  private:
   void BuildPoints();
   void AddDynamics();
+  // Implicit dynamics of point ids[i] as a sum of terms (multibody only).
+  void AddImplicitDynamics(const std::vector<int>& ids, int i, double tau);
   void AddDefects();
   void AddContacts();
   void AddObjective();
@@ -116,6 +118,7 @@ class Transcription {
   struct ContactBlock {
     std::vector<int> vars;
     bool shifted;
+    int contact;
   };
   std::vector<ContactBlock> contact_blocks_;
 };
