@@ -10,13 +10,16 @@
 // Each function f applies the chain rule f(a + v e) = f(a) + f'(a) v e, with
 // f'(a) evaluated in the inner scalar type, so nesting differentiates f'.
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Core>
-
 namespace workbench {
+
+// Inlined everywhere: the nested type's arithmetic is the hot path of exact
+// Hessians, and a call per scalar operation costs more than the operation.
+#define WORKBENCH_DUAL_INLINE [[gnu::always_inline]] inline
 
 template <typename T, int N>
 struct Dual {
@@ -31,35 +34,43 @@ struct Dual {
   // Value with derivative 1 along direction k.
   Dual(const T& value, int k) : a(value) { v[k] = T(1.0); }
 
-  Dual& operator+=(const Dual& o) {
+  WORKBENCH_DUAL_INLINE Dual& operator+=(const Dual& o) {
     a += o.a;
     for (int i = 0; i < N; ++i) v[i] += o.v[i];
     return *this;
   }
-  Dual& operator-=(const Dual& o) {
+  WORKBENCH_DUAL_INLINE Dual& operator-=(const Dual& o) {
     a -= o.a;
     for (int i = 0; i < N; ++i) v[i] -= o.v[i];
     return *this;
   }
-  Dual& operator*=(const Dual& o) { return *this = *this * o; }
-  Dual& operator/=(const Dual& o) { return *this = *this / o; }
+  WORKBENCH_DUAL_INLINE Dual& operator*=(const Dual& o) {
+    return *this = *this * o;
+  }
+  WORKBENCH_DUAL_INLINE Dual& operator/=(const Dual& o) {
+    return *this = *this / o;
+  }
 
-  friend Dual operator+(const Dual& x) { return x; }
-  friend Dual operator-(const Dual& x) {
+  WORKBENCH_DUAL_INLINE friend Dual operator+(const Dual& x) { return x; }
+  WORKBENCH_DUAL_INLINE friend Dual operator-(const Dual& x) {
     Dual r;
     r.a = -x.a;
     for (int i = 0; i < N; ++i) r.v[i] = -x.v[i];
     return r;
   }
-  friend Dual operator+(Dual x, const Dual& y) { return x += y; }
-  friend Dual operator-(Dual x, const Dual& y) { return x -= y; }
-  friend Dual operator*(const Dual& x, const Dual& y) {
+  WORKBENCH_DUAL_INLINE friend Dual operator+(Dual x, const Dual& y) {
+    return x += y;
+  }
+  WORKBENCH_DUAL_INLINE friend Dual operator-(Dual x, const Dual& y) {
+    return x -= y;
+  }
+  WORKBENCH_DUAL_INLINE friend Dual operator*(const Dual& x, const Dual& y) {
     Dual r;
     r.a = x.a * y.a;
     for (int i = 0; i < N; ++i) r.v[i] = x.a * y.v[i] + y.a * x.v[i];
     return r;
   }
-  friend Dual operator/(const Dual& x, const Dual& y) {
+  WORKBENCH_DUAL_INLINE friend Dual operator/(const Dual& x, const Dual& y) {
     Dual r;
     const T inv = T(1.0) / y.a;
     r.a = x.a * inv;
@@ -67,7 +78,8 @@ struct Dual {
     return r;
   }
   // Applies f(a + v e) = f(a) + df v e, given f(a) and df = f'(a).
-  static Dual Chain(const T& value, const T& df, const Dual& x) {
+  WORKBENCH_DUAL_INLINE static Dual Chain(const T& value, const T& df,
+                                          const Dual& x) {
     Dual r;
     r.a = value;
     for (int i = 0; i < N; ++i) r.v[i] = df * x.v[i];

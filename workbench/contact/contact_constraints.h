@@ -34,115 +34,143 @@
 
 namespace workbench {
 
-// Evaluates the factor pairs (a_i, b_i) of one contact point's
-// complementarity constraints at one mesh point, and the sticking-mode
-// extras. One block per contact point keeps each block's derivatives small
-// (its kinematics is one point's).
-//
-// Inputs z: [q' (n) if separate] [q (n), v (n)] [contact variables]:
-//   slip:    [lambda_perp, lambda_par+, lambda_par-, gamma]
-//   no slip: [lambda_perp, lambda_par]
-// forces in units of the transcription's force scale, gamma in m/s.
-// Pairs (slip): (phi, lambda_perp), (mu lambda_perp - lambda_par+ -
-// lambda_par-, gamma), (gamma + v_t, lambda_par+), (gamma - v_t,
-// lambda_par-); no slip: (phi, lambda_perp) and the extras
-// mu lambda_perp - lambda_par >= 0, mu lambda_perp + lambda_par >= 0,
-// lambda_perp v_t = 0.
-class ContactPointPairs {
- public:
-  enum class Output {
-    kFactors,     // the non-variable factors a_i (>= 0), then extras
-    kProducts,    // a_i * b_i (<= epsilon)
-    kProductSum,  // sum_i a_i * b_i (penalty objective)
-  };
+// The complementarity pairs (a_i, b_i) of one contact point at one mesh
+// point, in two blocks so that each block's derivatives stay small: the
+// normal pair (its kinematics is the point's position at q') and the
+// friction pairs (its kinematics is the point's velocity at (q, v)).
+// Configurations and velocities are given on the coordinates that move the
+// contact point's body only (MultibodyModel::chain_coordinates).
+enum class PairOutput {
+  kFactors,     // the non-variable factors a_i (>= 0); sticking extras
+  kProducts,    // a_i * b_i (<= epsilon)
+  kProductSum,  // sum_i a_i * b_i (penalty objective)
+};
 
-  ContactPointPairs(const MultibodyModel* model, int contact, bool slip,
-                    bool separate_gap_configuration, Output output)
+namespace internal {
+// A chain-restricted vector expanded to all n coordinates (zeros elsewhere:
+// they do not move the point).
+template <typename T>
+VectorX<T> ExpandChain(const std::vector<int>& chain, int n, const T* values) {
+  VectorX<T> full = VectorX<T>::Constant(n, FromDouble<T>(0.0));
+  for (size_t k = 0; k < chain.size(); ++k) full[chain[k]] = values[k];
+  return full;
+}
+}  // namespace internal
+
+// Normal pair: (phi_c(q'), lambda_perp). Inputs [q' (chain), lambda_perp].
+class NormalPair {
+ public:
+  NormalPair(const MultibodyModel* model, int contact, PairOutput output)
       : model_(model),
         contact_(contact),
-        slip_(slip),
-        separate_(separate_gap_configuration),
-        output_(output) {}
-
-  int variables() const { return slip_ ? 4 : 2; }
-  int input_size() const {
-    return (separate_ ? 1 : 0) * model_->dof() + 2 * model_->dof() +
-           variables();
-  }
-  int pair_count() const { return slip_ ? 4 : 1; }
-  int extra_count() const { return slip_ ? 0 : 3; }
-  int output_size() const {
-    switch (output_) {
-      case Output::kFactors:
-        return pair_count() + extra_count();
-      case Output::kProducts:
-        return pair_count();
-      case Output::kProductSum:
-        return 1;
-    }
-    return 0;
-  }
-  // Inputs entering nonlinearly (configurations, velocities, gamma); the
-  // forces enter only bilinearly with them.
+        output_(output),
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+  const std::vector<int>& chain() const { return *chain_; }
+  int input_size() const { return static_cast<int>(chain_->size()) + 1; }
+  int pair_count() const { return 1; }
+  int output_size() const { return 1; }
   std::vector<int> NonlinearInputs() const {
-    std::vector<int> nonlinear;
-    const int kinematic = (separate_ ? 3 : 2) * model_->dof();
-    for (int i = 0; i < kinematic; ++i) nonlinear.push_back(i);
-    if (slip_) nonlinear.push_back(kinematic + 3);  // gamma
+    std::vector<int> nonlinear(chain_->size());
+    for (size_t i = 0; i < nonlinear.size(); ++i) nonlinear[i] = static_cast<int>(i);
     return nonlinear;
   }
-
   template <typename T>
   void operator()(const T* z, T* out) const {
-    const int n = model_->dof();
-    const int offset = separate_ ? n : 0;
-    using ConstMap = Eigen::Map<const VectorX<T>>;
     const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
+    const Vector2<T> p = PointPosition<T>(
+        *model_, internal::ExpandChain(*chain_, model_->dof(), z), point.body,
+        point.position);
     const Eigen::Vector2d normal = FloorNormal(model_->floor());
-    const Eigen::Vector2d tangent = FloorTangent(model_->floor());
-    const Vector2<T> p =
-        PointPosition<T>(*model_, ConstMap(z, n), point.body, point.position);
     const T gap = FromDouble<T>(normal.x()) * p.x() +
                   FromDouble<T>(normal.y()) *
                       (p.y() - FromDouble<T>(model_->floor().height));
+    const T& force = z[chain_->size()];
+    out[0] = output_ == PairOutput::kFactors ? gap : gap * force;
+  }
+
+ private:
+  const MultibodyModel* model_;
+  int contact_;
+  PairOutput output_;
+  const std::vector<int>* chain_;
+};
+
+// Friction pairs. Inputs [q (chain), v (chain), variables]:
+//   slip:    [lambda_perp, lambda_par+, lambda_par-, gamma], pairs
+//            (mu lambda_perp - lambda_par+ - lambda_par-, gamma),
+//            (gamma + v_t, lambda_par+), (gamma - v_t, lambda_par-);
+//   no slip: [lambda_perp, lambda_par], no pairs, factors
+//            mu lambda_perp - lambda_par >= 0, mu lambda_perp + lambda_par
+//            >= 0 and the sticking product lambda_perp v_t (= 0).
+class FrictionPairs {
+ public:
+  FrictionPairs(const MultibodyModel* model, int contact, bool slip,
+                PairOutput output)
+      : model_(model),
+        contact_(contact),
+        slip_(slip),
+        output_(output),
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+  const std::vector<int>& chain() const { return *chain_; }
+  int variables() const { return slip_ ? 4 : 2; }
+  int input_size() const {
+    return 2 * static_cast<int>(chain_->size()) + variables();
+  }
+  int pair_count() const { return slip_ ? 3 : 0; }
+  int output_size() const {
+    if (output_ == PairOutput::kProductSum) return 1;
+    return slip_ ? 3 : (output_ == PairOutput::kFactors ? 3 : 0);
+  }
+  // q and v enter nonlinearly; gamma (slip) or the forces (no slip) enter
+  // bilinearly with the other variables.
+  std::vector<int> NonlinearInputs() const {
+    const int m = static_cast<int>(chain_->size());
+    std::vector<int> nonlinear;
+    for (int i = 0; i < 2 * m; ++i) nonlinear.push_back(i);
+    if (slip_) {
+      nonlinear.push_back(2 * m + 3);  // gamma
+    } else {
+      nonlinear.push_back(2 * m);  // lambda_perp
+    }
+    return nonlinear;
+  }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const int n = model_->dof();
+    const int m = static_cast<int>(chain_->size());
+    const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
     const Vector2<T> velocity =
-        PointJacobian<T>(*model_, ConstMap(z + offset, n), point.body,
-                         point.position) *
-        ConstMap(z + offset + n, n);
+        PointJacobian<T>(*model_, internal::ExpandChain(*chain_, n, z),
+                         point.body, point.position) *
+        internal::ExpandChain(*chain_, n, z + m);
+    const Eigen::Vector2d tangent = FloorTangent(model_->floor());
     const T slip = FromDouble<T>(tangent.x()) * velocity.x() +
                    FromDouble<T>(tangent.y()) * velocity.y();
-    const T* vars = z + offset + 2 * n;
+    const T* vars = z + 2 * m;
     const T mu = FromDouble<T>(model_->friction());
-    T a[4], b[4];
-    a[0] = gap;
-    b[0] = vars[0];
-    if (slip_) {
-      a[1] = mu * vars[0] - vars[1] - vars[2];
-      b[1] = vars[3];
-      a[2] = vars[3] + slip;
-      b[2] = vars[1];
-      a[3] = vars[3] - slip;
-      b[3] = vars[2];
-    }
-    const int pairs = pair_count();
-    switch (output_) {
-      case Output::kFactors:
-        for (int i = 0; i < pairs; ++i) out[i] = a[i];
-        if (!slip_) {
-          out[1] = mu * vars[0] - vars[1];
-          out[2] = mu * vars[0] + vars[1];
-          out[3] = vars[0] * slip;
-        }
-        break;
-      case Output::kProducts:
-        for (int i = 0; i < pairs; ++i) out[i] = a[i] * b[i];
-        break;
-      case Output::kProductSum: {
-        T sum = FromDouble<T>(0.0);
-        for (int i = 0; i < pairs; ++i) sum += a[i] * b[i];
-        out[0] = sum;
-        break;
+    if (!slip_) {
+      if (output_ == PairOutput::kFactors) {
+        out[0] = mu * vars[0] - vars[1];
+        out[1] = mu * vars[0] + vars[1];
+        out[2] = vars[0] * slip;
+      } else if (output_ == PairOutput::kProductSum) {
+        out[0] = FromDouble<T>(0.0);
       }
+      return;
+    }
+    const T a[3] = {mu * vars[0] - vars[1] - vars[2], vars[3] + slip,
+                    vars[3] - slip};
+    const T b[3] = {vars[3], vars[1], vars[2]};
+    switch (output_) {
+      case PairOutput::kFactors:
+        for (int i = 0; i < 3; ++i) out[i] = a[i];
+        break;
+      case PairOutput::kProducts:
+        for (int i = 0; i < 3; ++i) out[i] = a[i] * b[i];
+        break;
+      case PairOutput::kProductSum:
+        out[0] = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        break;
     }
   }
 
@@ -150,8 +178,8 @@ class ContactPointPairs {
   const MultibodyModel* model_;
   int contact_;
   bool slip_;
-  bool separate_;
-  Output output_;
+  PairOutput output_;
+  const std::vector<int>* chain_;
 };
 
 // The gap phi(q) >= 0 of the enabled contacts at a point that carries no

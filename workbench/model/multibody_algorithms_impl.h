@@ -85,6 +85,43 @@ void ComputeBodyPoses(const MultibodyModel& model,
   }
 }
 
+// World poses of the bodies on the chain of `body` only (the others are
+// left unset): what a point fixed in `body` needs.
+template <typename T>
+void ComputeChainPoses(const MultibodyModel& model,
+                       const Eigen::Ref<const VectorX<T>>& q, int body,
+                       std::vector<BodyPose<T>>* poses) {
+  poses->resize(model.bodies().size());
+  for (int b : model.chain(body)) {
+    const MultibodyModel::Body& link = model.bodies()[b];
+    BodyPose<T> parent{Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)),
+                       FromDouble<T>(0)};
+    if (link.parent >= 0) parent = (*poses)[link.parent];
+    BodyPose<T>& pose = (*poses)[b];
+    const int i = link.first_coordinate;
+    const Vector2<T> d = Rotation(parent.angle) * Cast<T>(link.joint_offset);
+    switch (link.joint_type) {
+      case JointType::kFloating:
+        pose.origin = parent.origin + d + Vector2<T>(q[i], q[i + 1]);
+        pose.angle = parent.angle + FromDouble<T>(link.angle_offset) + q[i + 2];
+        break;
+      case JointType::kRevolute:
+        pose.origin = parent.origin + d;
+        pose.angle = parent.angle + FromDouble<T>(link.angle_offset) + q[i];
+        break;
+      case JointType::kPrismatic:
+        pose.origin = parent.origin + d +
+                      Rotation(parent.angle) * Cast<T>(link.axis) * q[i];
+        pose.angle = parent.angle + FromDouble<T>(link.angle_offset);
+        break;
+      case JointType::kFixed:
+        pose.origin = parent.origin + d;
+        pose.angle = parent.angle + FromDouble<T>(link.angle_offset);
+        break;
+    }
+  }
+}
+
 // Jacobian of a world point p attached to `body`, given the body poses.
 template <typename T>
 Eigen::Matrix<T, 2, Eigen::Dynamic> PointJacobianFromPoses(
@@ -199,7 +236,7 @@ Vector2<T> PointPosition(const MultibodyModel& model,
                          const Eigen::Ref<const VectorX<T>>& q, int body,
                          const Eigen::Vector2d& local) {
   std::vector<internal::BodyPose<T>> poses;
-  internal::ComputeBodyPoses<T>(model, q, &poses);
+  internal::ComputeChainPoses<T>(model, q, body, &poses);
   return internal::PointFromPoses(poses, body, local);
 }
 
@@ -208,7 +245,7 @@ Eigen::Matrix<T, 2, Eigen::Dynamic> PointJacobian(
     const MultibodyModel& model, const Eigen::Ref<const VectorX<T>>& q,
     int body, const Eigen::Vector2d& local) {
   std::vector<internal::BodyPose<T>> poses;
-  internal::ComputeBodyPoses<T>(model, q, &poses);
+  internal::ComputeChainPoses<T>(model, q, body, &poses);
   return internal::PointJacobianFromPoses<T>(
       model, poses, body, internal::PointFromPoses(poses, body, local));
 }

@@ -1,5 +1,6 @@
 #include "workbench/model/multibody_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -215,6 +216,21 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
     }
     body_index.emplace(s.name, body_id);
     bodies_.push_back(body);
+  }
+  for (int b = 0; b < static_cast<int>(bodies_.size()); ++b) {
+    std::vector<int> chain;
+    std::vector<int> coordinates;
+    for (int k = b; k >= 0; k = bodies_[k].parent) {
+      chain.insert(chain.begin(), k);
+      const int first = bodies_[k].first_coordinate;
+      const int count = bodies_[k].joint_type == JointType::kFloating ? 3
+                        : bodies_[k].joint_type == JointType::kFixed  ? 0
+                                                                      : 1;
+      for (int i = 0; i < count; ++i) coordinates.push_back(first + i);
+    }
+    std::sort(coordinates.begin(), coordinates.end());
+    chains_.push_back(chain);
+    chain_coordinates_.push_back(coordinates);
   }
   if (coordinates_.empty()) {
     ThrowInputError(file, 0, "body",

@@ -83,6 +83,14 @@ class MultibodyModel {
 
   double total_mass() const;  // kg
 
+  // Bodies from the root to `body` (its ancestors and itself), and the
+  // coordinates that move it (sorted): a point fixed in `body` depends on
+  // these coordinates only.
+  const std::vector<int>& chain(int body) const { return chains_[body]; }
+  const std::vector<int>& chain_coordinates(int body) const {
+    return chain_coordinates_[body];
+  }
+
   // Index lookups; -1 when absent.
   int FindBody(const std::string& name) const;
   int FindCoordinate(const std::string& name) const;
@@ -118,6 +126,8 @@ class MultibodyModel {
   std::vector<ContactPoint> contacts_;
   std::vector<Pose> poses_;
   std::vector<int> actuated_;
+  std::vector<std::vector<int>> chains_;
+  std::vector<std::vector<int>> chain_coordinates_;
 };
 
 }  // namespace workbench

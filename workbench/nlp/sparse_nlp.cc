@@ -132,7 +132,7 @@ void SparseNlp::AddObjectiveTerm(std::shared_ptr<const NlpFunction> function,
                                  std::string group) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
   Block block{std::move(function), std::move(variables), -1, weight,
-              std::move(group)};
+              std::move(group), {}};
   CheckBlock(block);
   if (block.function->output_size() != 1) {
     throw std::invalid_argument("objective term '" + block.function->name() +
@@ -147,7 +147,7 @@ int SparseNlp::AddConstraint(std::shared_ptr<const NlpFunction> function,
                              const Eigen::VectorXd& upper, std::string group) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
   Block block{std::move(function), std::move(variables), num_constraints(),
-              1.0, std::move(group)};
+              1.0, std::move(group), {}};
   CheckBlock(block);
   const int m = block.function->output_size();
   if (lower.size() != m || upper.size() != m) {
@@ -167,13 +167,33 @@ void SparseNlp::AddConstraintTerm(int first_row,
                                   std::vector<int> variables) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
   Block block{std::move(function), std::move(variables), first_row, 1.0,
-              "term"};
+              "term", {}};
   CheckBlock(block);
   if (first_row < 0 ||
       first_row + block.function->output_size() > num_constraints()) {
     throw std::invalid_argument("constraint term '" + block.function->name() +
                                 "' adds into rows that do not exist");
   }
+  constraints_.push_back(std::move(block));
+}
+
+void SparseNlp::AddConstraintTerm(std::vector<int> rows,
+                                  std::shared_ptr<const NlpFunction> function,
+                                  std::vector<int> variables) {
+  if (finalized_) throw std::logic_error("SparseNlp: already finalized");
+  if (static_cast<int>(rows.size()) != function->output_size()) {
+    throw std::invalid_argument("constraint term '" + function->name() +
+                                "': one row per output expected");
+  }
+  for (int r : rows) {
+    if (r < 0 || r >= num_constraints()) {
+      throw std::invalid_argument("constraint term '" + function->name() +
+                                  "' adds into rows that do not exist");
+    }
+  }
+  Block block{std::move(function), std::move(variables), -1, 1.0, "term",
+              std::move(rows)};
+  CheckBlock(block);
   constraints_.push_back(std::move(block));
 }
 
@@ -210,12 +230,12 @@ SparseNlp::BlockStructure SparseNlp::BuildStructure(
       for (int i = 0; i < f.input_size(); ++i) {
         if (!f.DependsOn(r, i)) continue;
         const long long key =
-            static_cast<long long>(block.first_row + r) * num_variables() +
+            static_cast<long long>(Row(block, r)) * num_variables() +
             block.variables[i];
         auto [it, inserted] =
             jacobian_index->emplace(key, static_cast<int>(jac_rows_.size()));
         if (inserted) {
-          jac_rows_.push_back(block.first_row + r);
+          jac_rows_.push_back(Row(block, r));
           jac_cols_.push_back(block.variables[i]);
         }
         s.jacobian.push_back({r, i, it->second});
@@ -311,7 +331,7 @@ void SparseNlp::Constraints(const double* x, double* c) const {
     const Eigen::VectorXd z = Gather(x, block.variables);
     out.resize(block.function->output_size());
     block.function->Evaluate(z.data(), out.data());
-    for (int r = 0; r < out.size(); ++r) c[block.first_row + r] += out[r];
+    for (int r = 0; r < out.size(); ++r) c[Row(block, r)] += out[r];
   }
 }
 
@@ -345,11 +365,12 @@ void SparseNlp::HessianValues(const double* x, double sigma, const double* y,
     accumulate(objective_[b], objective_structure_[b],
                Eigen::VectorXd::Constant(1, sigma * objective_[b].weight));
   }
+  Eigen::VectorXd weights;
   for (size_t b = 0; b < constraints_.size(); ++b) {
     const Block& block = constraints_[b];
-    accumulate(block, constraint_structure_[b],
-               Eigen::Map<const Eigen::VectorXd>(
-                   y + block.first_row, block.function->output_size()));
+    weights.resize(block.function->output_size());
+    for (int r = 0; r < weights.size(); ++r) weights[r] = y[Row(block, r)];
+    accumulate(block, constraint_structure_[b], weights);
   }
 }
 

@@ -31,6 +31,7 @@ class SparseNlp {
     int first_row = -1;          // constraints only
     double weight = 1.0;         // objective terms only
     std::string group;           // label for reports, e.g. "defect"
+    std::vector<int> rows;       // explicit rows of a term (else contiguous)
   };
 
   // Adds `count` variables with common bounds and initial value; returns the
@@ -51,6 +52,10 @@ class SparseNlp {
   // terms with their own variables, so each term's derivatives cost only
   // its own inputs (e.g. the contact forces of each point separately).
   void AddConstraintTerm(int first_row,
+                         std::shared_ptr<const NlpFunction> function,
+                         std::vector<int> variables);
+  // The same into arbitrary existing rows, one per output.
+  void AddConstraintTerm(std::vector<int> rows,
                          std::shared_ptr<const NlpFunction> function,
                          std::vector<int> variables);
 
@@ -100,6 +105,9 @@ class SparseNlp {
   };
 
   void CheckBlock(const Block& block) const;
+  static int Row(const Block& block, int output) {
+    return block.rows.empty() ? block.first_row + output : block.rows[output];
+  }
   BlockStructure BuildStructure(
       const Block& block, bool is_constraint,
       std::vector<long long>* hessian_keys,

@@ -193,7 +193,9 @@ struct InverseDynamicsTerm {
 };
 
 // -J_c(q)^T s (n lambda_perp + t lambda_par) of one contact point, the
-// forces a weighted sum of one or two points' variables.
+// forces a weighted sum of one or two points' variables. Inputs and outputs
+// are the coordinates of the contact body's chain only (J_c is zero on the
+// others).
 struct ContactForceTerm {
   const MultibodyModel* model;
   int contact;
@@ -203,11 +205,15 @@ struct ContactForceTerm {
   template <typename T>
   void operator()(const T* z, T* out) const {
     const int n = model->dof();
-    const Eigen::Map<const VectorX<T>> q(z, n);
+    const MultibodyModel::ContactPoint& point = model->contacts()[contact];
+    const std::vector<int>& chain = model->chain_coordinates(point.body);
+    const int m = static_cast<int>(chain.size());
+    VectorX<T> q = VectorX<T>::Constant(n, FromDouble<T>(0.0));
+    for (int k = 0; k < m; ++k) q[chain[k]] = z[k];
     const int width = slip ? 3 : 2;
     T normal = FromDouble<T>(0.0), tangential = FromDouble<T>(0.0);
     for (size_t k = 0; k < weights.size(); ++k) {
-      const T* vars = z + n + width * k;
+      const T* vars = z + m + width * k;
       const T w = FromDouble<T>(weights[k] * force_scale);
       normal += w * vars[0];
       tangential += slip ? w * (vars[1] - vars[2]) : w * vars[1];
@@ -217,11 +223,10 @@ struct ContactForceTerm {
     const Vector2<T> force(
         FromDouble<T>(nd.x()) * normal + FromDouble<T>(td.x()) * tangential,
         FromDouble<T>(nd.y()) * normal + FromDouble<T>(td.y()) * tangential);
-    const MultibodyModel::ContactPoint& point = model->contacts()[contact];
     const VectorX<T> generalized =
         PointJacobian<T>(*model, q, point.body, point.position).transpose() *
         force;
-    for (int i = 0; i < n; ++i) out[i] = -generalized[i];
+    for (int k = 0; k < m; ++k) out[k] = -generalized[chain[k]];
   }
 };
 
@@ -670,16 +675,24 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const bool slip = options_.contact.slip;
   const int width = slip ? 3 : 2;
   for (int e = 0; e < ne; ++e) {
-    ContactForceTerm term{mb, enabled_[e], slip, force_scale_, {}};
-    std::vector<int> term_vars = Range(p.x, n);
+    const int c = enabled_[e];
+    const std::vector<int>& chain =
+        mb->chain_coordinates(mb->contacts()[c].body);
+    const int m = static_cast<int>(chain.size());
+    ContactForceTerm term{mb, c, slip, force_scale_, {}};
+    std::vector<int> term_vars, rows;
+    for (int k : chain) {
+      term_vars.push_back(p.x + k);
+      rows.push_back(row + k);
+    }
     for (const auto& [first, weight] : sources) {
       term.weights.push_back(weight);
       for (int j = 0; j < width; ++j) term_vars.push_back(first + j * ne + e);
     }
     nlp_.AddConstraintTerm(
-        row,
-        Wrap("contact_force", static_cast<int>(term_vars.size()), n, term,
-             Range(0, n)),
+        rows,
+        Wrap("contact_force", static_cast<int>(term_vars.size()), m, term,
+             Range(0, m)),
         term_vars);
   }
 }
@@ -766,6 +779,44 @@ void Transcription::AddDefects() {
   }
 }
 
+namespace {
+
+// Adds one pair block: factors a_i >= 0 (sticking extras within
+// +-epsilon) and either the products a_i b_i <= epsilon or, for the
+// penalty strategy, their sum in the objective.
+template <typename Pair>
+void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
+                   const Pair& factors, const Pair& products, const Pair& sum,
+                   const std::vector<int>& vars, double epsilon,
+                   bool sticking_extras) {
+  const int inputs = factors.input_size();
+  const int outputs = factors.output_size();
+  Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
+  Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
+  if (sticking_extras) {
+    lo[2] = -epsilon;  // -eps <= lambda_perp v_t <= eps
+    hi[2] = epsilon;
+  }
+  nlp->AddConstraint(Wrap("contact_factors", inputs, outputs, factors,
+                          factors.NonlinearInputs()),
+                     vars, lo, hi, "contact");
+  const int pairs = products.pair_count();
+  if (pairs == 0) return;
+  if (opt.strategy == ComplementarityStrategy::kPenalty) {
+    nlp->AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum,
+                               sum.NonlinearInputs()),
+                          vars, opt.penalty_weight, "penalty");
+  } else {
+    nlp->AddConstraint(Wrap("complementarity", inputs, pairs, products,
+                            products.NonlinearInputs()),
+                       vars, Eigen::VectorXd::Constant(pairs, -kInfinity),
+                       Eigen::VectorXd::Constant(pairs, epsilon),
+                       "complementarity");
+  }
+}
+
+}  // namespace
+
 void Transcription::AddContacts() {
   const MultibodyModel* mb = model_->multibody();
   if (mb == nullptr || enabled_.empty()) return;
@@ -789,41 +840,34 @@ void Transcription::AddContacts() {
     gap_covered[gap_point] = true;
     for (int e = 0; e < ne; ++e) {
       const int c = enabled_[e];
-      std::vector<int> vars;
-      if (shifted) Append(&vars, Range(points_[gap_point].x, n));
-      Append(&vars, Range(pt.x, 2 * n));
+      const std::vector<int>& chain =
+          mb->chain_coordinates(mb->contacts()[c].body);
+      auto chain_vars = [&](int first) {
+        std::vector<int> v;
+        for (int i : chain) v.push_back(first + i);
+        return v;
+      };
+      // Normal pair: phi(q') _|_ lambda_perp.
+      std::vector<int> normal_vars = chain_vars(points_[gap_point].x);
+      normal_vars.push_back(pt.contact + e);
+      AddPairBlocks(&nlp_, opt, NormalPair(mb, c, PairOutput::kFactors),
+              NormalPair(mb, c, PairOutput::kProducts),
+              NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
+              epsilon, false);
+      contact_blocks_.push_back({normal_vars, c, true});
+      // Friction pairs at (q, v).
+      std::vector<int> friction_vars = chain_vars(pt.x);
+      Append(&friction_vars, chain_vars(pt.x + n));
       const int per_contact = opt.slip ? 4 : 2;
-      for (int j = 0; j < per_contact; ++j) vars.push_back(pt.contact + j * ne + e);
-      using Pairs = ContactPointPairs;
-      const Pairs factors(mb, c, opt.slip, shifted, Pairs::Output::kFactors);
-      const int inputs = factors.input_size();
-      const int pairs = factors.pair_count();
-      const int outputs = factors.output_size();
-      Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
-      Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
-      if (!opt.slip) {
-        // Sticking: -eps <= lambda_perp v_t <= eps.
-        lo[pairs + 2] = -epsilon;
-        hi[pairs + 2] = epsilon;
+      for (int j = 0; j < per_contact; ++j) {
+        friction_vars.push_back(pt.contact + j * ne + e);
       }
-      nlp_.AddConstraint(Wrap("contact_factors", inputs, outputs, factors,
-                              factors.NonlinearInputs()),
-                         vars, lo, hi, "contact");
-      contact_blocks_.push_back({vars, shifted, c});
-      if (opt.strategy == ComplementarityStrategy::kPenalty) {
-        const Pairs sum(mb, c, opt.slip, shifted, Pairs::Output::kProductSum);
-        nlp_.AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum,
-                                   sum.NonlinearInputs()),
-                              vars, opt.penalty_weight, "penalty");
-      } else {
-        const Pairs products(mb, c, opt.slip, shifted,
-                             Pairs::Output::kProducts);
-        nlp_.AddConstraint(Wrap("complementarity", inputs, pairs, products,
-                                products.NonlinearInputs()),
-                           vars, Eigen::VectorXd::Constant(pairs, -kInfinity),
-                           Eigen::VectorXd::Constant(pairs, epsilon),
-                           "complementarity");
-      }
+      AddPairBlocks(&nlp_, opt,
+                    FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
+              FrictionPairs(mb, c, opt.slip, PairOutput::kProducts),
+              FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
+              friction_vars, epsilon, !opt.slip);
+      contact_blocks_.push_back({friction_vars, c, false});
     }
   }
   // phi(q) >= 0 wherever no complementarity block covers the gap.
@@ -1071,31 +1115,27 @@ Transcription::ComplementarityReport Transcription::Complementarity(
   const MultibodyModel* mb = model_->multibody();
   if (mb == nullptr) return report;
   const bool slip = options_.contact.slip;
-  using Pairs = ContactPointPairs;
   for (const ContactBlock& block : contact_blocks_) {
     Eigen::VectorXd zl(block.vars.size());
     for (size_t i = 0; i < block.vars.size(); ++i) zl[i] = z[block.vars[i]];
-    const Pairs products(mb, block.contact, slip, block.shifted,
-                         Pairs::Output::kProducts);
-    Eigen::VectorXd out(products.output_size());
-    products(zl.data(), out.data());
-    for (int i = 0; i < out.size(); ++i) {
+    Eigen::VectorXd out(3);
+    if (block.normal) {
+      NormalPair(mb, block.contact, PairOutput::kProducts)(zl.data(),
+                                                           out.data());
+      const double scaled = std::abs(out[0]);
+      report.max_scaled = std::max(report.max_scaled, scaled);
+      report.normal = std::max(report.normal, scaled * force_scale_);
+      continue;
+    }
+    // Friction: the products (slip) or the sticking product (no slip).
+    const FrictionPairs pairs(mb, block.contact, slip,
+                              slip ? PairOutput::kProducts
+                                   : PairOutput::kFactors);
+    pairs(zl.data(), out.data());
+    for (int i = slip ? 0 : 2; i < 3; ++i) {
       const double scaled = std::abs(out[i]);
       report.max_scaled = std::max(report.max_scaled, scaled);
-      if (i == 0) {
-        report.normal = std::max(report.normal, scaled * force_scale_);
-      } else {
-        report.friction = std::max(report.friction, scaled * force_scale_);
-      }
-    }
-    if (!slip) {
-      const Pairs factors(mb, block.contact, slip, block.shifted,
-                          Pairs::Output::kFactors);
-      Eigen::VectorXd f(factors.output_size());
-      factors(zl.data(), f.data());
-      const double stick = std::abs(f[factors.pair_count() + 2]);
-      report.max_scaled = std::max(report.max_scaled, stick);
-      report.friction = std::max(report.friction, stick * force_scale_);
+      report.friction = std::max(report.friction, scaled * force_scale_);
     }
   }
   return report;

@@ -117,8 +117,8 @@ class Transcription {
   int nx_ = 0, nq_ = 0, nu_ = 0, na_ = 0;
   struct ContactBlock {
     std::vector<int> vars;
-    bool shifted;
     int contact;
+    bool normal;  // the normal pair, else the friction pairs
   };
   std::vector<ContactBlock> contact_blocks_;
 };
