@@ -1,9 +1,9 @@
 // The nestable dual number against closed-form first and second derivatives.
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "workbench/autodiff/scalar_types.h"
 

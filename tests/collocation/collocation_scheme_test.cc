@@ -2,13 +2,13 @@
 // defects vanish, interpolants reproduce, quadrature integrates, up to the
 // polynomial degree the scheme's construction guarantees (Appendix B).
 
-#include <cmath>
-#include <functional>
-#include <string>
+#include "workbench/collocation/collocation_scheme.h"
 
 #include <gtest/gtest.h>
 
-#include "workbench/collocation/collocation_scheme.h"
+#include <cmath>
+#include <functional>
+#include <string>
 
 namespace workbench {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 struct SchemeCase {
   std::string name;
   int degree;
-  int defect_exact;      // x (or q) polynomial degree the defects satisfy
+  int defect_exact;         // x (or q) polynomial degree the defects satisfy
   int interpolation_exact;  // x (or q) degree the interpolant reproduces
   int quadrature_exact;     // polynomial degree the quadrature integrates
 };
@@ -45,8 +45,8 @@ constexpr double kH = 0.7;      // s, segment length
 
 // Applies a combination to a polynomial trajectory on the segment: X is the
 // `base`-th derivative of p, Xdot the next one, A the one after.
-double Apply(const PointCombination& c, const std::vector<CollocationPoint>& pts,
-             int degree, int base) {
+double Apply(const PointCombination& c,
+             const std::vector<CollocationPoint>& pts, int degree, int base) {
   double sum = 0.0;
   for (size_t i = 0; i < pts.size(); ++i) {
     const double t = kStart + kH * pts[i].tau;
@@ -95,8 +95,8 @@ TEST_P(CollocationSchemeTest, DefectsVanishOnExactPolynomials) {
   double largest = 0.0;
   for (const DefectEquation& d : scheme_->Defects(degree_)) {
     const int base = d.rows == DefectRows::kVelocity ? 1 : 0;
-    largest = std::max(largest,
-                       std::abs(Apply(d.combination, points_, p + 1, base)));
+    largest =
+        std::max(largest, std::abs(Apply(d.combination, points_, p + 1, base)));
   }
   EXPECT_GT(largest, 1e-6);
 }
@@ -122,7 +122,7 @@ TEST_P(CollocationSchemeTest, DerivedStatesReproduceExactPolynomials) {
     if (points_[i].has_state) continue;
     const PointCombination c = scheme_->DerivedState(i, degree_);
     EXPECT_CLOSE(Apply(c, points_, p, 0),
-                Poly(p, kStart + kH * points_[i].tau, 0));
+                 Poly(p, kStart + kH * points_[i].tau, 0));
   }
 }
 

@@ -1,14 +1,15 @@
 // The DynamicsModel interface: the multibody adapter and the functor model
 // evaluate the same state equation with every scalar type.
 
-#include <random>
+#include "workbench/model/dynamics_model.h"
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
 #include "workbench/model/double_integrator.h"
-#include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 
@@ -36,11 +37,11 @@ TEST(MultibodyDynamicsTest, StateDerivativeIsVelocityAndForwardDynamics) {
   Eigen::VectorXd xdot;
   dynamics.StateDerivative(x, u, lambda, &xdot);
   EXPECT_EQ(xdot.head(9), qd);
-  EXPECT_LE((xdot.tail(9) -
-             ForwardDynamics<double>(*multibody, q, qd, u, lambda))
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-12);
+  EXPECT_LE(
+      (xdot.tail(9) - ForwardDynamics<double>(*multibody, q, qd, u, lambda))
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-12);
   // The Jet1 instantiation agrees in value with the double one.
   VectorX<Jet1> xj = x.cast<Jet1>(), uj = u.cast<Jet1>(),
                 lj = lambda.cast<Jet1>();

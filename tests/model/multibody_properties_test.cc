@@ -2,19 +2,20 @@
 // agreement between independent roads to the same quantity, for every
 // shipped model and for a model using every joint type.
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
 
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
-
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
+#include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/model/multibody_algorithms_impl.h"
-#include "workbench/model/model_file.h"
 
 namespace workbench {
 namespace {
@@ -25,7 +26,14 @@ using testing::RandomConfiguration;
 using testing::RandomVector;
 using testing::RelativeDifference;
 
-constexpr int kSamples = 25;  // random states per model and property
+constexpr int kSamples = 25;
+
+// A measured figure for the test report, in scientific notation.
+std::string Sci(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
+  return buffer;
+}  // random states per model and property
 
 CoordinateSpec Coordinate(const std::string& name, bool actuated) {
   CoordinateSpec c;
@@ -100,6 +108,7 @@ class MultibodyPropertiesTest : public ::testing::TestWithParam<std::string> {
 
   std::shared_ptr<const MultibodyModel> model_;
   std::mt19937 rng_{20261213};
+  double worst_bias_ = 0.0;
 };
 
 // A.0.1 and A.0.2: M = M^T and M > 0.
@@ -109,16 +118,17 @@ TEST_P(MultibodyPropertiesTest, MassMatrixIsSymmetricPositiveDefinite) {
   for (int s = 0; s < kSamples; ++s) {
     const Eigen::VectorXd q = RandomConfiguration(model(), &rng_);
     const Eigen::MatrixXd m = MassMatrix<double>(model(), q);
-    worst_asymmetry = std::max(
-        worst_asymmetry, (m - m.transpose()).cwiseAbs().maxCoeff() /
-                             m.cwiseAbs().maxCoeff());
+    worst_asymmetry =
+        std::max(worst_asymmetry, (m - m.transpose()).cwiseAbs().maxCoeff() /
+                                      m.cwiseAbs().maxCoeff());
     const Eigen::VectorXd eig =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues();
     smallest_ratio = std::min(smallest_ratio, eig.minCoeff() / eig.maxCoeff());
   }
   EXPECT_LE(worst_asymmetry, 1e-14);
   EXPECT_GT(smallest_ratio, 1e-9);
-  RecordProperty("max_relative_asymmetry", std::to_string(worst_asymmetry));
+  RecordProperty("min_eigenvalue_ratio", Sci(smallest_ratio));
+  RecordProperty("max_relative_asymmetry", Sci(worst_asymmetry));
 }
 
 // A.0.3, A.0.4, A.0.5: with the Christoffel C, C != C^T in general while
@@ -141,13 +151,15 @@ TEST_P(MultibodyPropertiesTest, MdotMinusTwoCIsSkewSymmetric) {
     const Eigen::VectorXd x = RandomVector(n(), 1.0, &rng_);
     worst_form = std::max(worst_form, std::abs(x.dot(skew * x)) / scale);
     if (c.cwiseAbs().maxCoeff() > 0.0) {
-      least_asymmetry = std::min(least_asymmetry,
-                                 (c - c.transpose()).cwiseAbs().maxCoeff() /
-                                     c.cwiseAbs().maxCoeff());
+      least_asymmetry =
+          std::min(least_asymmetry, (c - c.transpose()).cwiseAbs().maxCoeff() /
+                                        c.cwiseAbs().maxCoeff());
     }
   }
   EXPECT_LE(worst_skew, 1e-12);
   EXPECT_LE(worst_form, 1e-12);
+  RecordProperty("max_skew_residual", Sci(worst_skew));
+  RecordProperty("max_quadratic_form", Sci(worst_form));
   if (n() > 1) {
     EXPECT_GT(least_asymmetry, 1e-3);  // A.0.3
   }
@@ -176,10 +188,12 @@ TEST_P(MultibodyPropertiesTest, ChristoffelBiasMatchesNewtonEuler) {
     const Eigen::VectorXd qd = RandomVector(n(), 2.0, &rng_);
     const Eigen::VectorXd christoffel =
         CoriolisMatrix(model(), q, qd) * qd + GravityForces<double>(model(), q);
-    EXPECT_LE(RelativeDifference(BiasForces<double>(model(), q, qd),
-                                 christoffel),
-              1e-10);
+    const double diff =
+        RelativeDifference(BiasForces<double>(model(), q, qd), christoffel);
+    EXPECT_LE(diff, 1e-10);
+    worst_bias_ = std::max(worst_bias_, diff);
   }
+  RecordProperty("christoffel_vs_rnea", Sci(worst_bias_));
 }
 
 // RNEA(q, qd, qdd) - RNEA(q, qd, 0) = M(q) qdd (recursive road versus the
@@ -212,9 +226,9 @@ TEST_P(MultibodyPropertiesTest, EnergiesMatchMassMatrixAndGravity) {
           return v;
         },
         q);
-    EXPECT_LE(RelativeDifference(dv.transpose(),
-                                 GravityForces<double>(model(), q)),
-              1e-11);
+    EXPECT_LE(
+        RelativeDifference(dv.transpose(), GravityForces<double>(model(), q)),
+        1e-11);
   }
 }
 
@@ -239,6 +253,7 @@ TEST_P(MultibodyPropertiesTest, ForwardThenInverseDynamicsIsIdentity) {
                                 std::max(1.0, forces.cwiseAbs().maxCoeff()));
   }
   EXPECT_LE(worst, 1e-9);
+  RecordProperty("forward_inverse_residual", Sci(worst));
 }
 
 // Contact kinematics: J_perp = d(phi)/dq (Jet) and J_par qd = slip velocity;
@@ -268,8 +283,8 @@ TEST_P(MultibodyPropertiesTest, ContactKinematicsAreConsistent) {
       const Eigen::Matrix2Xd jp =
           PointJacobian<double>(model(), q, point.body, point.position);
       EXPECT_LE(RelativeDifference(jp * qd, velocities.col(k)), 1e-12);
-      point_power += (normal * lambda[k] + tangent * lambda[c + k])
-                         .dot(velocities.col(k));
+      point_power +=
+          (normal * lambda[k] + tangent * lambda[c + k]).dot(velocities.col(k));
     }
     const double generalized_power =
         ContactGeneralizedForce<double>(model(), q, lambda).dot(qd);
@@ -325,8 +340,8 @@ TEST_P(MultibodyPropertiesTest, JetDerivativesMatchFiniteDifferences) {
   }
   EXPECT_LE(worst_forward, 1e-6);
   EXPECT_LE(worst_kinematics, 1e-7);
-  RecordProperty("forward_dynamics_fd_rel", std::to_string(worst_forward));
-  RecordProperty("contact_kinematics_fd_rel", std::to_string(worst_kinematics));
+  RecordProperty("forward_dynamics_fd_rel", Sci(worst_forward));
+  RecordProperty("contact_kinematics_fd_rel", Sci(worst_kinematics));
 }
 
 // Second derivatives from the nested dual type Jet2: the Hessian of
@@ -407,10 +422,9 @@ TEST(WalkerModelTest, StandingPoseGeometry) {
   const Eigen::Matrix2Xd p = ContactPositions<double>(*model, standing->q);
   const int ankle = model->FindContact("ankle_r");
   EXPECT_NEAR(p(0, model->FindContact("toe_r")) - p(0, ankle), 0.1467, 1e-12);
-  EXPECT_NEAR(p(0, model->FindContact("heel_r")) - p(0, ankle), -0.0583,
-              1e-12);
-  EXPECT_NEAR(model->total_mass(),
-              70.9819 + 2 * (12.11 + 7.0238 + 1.8762), 1e-9);
+  EXPECT_NEAR(p(0, model->FindContact("heel_r")) - p(0, ankle), -0.0583, 1e-12);
+  EXPECT_NEAR(model->total_mass(), 70.9819 + 2 * (12.11 + 7.0238 + 1.8762),
+              1e-9);
   // Effort limits of Table 4.1, in control order hip, knee, ankle (x2).
   const Eigen::VectorXd effort = model->EffortLimit();
   EXPECT_DOUBLE_EQ(effort[0], 100.0);

@@ -1,16 +1,17 @@
 // SparseNlp's assembled derivatives against finite differences, and an
 // Ipopt solve of a problem with a published optimum.
 
-#include <cmath>
-#include <random>
+#include "workbench/nlp/sparse_nlp.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
 #include "workbench/common/input_error.h"
 #include "workbench/nlp/ipopt_solver.h"
-#include "workbench/nlp/sparse_nlp.h"
 
 namespace workbench {
 namespace {
@@ -65,8 +66,8 @@ SparseNlp MakeMixedProblem() {
 Eigen::MatrixXd DenseJacobian(const SparseNlp& nlp, const Eigen::VectorXd& x) {
   std::vector<double> values(nlp.jacobian_rows().size());
   nlp.JacobianValues(x.data(), values.data());
-  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(nlp.num_constraints(),
-                                              nlp.num_variables());
+  Eigen::MatrixXd jac =
+      Eigen::MatrixXd::Zero(nlp.num_constraints(), nlp.num_variables());
   for (size_t k = 0; k < values.size(); ++k) {
     jac(nlp.jacobian_rows()[k], nlp.jacobian_cols()[k]) += values[k];
   }
@@ -77,8 +78,8 @@ Eigen::MatrixXd DenseHessian(const SparseNlp& nlp, const Eigen::VectorXd& x,
                              double sigma, const Eigen::VectorXd& y) {
   std::vector<double> values(nlp.hessian_rows().size());
   nlp.HessianValues(x.data(), sigma, y.data(), values.data());
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(nlp.num_variables(),
-                                            nlp.num_variables());
+  Eigen::MatrixXd h =
+      Eigen::MatrixXd::Zero(nlp.num_variables(), nlp.num_variables());
   for (size_t k = 0; k < values.size(); ++k) {
     const int r = nlp.hessian_rows()[k], c = nlp.hessian_cols()[k];
     EXPECT_GE(r, c);  // lower triangle only
@@ -108,9 +109,8 @@ TEST(SparseNlpTest, JacobianAndHessianMatchFiniteDifferences) {
     };
     Eigen::VectorXd gradient(20);
     nlp.ObjectiveGradient(x.data(), gradient.data());
-    EXPECT_LE(RelativeDifference(
-                  gradient.transpose(),
-                  CentralDifferenceJacobian(objective, x)),
+    EXPECT_LE(RelativeDifference(gradient.transpose(),
+                                 CentralDifferenceJacobian(objective, x)),
               1e-7);
     // Hessian of the Lagrangian = Jacobian of its exact gradient.
     auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
@@ -118,9 +118,9 @@ TEST(SparseNlpTest, JacobianAndHessianMatchFiniteDifferences) {
       nlp.ObjectiveGradient(v.data(), g.data());
       return Eigen::VectorXd(sigma * g + DenseJacobian(nlp, v).transpose() * y);
     };
-    EXPECT_LE(RelativeDifference(DenseHessian(nlp, x, sigma, y),
-                                 CentralDifferenceJacobian(lagrangian_gradient,
-                                                           x, 1e-5)),
+    EXPECT_LE(RelativeDifference(
+                  DenseHessian(nlp, x, sigma, y),
+                  CentralDifferenceJacobian(lagrangian_gradient, x, 1e-5)),
               1e-7);
   }
 }
@@ -134,8 +134,7 @@ TEST(SparseNlpTest, ConstraintTermsAddIntoTheirRows) {
   const int row = nlp.AddConstraint(
       mixed, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12},
       Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), "sum");
-  nlp.AddConstraintTerm(row, mixed,
-                        {2, 13, 14, 0, 1, 5, 6, 7, 8, 9, 10, 3, 4});
+  nlp.AddConstraintTerm(row, mixed, {2, 13, 14, 0, 1, 5, 6, 7, 8, 9, 10, 3, 4});
   nlp.Finalize();
   std::mt19937 rng(9);
   const Eigen::VectorXd x = testing::RandomVector(15, 1.0, &rng);
@@ -163,9 +162,9 @@ TEST(SparseNlpTest, ConstraintTermsAddIntoTheirRows) {
   auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
     return Eigen::VectorXd(DenseJacobian(nlp, v).transpose() * y);
   };
-  EXPECT_LE(RelativeDifference(DenseHessian(nlp, x, 0.0, y),
-                               CentralDifferenceJacobian(lagrangian_gradient,
-                                                         x, 1e-5)),
+  EXPECT_LE(RelativeDifference(
+                DenseHessian(nlp, x, 0.0, y),
+                CentralDifferenceJacobian(lagrangian_gradient, x, 1e-5)),
             1e-7);
 }
 
@@ -260,9 +259,9 @@ TEST(IpoptSolverTest, ReportsFailureAsStatus) {
   infeasible.AddVariables(4, 1.0, 2.0, 1.5);
   infeasible.AddObjectiveTerm(
       MakeNlpFunction("hs071_f", 4, 1, Hs071Objective{}), {0, 1, 2, 3});
-  infeasible.AddConstraint(
-      MakeNlpFunction("hs071_c", 4, 2, Hs071Constraints{}), {0, 1, 2, 3},
-      Eigen::Vector2d(25.0, 0.0), Eigen::Vector2d(kInfinity, 40.0), "hs071");
+  infeasible.AddConstraint(MakeNlpFunction("hs071_c", 4, 2, Hs071Constraints{}),
+                           {0, 1, 2, 3}, Eigen::Vector2d(25.0, 0.0),
+                           Eigen::Vector2d(kInfinity, 40.0), "hs071");
   infeasible.Finalize();
   const IpoptResult failed = SolveWithIpopt(infeasible, IpoptSettings{});
   EXPECT_FALSE(failed.converged);

@@ -1,9 +1,8 @@
 #ifndef WORKBENCH_TESTS_SUPPORT_FINITE_DIFFERENCE_H_
 #define WORKBENCH_TESTS_SUPPORT_FINITE_DIFFERENCE_H_
 
-#include <functional>
-
 #include <Eigen/Core>
+#include <functional>
 
 #include "workbench/autodiff/scalar_types.h"
 
@@ -50,8 +49,7 @@ Eigen::MatrixXd JetJacobian(const Function& f, const Eigen::VectorXd& x) {
 // Relative max-norm difference |a - b|_max / max(1, |b|_max).
 inline double RelativeDifference(const Eigen::MatrixXd& a,
                                  const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() /
-         std::max(1.0, b.cwiseAbs().maxCoeff());
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
 
 }  // namespace workbench::testing

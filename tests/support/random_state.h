@@ -1,11 +1,10 @@
 #ifndef WORKBENCH_TESTS_SUPPORT_RANDOM_STATE_H_
 #define WORKBENCH_TESTS_SUPPORT_RANDOM_STATE_H_
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <random>
-
-#include <Eigen/Core>
 
 #include "workbench/model/multibody_model.h"
 

@@ -4,10 +4,10 @@
 // in t for this problem; the boundary conditions fix its coefficients).
 // Every scheme must reach it to a tolerance consistent with its order.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "workbench/model/double_integrator.h"
 #include "workbench/nlp/ipopt_solver.h"
@@ -19,7 +19,7 @@ namespace {
 struct BlockMoveResult {
   bool converged;
   double objective;
-  double max_control_error;  // m/s^2, at every point
+  double max_control_error;   // m/s^2, at every point
   double max_position_error;  // m, at every point
 };
 

@@ -6,11 +6,11 @@
 // contact/contact_constraints.h: the printed thesis eqs. 4.3.1j-k would let
 // friction push along the slip.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"
@@ -144,21 +144,20 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
 
 INSTANTIATE_TEST_SUITE_P(
     Schemes, SlidingBlockTest,
-    ::testing::Values(
-        Case{"trapezoidal", DynamicsForm::kExplicit,
-             ComplementarityStrategy::kRelaxed},
-        Case{"trapezoidal", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kRelaxed},
-        Case{"trapezoidal", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kPenalty},
-        Case{"backward_euler", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kRelaxed},
-        Case{"hermite_simpson", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kRelaxed},
-        Case{"hermite_simpson_2nd", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kRelaxed},
-        Case{"radau", DynamicsForm::kImplicit,
-             ComplementarityStrategy::kRelaxed}));
+    ::testing::Values(Case{"trapezoidal", DynamicsForm::kExplicit,
+                           ComplementarityStrategy::kRelaxed},
+                      Case{"trapezoidal", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kRelaxed},
+                      Case{"trapezoidal", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kPenalty},
+                      Case{"backward_euler", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kRelaxed},
+                      Case{"hermite_simpson", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kRelaxed},
+                      Case{"hermite_simpson_2nd", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kRelaxed},
+                      Case{"radau", DynamicsForm::kImplicit,
+                           ComplementarityStrategy::kRelaxed}));
 
 }  // namespace
 }  // namespace workbench

@@ -3,9 +3,9 @@
 
 #include <ceres/jet.h>
 
-#include "workbench/autodiff/dual.h"
-
 #include <Eigen/Core>
+
+#include "workbench/autodiff/dual.h"
 
 namespace workbench {
 

@@ -39,7 +39,8 @@ void PrintUsage(std::ostream& out) {
   for (const Subcommand& s : Subcommands()) {
     std::string name;
     for (const std::string& w : s.words) name += (name.empty() ? "" : " ") + w;
-    out << "  " << name << std::string(name.size() < 14 ? 14 - name.size() : 1, ' ')
+    out << "  " << name
+        << std::string(name.size() < 14 ? 14 - name.size() : 1, ' ')
         << s.summary << "\n";
   }
 }

@@ -19,7 +19,8 @@ namespace {
 
 namespace po = boost::program_options;
 
-std::vector<int> ParseKnots(const std::string& program, const std::string& text) {
+std::vector<int> ParseKnots(const std::string& program,
+                            const std::string& text) {
   std::vector<int> knots;
   std::stringstream ss(text);
   std::string item;
@@ -32,9 +33,9 @@ std::vector<int> ParseKnots(const std::string& program, const std::string& text)
       used = 0;
     }
     if (used == 0 || used != item.size() || value < 2) {
-      ThrowInputError(program, 0, "--knots",
-                      "expected comma-separated knot counts >= 2, got '" +
-                          text + "'");
+      ThrowInputError(
+          program, 0, "--knots",
+          "expected comma-separated knot counts >= 2, got '" + text + "'");
     }
     knots.push_back(value);
   }
@@ -54,7 +55,8 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "scheme", po::value(&scheme),
       "collocation scheme (overrides the task file)")(
       "degree", po::value(&degree), "Radau degree 1..9")(
-      "knots", po::value(&knots), "knot counts of successive solves, e.g. 4,49")(
+      "knots", po::value(&knots),
+      "knot counts of successive solves, e.g. 4,49")(
       "strategy", po::value(&strategy),
       "complementarity: strict | relaxed | penalty")(
       "form", po::value(&form), "dynamics: explicit | implicit")(
@@ -69,11 +71,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   all.add(options).add(hidden);
   po::variables_map vm;
   try {
-    po::store(po::command_line_parser(args)
-                  .options(all)
-                  .positional(positional)
-                  .run(),
-              vm);
+    po::store(
+        po::command_line_parser(args).options(all).positional(positional).run(),
+        vm);
     po::notify(vm);
   } catch (const po::error& e) {
     ThrowInputError(program, 0, "", std::string(e.what()));
@@ -96,8 +96,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       for (const std::string& n : SchemeNames()) {
         names += (names.empty() ? "" : ", ") + n;
       }
-      ThrowInputError(program, 0, "--scheme",
-                      "unknown scheme '" + scheme + "', expected one of: " + names);
+      ThrowInputError(
+          program, 0, "--scheme",
+          "unknown scheme '" + scheme + "', expected one of: " + names);
     }
     task.transcription.scheme = scheme;
   }
@@ -115,8 +116,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       task.transcription.contact.strategy = ComplementarityStrategy::kPenalty;
       if (task.homotopy.empty()) task.homotopy = {1.0, 10.0, 100.0, 1000.0};
     } else {
-      ThrowInputError(program, 0, "--strategy",
-                      "expected strict, relaxed or penalty, got '" + strategy + "'");
+      ThrowInputError(
+          program, 0, "--strategy",
+          "expected strict, relaxed or penalty, got '" + strategy + "'");
     }
   }
   if (vm.count("form")) {
@@ -131,8 +133,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   }
   if (vm.count("hessian")) {
     if (hessian != "exact" && hessian != "limited-memory") {
-      ThrowInputError(program, 0, "--hessian",
-                      "expected exact or limited-memory, got '" + hessian + "'");
+      ThrowInputError(
+          program, 0, "--hessian",
+          "expected exact or limited-memory, got '" + hessian + "'");
     }
     task.ipopt.exact_hessian = hessian == "exact";
   }
@@ -145,9 +148,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     Transcription probe(task.model, check);
   }
 
-  const TaskSolution solution = SolveTask(task);
-  WriteSolution(task, solution, out);
-  for (const SolveStage& st : solution.stages) {
+  auto report = [](const SolveStage& st) {
     std::printf(
         "  knots %3d%s: %-28s %4d iterations, objective %.6g, "
         "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
@@ -158,7 +159,10 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
         st.result.status.c_str(), st.result.iterations, st.result.objective,
         st.result.constraint_violation, st.complementarity.normal,
         st.complementarity.friction, st.result.wall_time);
-  }
+    std::fflush(stdout);
+  };
+  const TaskSolution solution = SolveTask(task, report);
+  WriteSolution(task, solution, out);
   std::printf("%s: %s in %.2f s; results in %s\n", task.name.c_str(),
               solution.converged ? "converged" : "FAILED", solution.wall_time,
               out.c_str());

@@ -46,12 +46,9 @@ std::vector<std::string> SchemeNames() {
   return names;
 }
 
-PointCombination CollocationScheme::DerivedState(int, int) const {
-  return {};
-}
+PointCombination CollocationScheme::DerivedState(int, int) const { return {}; }
 
-std::vector<double> LagrangeBasis(const std::vector<double>& nodes,
-                                  double t) {
+std::vector<double> LagrangeBasis(const std::vector<double>& nodes, double t) {
   const size_t n = nodes.size();
   std::vector<double> basis(n, 1.0);
   for (size_t i = 0; i < n; ++i) {

@@ -27,15 +27,15 @@ std::vector<double> QuadraticLagrange(double tau) {
 // The cubic Hermite interpolant of B.3.15-B.3.16 on (x, xdot) rows.
 StateInterpolation HermiteCubic(double tau) {
   const double t2 = tau * tau, t3 = t2 * tau;
-  const PointCombination x{{1.0, 0.0, 0.0},
-                           {tau - 1.5 * t2 + 2.0 * t3 / 3.0,
-                            2.0 * t2 - 4.0 * t3 / 3.0,
-                            -0.5 * t2 + 2.0 * t3 / 3.0},
-                           {}};
-  const PointCombination rate{{0.0, 0.0, 0.0},
-                              {1.0 - 3.0 * tau + 2.0 * t2, 4.0 * tau - 4.0 * t2,
-                               -tau + 2.0 * t2},
-                              {}};
+  const PointCombination x{
+      {1.0, 0.0, 0.0},
+      {tau - 1.5 * t2 + 2.0 * t3 / 3.0, 2.0 * t2 - 4.0 * t3 / 3.0,
+       -0.5 * t2 + 2.0 * t3 / 3.0},
+      {}};
+  const PointCombination rate{
+      {0.0, 0.0, 0.0},
+      {1.0 - 3.0 * tau + 2.0 * t2, 4.0 * tau - 4.0 * t2, -tau + 2.0 * t2},
+      {}};
   return {x, x, rate, rate};
 }
 
@@ -103,8 +103,8 @@ class HermiteSimpsonSecondOrderScheme final : public CollocationScheme {
   StateInterpolation InterpolateState(double tau, int) const override {
     const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau;
     // Integrals of the quadratic Lagrange basis L0, Lm, L1 of g(tau).
-    const std::vector<double> once = {2 * t3 / 3 - 1.5 * t2 + tau,
-                                      -4 * t3 / 3 + 2 * t2, 2 * t3 / 3 - t2 / 2};
+    const std::vector<double> once = {
+        2 * t3 / 3 - 1.5 * t2 + tau, -4 * t3 / 3 + 2 * t2, 2 * t3 / 3 - t2 / 2};
     const std::vector<double> twice = {t4 / 6 - t3 / 2 + t2 / 2,
                                        -t4 / 3 + 2 * t3 / 3, t4 / 6 - t3 / 6};
     StateInterpolation s;

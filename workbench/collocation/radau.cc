@@ -8,10 +8,9 @@
 // l_i the Lagrange basis on {tau_0, c_1..c_d}. Degree 1 is backward Euler.
 // State order at the knots: 2d - 1.
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 #include "workbench/collocation/collocation_scheme.h"
 
@@ -28,7 +27,8 @@ void Legendre(int n, double x, double* p, double* dp) {
   }
   for (int k = 1; k < n; ++k) {
     const double p2 = ((2 * k + 1) * x * p1 - k * p0) / (k + 1);
-    const double d2 = d0 + (2 * k + 1) * p1;  // P'_{k+1} = P'_{k-1} + (2k+1) P_k
+    const double d2 =
+        d0 + (2 * k + 1) * p1;  // P'_{k+1} = P'_{k-1} + (2k+1) P_k
     p0 = p1;
     p1 = p2;
     d0 = d1;

@@ -71,7 +71,8 @@ class NormalPair {
   int output_size() const { return 1; }
   std::vector<int> NonlinearInputs() const {
     std::vector<int> nonlinear(chain_->size());
-    for (size_t i = 0; i < nonlinear.size(); ++i) nonlinear[i] = static_cast<int>(i);
+    for (size_t i = 0; i < nonlinear.size(); ++i)
+      nonlinear[i] = static_cast<int>(i);
     return nonlinear;
   }
   template <typename T>

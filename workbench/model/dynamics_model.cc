@@ -21,8 +21,10 @@ std::vector<std::string> MultibodyDynamics::StateNames() const {
 
 std::vector<std::string> MultibodyDynamics::StateUnits() const {
   std::vector<std::string> units;
-  for (int i = 0; i < model_->dof(); ++i) units.push_back(model_->PositionUnit(i));
-  for (int i = 0; i < model_->dof(); ++i) units.push_back(model_->VelocityUnit(i));
+  for (int i = 0; i < model_->dof(); ++i)
+    units.push_back(model_->PositionUnit(i));
+  for (int i = 0; i < model_->dof(); ++i)
+    units.push_back(model_->VelocityUnit(i));
   return units;
 }
 

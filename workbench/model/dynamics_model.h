@@ -1,12 +1,11 @@
 #ifndef WORKBENCH_MODEL_DYNAMICS_MODEL_H_
 #define WORKBENCH_MODEL_DYNAMICS_MODEL_H_
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/autodiff/scalar_types.h"
 #include "workbench/model/multibody_model.h"
@@ -47,9 +46,9 @@ class DynamicsModel {
   // The multibody model behind this one, or nullptr.
   virtual const MultibodyModel* multibody() const { return nullptr; }
 
-#define WORKBENCH_DECLARE_STATE_DERIVATIVE(T)                        \
-  virtual void StateDerivative(const Eigen::Ref<const VectorX<T>>& x, \
-                               const Eigen::Ref<const VectorX<T>>& u, \
+#define WORKBENCH_DECLARE_STATE_DERIVATIVE(T)                              \
+  virtual void StateDerivative(const Eigen::Ref<const VectorX<T>>& x,      \
+                               const Eigen::Ref<const VectorX<T>>& u,      \
                                const Eigen::Ref<const VectorX<T>>& lambda, \
                                VectorX<T>* xdot) const = 0;
   WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DECLARE_STATE_DERIVATIVE)
@@ -77,10 +76,10 @@ class MultibodyDynamics final : public DynamicsModel {
   Eigen::VectorXd ControlUpper() const override;
   const MultibodyModel* multibody() const override { return model_.get(); }
 
-#define WORKBENCH_DECLARE_STATE_DERIVATIVE(T)                                \
-  void StateDerivative(const Eigen::Ref<const VectorX<T>>& x,                \
-                       const Eigen::Ref<const VectorX<T>>& u,                \
-                       const Eigen::Ref<const VectorX<T>>& lambda,           \
+#define WORKBENCH_DECLARE_STATE_DERIVATIVE(T)                      \
+  void StateDerivative(const Eigen::Ref<const VectorX<T>>& x,      \
+                       const Eigen::Ref<const VectorX<T>>& u,      \
+                       const Eigen::Ref<const VectorX<T>>& lambda, \
                        VectorX<T>* xdot) const override;
   WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DECLARE_STATE_DERIVATIVE)
 #undef WORKBENCH_DECLARE_STATE_DERIVATIVE
@@ -153,12 +152,12 @@ class FunctorModel final : public DynamicsModel {
   Eigen::VectorXd ControlLower() const override { return info_.control_lower; }
   Eigen::VectorXd ControlUpper() const override { return info_.control_upper; }
 
-#define WORKBENCH_DEFINE_STATE_DERIVATIVE(T)                                 \
-  void StateDerivative(const Eigen::Ref<const VectorX<T>>& x,                \
-                       const Eigen::Ref<const VectorX<T>>& u,                \
-                       const Eigen::Ref<const VectorX<T>>& /*lambda*/,       \
-                       VectorX<T>* xdot) const override {                    \
-    Evaluate<T>(x, u, xdot);                                                 \
+#define WORKBENCH_DEFINE_STATE_DERIVATIVE(T)                           \
+  void StateDerivative(const Eigen::Ref<const VectorX<T>>& x,          \
+                       const Eigen::Ref<const VectorX<T>>& u,          \
+                       const Eigen::Ref<const VectorX<T>>& /*lambda*/, \
+                       VectorX<T>* xdot) const override {              \
+    Evaluate<T>(x, u, xdot);                                           \
   }
   WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DEFINE_STATE_DERIVATIVE)
 #undef WORKBENCH_DEFINE_STATE_DERIVATIVE

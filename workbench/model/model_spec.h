@@ -1,12 +1,11 @@
 #ifndef WORKBENCH_MODEL_MODEL_SPEC_H_
 #define WORKBENCH_MODEL_MODEL_SPEC_H_
 
+#include <Eigen/Core>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace workbench {
 
@@ -28,9 +27,9 @@ const char* JointTypeName(JointType type);
 // One generalized coordinate with its limits.
 struct CoordinateSpec {
   std::string name;
-  bool angular = true;           // rad (rad/s, N m) when true, else m (m/s, N)
-  double lower = -kInfinity;     // position lower limit (rad or m)
-  double upper = kInfinity;      // position upper limit (rad or m)
+  bool angular = true;        // rad (rad/s, N m) when true, else m (m/s, N)
+  double lower = -kInfinity;  // position lower limit (rad or m)
+  double upper = kInfinity;   // position upper limit (rad or m)
   double velocity_limit = kInfinity;  // |qdot| bound (rad/s or m/s)
   double effort_limit = kInfinity;    // |u| bound (N m or N), if actuated
   bool actuated = false;
@@ -55,8 +54,8 @@ struct BodySpec {
   std::string name;
   std::string parent;  // "world" for the root body
   JointSpec joint;
-  double mass = 0.0;                            // kg
-  double inertia = 0.0;                         // kg m^2 about the CoM
+  double mass = 0.0;                              // kg
+  double inertia = 0.0;                           // kg m^2 about the CoM
   Eigen::Vector2d com = Eigen::Vector2d::Zero();  // m, in the body frame
   int line = 0;  // line in the model file, for messages
 };
@@ -86,9 +85,9 @@ struct PoseSpec {
 struct ModelSpec {
   std::string name;
   std::string description;
-  std::string source;      // file it was read from, for messages
-  double gravity = 9.81;   // m/s^2, acting along -y of the world
-  double friction = 1.0;   // Coulomb coefficient mu (dimensionless)
+  std::string source;     // file it was read from, for messages
+  double gravity = 9.81;  // m/s^2, acting along -y of the world
+  double friction = 1.0;  // Coulomb coefficient mu (dimensionless)
   FloorSpec floor;
   std::vector<BodySpec> bodies;
   std::vector<ContactPointSpec> contacts;

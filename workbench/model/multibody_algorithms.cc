@@ -78,8 +78,8 @@ Eigen::MatrixXd MassMatrixTimeDerivative(const MultibodyModel& model,
 #define WORKBENCH_INSTANTIATE_ALGORITHMS(T)                                    \
   template void ComputeBodyMotion<T>(                                          \
       const MultibodyModel&, const Eigen::Ref<const VectorX<T>>&,              \
-      const Eigen::Ref<const VectorX<T>>&, const Eigen::Ref<const VectorX<T>>&, \
-      bool, std::vector<BodyMotion<T>>*);                                      \
+      const Eigen::Ref<const VectorX<T>>&,                                     \
+      const Eigen::Ref<const VectorX<T>>&, bool, std::vector<BodyMotion<T>>*); \
   template Vector2<T> PointPosition<T>(const MultibodyModel&,                  \
                                        const Eigen::Ref<const VectorX<T>>&,    \
                                        int, const Eigen::Vector2d&);           \
@@ -88,10 +88,10 @@ Eigen::MatrixXd MassMatrixTimeDerivative(const MultibodyModel& model,
       const Eigen::Vector2d&);                                                 \
   template MatrixX<T> MassMatrix<T>(const MultibodyModel&,                     \
                                     const Eigen::Ref<const VectorX<T>>&);      \
-  template VectorX<T> InverseDynamics<T>(                                      \
-      const MultibodyModel&, const Eigen::Ref<const VectorX<T>>&,              \
-      const Eigen::Ref<const VectorX<T>>&,                                     \
-      const Eigen::Ref<const VectorX<T>>&);                                    \
+  template VectorX<T> InverseDynamics<T>(const MultibodyModel&,                \
+                                         const Eigen::Ref<const VectorX<T>>&,  \
+                                         const Eigen::Ref<const VectorX<T>>&,  \
+                                         const Eigen::Ref<const VectorX<T>>&); \
   template VectorX<T> BiasForces<T>(const MultibodyModel&,                     \
                                     const Eigen::Ref<const VectorX<T>>&,       \
                                     const Eigen::Ref<const VectorX<T>>&);      \
@@ -102,15 +102,18 @@ Eigen::MatrixXd MassMatrixTimeDerivative(const MultibodyModel& model,
       const Eigen::Ref<const VectorX<T>>&);                                    \
   template VectorX<T> GeneralizedForces<T>(                                    \
       const MultibodyModel&, const Eigen::Ref<const VectorX<T>>&,              \
-      const Eigen::Ref<const VectorX<T>>&, const Eigen::Ref<const VectorX<T>>&, \
+      const Eigen::Ref<const VectorX<T>>&,                                     \
+      const Eigen::Ref<const VectorX<T>>&,                                     \
       const Eigen::Ref<const VectorX<T>>&);                                    \
-  template VectorX<T> ForwardDynamics<T>(                                      \
-      const MultibodyModel&, const Eigen::Ref<const VectorX<T>>&,              \
-      const Eigen::Ref<const VectorX<T>>&, const Eigen::Ref<const VectorX<T>>&, \
-      const Eigen::Ref<const VectorX<T>>&);                                    \
+  template VectorX<T> ForwardDynamics<T>(const MultibodyModel&,                \
+                                         const Eigen::Ref<const VectorX<T>>&,  \
+                                         const Eigen::Ref<const VectorX<T>>&,  \
+                                         const Eigen::Ref<const VectorX<T>>&,  \
+                                         const Eigen::Ref<const VectorX<T>>&); \
   template VectorX<T> InverseDynamicsResidual<T>(                              \
       const MultibodyModel&, const Eigen::Ref<const VectorX<T>>&,              \
-      const Eigen::Ref<const VectorX<T>>&, const Eigen::Ref<const VectorX<T>>&, \
+      const Eigen::Ref<const VectorX<T>>&,                                     \
+      const Eigen::Ref<const VectorX<T>>&,                                     \
       const Eigen::Ref<const VectorX<T>>&,                                     \
       const Eigen::Ref<const VectorX<T>>&);                                    \
   template Eigen::Matrix<T, 2, Eigen::Dynamic> ContactPositions<T>(            \

@@ -5,10 +5,9 @@
 // this header only to instantiate them for a scalar type the library does
 // not already instantiate (see WORKBENCH_FOR_EACH_SCALAR).
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "workbench/model/multibody_algorithms.h"
 
@@ -58,7 +57,8 @@ void ComputeBodyPoses(const MultibodyModel& model,
   poses->resize(bodies.size());
   for (size_t b = 0; b < bodies.size(); ++b) {
     const MultibodyModel::Body& body = bodies[b];
-    BodyPose<T> parent{Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)), FromDouble<T>(0)};
+    BodyPose<T> parent{Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)),
+                       FromDouble<T>(0)};
     if (body.parent >= 0) parent = (*poses)[body.parent];
     BodyPose<T>& pose = (*poses)[b];
     const int i = body.first_coordinate;
@@ -186,7 +186,8 @@ void ComputeBodyMotion(const MultibodyModel& model,
       parent.angular_velocity = FromDouble<T>(0);
       // Gravity as an upward acceleration of the world (RNEA base trick).
       parent.acceleration =
-          Vector2<T>(FromDouble<T>(0), FromDouble<T>(gravity_offset ? model.gravity() : 0.0));
+          Vector2<T>(FromDouble<T>(0),
+                     FromDouble<T>(gravity_offset ? model.gravity() : 0.0));
       parent.angular_acceleration = FromDouble<T>(0);
     }
     BodyMotion<T>& m = (*motion)[b];
@@ -226,7 +227,8 @@ void ComputeBodyMotion(const MultibodyModel& model,
     } else if (body.joint_type == JointType::kPrismatic) {
       const Vector2<T> axis = Rotation(parent.angle) * Cast<T>(body.axis);
       m.velocity += axis * qd[i];
-      m.acceleration += Perp<T>(axis) * (FromDouble<T>(2) * w * qd[i]) + axis * qdd[i];
+      m.acceleration +=
+          Perp<T>(axis) * (FromDouble<T>(2) * w * qd[i]) + axis * qdd[i];
     }
   }
 }
@@ -289,7 +291,8 @@ VectorX<T> InverseDynamics(const MultibodyModel& model,
   for (int b = 0; b < nb; ++b) {
     const BodyMotion<T>& m = motion[b];
     const Vector2<T> r = Rotation(m.angle) * Cast<T>(bodies[b].com);
-    const Vector2<T> a_com = m.acceleration + Perp<T>(r) * m.angular_acceleration -
+    const Vector2<T> a_com = m.acceleration +
+                             Perp<T>(r) * m.angular_acceleration -
                              r * (m.angular_velocity * m.angular_velocity);
     force[b] = a_com * FromDouble<T>(bodies[b].mass);
     moment[b] = FromDouble<T>(bodies[b].inertia) * m.angular_acceleration +
@@ -343,9 +346,9 @@ VectorX<T> GravityForces(const MultibodyModel& model,
 }
 
 template <typename T>
-VectorX<T> ContactGeneralizedForce(
-    const MultibodyModel& model, const Eigen::Ref<const VectorX<T>>& q,
-    const Eigen::Ref<const VectorX<T>>& lambda) {
+VectorX<T> ContactGeneralizedForce(const MultibodyModel& model,
+                                   const Eigen::Ref<const VectorX<T>>& q,
+                                   const Eigen::Ref<const VectorX<T>>& lambda) {
   const int c = model.contact_count();
   VectorX<T> generalized = VectorX<T>::Constant(model.dof(), FromDouble<T>(0));
   if (lambda.size() == 0) return generalized;
@@ -441,7 +444,8 @@ VectorX<T> Gap(const MultibodyModel& model,
   const Eigen::Matrix<T, 2, Eigen::Dynamic> positions =
       ContactPositions<T>(model, q);
   const Vector2<T> normal = internal::Cast<T>(FloorNormal(model.floor()));
-  const Vector2<T> on_floor(FromDouble<T>(0), FromDouble<T>(model.floor().height));
+  const Vector2<T> on_floor(FromDouble<T>(0),
+                            FromDouble<T>(model.floor().height));
   VectorX<T> gap(model.contact_count());
   for (int k = 0; k < model.contact_count(); ++k) {
     gap[k] = normal.dot(positions.col(k) - on_floor);
@@ -461,8 +465,8 @@ MatrixX<T> ProjectedContactJacobian(const MultibodyModel& model,
   for (int k = 0; k < model.contact_count(); ++k) {
     const MultibodyModel::ContactPoint& point = model.contacts()[k];
     const Vector2<T> p = PointFromPoses(poses, point.body, point.position);
-    jac.row(k) =
-        dir.transpose() * PointJacobianFromPoses<T>(model, poses, point.body, p);
+    jac.row(k) = dir.transpose() *
+                 PointJacobianFromPoses<T>(model, poses, point.body, p);
   }
   return jac;
 }
@@ -507,7 +511,8 @@ T KineticEnergy(const MultibodyModel& model,
         internal::Rotation(m.angle) * internal::Cast<T>(body.com);
     const Vector2<T> v = m.velocity + internal::Perp<T>(r) * m.angular_velocity;
     energy += FromDouble<T>(0.5 * body.mass) * v.squaredNorm() +
-              FromDouble<T>(0.5 * body.inertia) * m.angular_velocity * m.angular_velocity;
+              FromDouble<T>(0.5 * body.inertia) * m.angular_velocity *
+                  m.angular_velocity;
   }
   return energy;
 }
@@ -520,8 +525,9 @@ T PotentialEnergy(const MultibodyModel& model,
   T energy = FromDouble<T>(0);
   for (size_t b = 0; b < poses.size(); ++b) {
     const MultibodyModel::Body& body = model.bodies()[b];
-    energy += FromDouble<T>(body.mass * model.gravity()) *
-              internal::PointFromPoses(poses, static_cast<int>(b), body.com).y();
+    energy +=
+        FromDouble<T>(body.mass * model.gravity()) *
+        internal::PointFromPoses(poses, static_cast<int>(b), body.com).y();
   }
   return energy;
 }

@@ -1,14 +1,13 @@
 #include "workbench/model/multibody_model.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <set>
 #include <string>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "workbench/common/input_error.h"
 #include "workbench/model/multibody_algorithms.h"
@@ -240,9 +239,9 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
   std::set<std::string> contact_names;
   for (const ContactPointSpec& s : spec.contacts) {
     if (s.name.empty() || !contact_names.insert(s.name).second) {
-      ThrowInputError(file, s.line, "contact.name",
-                      "expected a unique non-empty contact name, got '" +
-                          s.name + "'");
+      ThrowInputError(
+          file, s.line, "contact.name",
+          "expected a unique non-empty contact name, got '" + s.name + "'");
     }
     auto it = body_index.find(s.body);
     if (it == body_index.end()) {
@@ -264,9 +263,9 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
       for (const auto& [coordinate, value] : from) {
         const int i = FindCoordinate(coordinate);
         if (i < 0) {
-          ThrowInputError(file, s.line, "pose." + s.name + "." + coordinate,
-                          std::string("expected a coordinate name for a ") +
-                              what);
+          ThrowInputError(
+              file, s.line, "pose." + s.name + "." + coordinate,
+              std::string("expected a coordinate name for a ") + what);
         }
         if (!std::isfinite(value)) {
           ThrowInputError(file, s.line, "pose." + s.name + "." + coordinate,

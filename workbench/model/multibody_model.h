@@ -1,11 +1,10 @@
 #ifndef WORKBENCH_MODEL_MULTIBODY_MODEL_H_
 #define WORKBENCH_MODEL_MULTIBODY_MODEL_H_
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/autodiff/scalar_types.h"
 #include "workbench/model/model_spec.h"

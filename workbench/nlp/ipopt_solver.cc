@@ -1,16 +1,15 @@
 #include "workbench/nlp/ipopt_solver.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cstdlib>
-#include <limits>
-#include <cmath>
-#include <string>
-
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
 
 #include "workbench/common/input_error.h"
 
@@ -69,9 +68,9 @@ class Clock {
   explicit Clock(double* total)
       : total_(total), start_(std::chrono::steady_clock::now()) {}
   ~Clock() {
-    *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                             start_)
-                   .count();
+    *total_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+            .count();
   }
 
  private:
@@ -95,8 +94,8 @@ class NlpAdapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m,
-                       Number* g_l, Number* g_u) override {
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
       x_l[i] = ToIpopt(nlp_.variable_lower()[i]);
       x_u[i] = ToIpopt(nlp_.variable_upper()[i]);
@@ -221,7 +220,8 @@ class NlpAdapter : public Ipopt::TNLP {
     if (bound == -kInfinityBound) return -2e19;
     return bound;
   }
-  static constexpr double kInfinityBound = std::numeric_limits<double>::infinity();
+  static constexpr double kInfinityBound =
+      std::numeric_limits<double>::infinity();
 
   const SparseNlp& nlp_;
   const IpoptSettings& settings_;
@@ -243,9 +243,9 @@ void SetOption(Ipopt::IpoptApplication* app, const std::string& name,
     return;
   }
   if (options.SetStringValue(name, value)) return;
-  ThrowInputError("", 0, "ipopt." + name,
-                  "expected an Ipopt option name and a valid value, got '" +
-                      value + "'");
+  ThrowInputError(
+      "", 0, "ipopt." + name,
+      "expected an Ipopt option name and a valid value, got '" + value + "'");
 }
 
 }  // namespace
@@ -299,9 +299,9 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
         new NlpAdapter(nlp, settings, &result);
     status = app->OptimizeTNLP(adapter);
   }
-  result.wall_time = std::chrono::duration<double>(
-                         std::chrono::steady_clock::now() - start)
-                         .count();
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   result.status = StatusName(status);
   result.status_code = static_cast<int>(status);
   result.converged = status == Ipopt::Solve_Succeeded ||

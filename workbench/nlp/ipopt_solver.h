@@ -1,11 +1,10 @@
 #ifndef WORKBENCH_NLP_IPOPT_SOLVER_H_
 #define WORKBENCH_NLP_IPOPT_SOLVER_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/nlp/sparse_nlp.h"
 
@@ -32,8 +31,8 @@ struct IpoptSettings {
 };
 
 struct IpoptResult {
-  std::string status;   // Ipopt's status name, e.g. "Solve_Succeeded"
-  int status_code = 0;  // Ipopt's ApplicationReturnStatus value
+  std::string status;      // Ipopt's status name, e.g. "Solve_Succeeded"
+  int status_code = 0;     // Ipopt's ApplicationReturnStatus value
   bool converged = false;  // optimal or solved to acceptable level
   int iterations = 0;
   double objective = 0.0;

@@ -69,7 +69,7 @@ class FunctorNlpFunction final : public NlpFunction {
   }
   bool IsLinear() const override { return linear_; }
 
-#define WORKBENCH_DEFINE_NLP_EVALUATE(T)                  \
+#define WORKBENCH_DEFINE_NLP_EVALUATE(T) \
   void Evaluate(const T* z, T* c) const override { functor_(z, c); }
   WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DEFINE_NLP_EVALUATE)
 #undef WORKBENCH_DEFINE_NLP_EVALUATE

@@ -131,8 +131,12 @@ void SparseNlp::AddObjectiveTerm(std::shared_ptr<const NlpFunction> function,
                                  std::vector<int> variables, double weight,
                                  std::string group) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
-  Block block{std::move(function), std::move(variables), -1, weight,
-              std::move(group), {}};
+  Block block{std::move(function),
+              std::move(variables),
+              -1,
+              weight,
+              std::move(group),
+              {}};
   CheckBlock(block);
   if (block.function->output_size() != 1) {
     throw std::invalid_argument("objective term '" + block.function->name() +
@@ -146,8 +150,9 @@ int SparseNlp::AddConstraint(std::shared_ptr<const NlpFunction> function,
                              const Eigen::VectorXd& lower,
                              const Eigen::VectorXd& upper, std::string group) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
-  Block block{std::move(function), std::move(variables), num_constraints(),
-              1.0, std::move(group), {}};
+  Block block{std::move(function), std::move(variables),
+              num_constraints(),   1.0,
+              std::move(group),    {}};
   CheckBlock(block);
   const int m = block.function->output_size();
   if (lower.size() != m || upper.size() != m) {
@@ -166,8 +171,8 @@ void SparseNlp::AddConstraintTerm(int first_row,
                                   std::shared_ptr<const NlpFunction> function,
                                   std::vector<int> variables) {
   if (finalized_) throw std::logic_error("SparseNlp: already finalized");
-  Block block{std::move(function), std::move(variables), first_row, 1.0,
-              "term", {}};
+  Block block{
+      std::move(function), std::move(variables), first_row, 1.0, "term", {}};
   CheckBlock(block);
   if (first_row < 0 ||
       first_row + block.function->output_size() > num_constraints()) {
@@ -211,7 +216,8 @@ void SparseNlp::CheckBlock(const Block& block) const {
     throw std::invalid_argument("block '" + f.name() +
                                 "' lists a variable twice");
   }
-  if (!sorted.empty() && (sorted.front() < 0 || sorted.back() >= num_variables())) {
+  if (!sorted.empty() &&
+      (sorted.front() < 0 || sorted.back() >= num_variables())) {
     throw std::invalid_argument("block '" + f.name() +
                                 "' uses a variable out of range");
   }

@@ -1,12 +1,11 @@
 #ifndef WORKBENCH_NLP_SPARSE_NLP_H_
 #define WORKBENCH_NLP_SPARSE_NLP_H_
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/nlp/nlp_function.h"
 
@@ -98,8 +97,8 @@ class SparseNlp {
     int input_a, input_b, value_index;  // local inputs, H(a, b)
   };
   struct BlockStructure {
-    std::vector<int> nonlinear;        // local inputs, nonlinear first...
-    std::vector<int> linear;           // ...then the rest
+    std::vector<int> nonlinear;  // local inputs, nonlinear first...
+    std::vector<int> linear;     // ...then the rest
     std::vector<JacobianEntry> jacobian;
     std::vector<HessianEntry> hessian;
   };

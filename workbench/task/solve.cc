@@ -4,10 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
@@ -31,7 +30,8 @@ struct FileGuess {
   std::vector<TrajectorySample> samples;
 };
 
-FileGuess ReadTrajectoryCsv(const std::string& path, const DynamicsModel& model) {
+FileGuess ReadTrajectoryCsv(const std::string& path,
+                            const DynamicsModel& model) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, 0, "guess.file", "cannot read the file");
   std::string header_line;
@@ -158,8 +158,8 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
     if (IsFree(task.final, i)) x1[i] = x0[i];
   }
   if (task.guess.method == GuessMethod::kFile) {
-    auto file = std::make_shared<FileGuess>(
-        ReadTrajectoryCsv(task.guess.file, model));
+    auto file =
+        std::make_shared<FileGuess>(ReadTrajectoryCsv(task.guess.file, model));
     auto model_ptr = task.model;
     return [file, model_ptr](double f) {
       const double t = f * file->times.back();
@@ -168,8 +168,7 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
       const double span = file->times[k] - file->times[k - 1];
       const double w =
           span > 0 ? std::clamp((t - file->times[k - 1]) / span, 0.0, 1.0) : 0;
-      TrajectorySample s =
-          Lerp(file->samples[k - 1], file->samples[k], w);
+      TrajectorySample s = Lerp(file->samples[k - 1], file->samples[k], w);
       FillRates(*model_ptr, Eigen::VectorXd::Zero(s.x.size()), &s);
       return s;
     };
@@ -188,7 +187,8 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
   };
 }
 
-TaskSolution SolveTask(const TaskSpec& task) {
+TaskSolution SolveTask(const TaskSpec& task,
+                       const std::function<void(const SolveStage&)>& on_stage) {
   TaskSolution solution;
   const auto start = std::chrono::steady_clock::now();
   const ComplementarityStrategy strategy = task.transcription.contact.strategy;
@@ -220,7 +220,8 @@ TaskSolution SolveTask(const TaskSpec& task) {
           options.contact.penalty_weight = task.homotopy.front();
         }
       }
-      auto transcription = std::make_shared<const Transcription>(task.model, options);
+      auto transcription =
+          std::make_shared<const Transcription>(task.model, options);
       IpoptSettings settings = task.ipopt;
       if (same_layout != nullptr) {
         // Next homotopy step on the same layout: primal and dual warm start.
@@ -238,7 +239,8 @@ TaskSolution SolveTask(const TaskSpec& task) {
       last = SolveWithIpopt(transcription->nlp(), settings);
       SolveStage stage;
       stage.knots = task.knots[s];
-      stage.homotopy = has_homotopy ? (last_mesh ? steps[h] : task.homotopy.front()) : 0.0;
+      stage.homotopy =
+          has_homotopy ? (last_mesh ? steps[h] : task.homotopy.front()) : 0.0;
       stage.result = last;
       stage.variables = transcription->nlp().num_variables();
       stage.constraints = transcription->nlp().num_constraints();
@@ -248,21 +250,21 @@ TaskSolution SolveTask(const TaskSpec& task) {
         solution.z = last.x;
       }
       solution.stages.push_back(stage);
+      if (on_stage) on_stage(stage);
       solution.transcription = transcription;
       same_layout = transcription;
       if (!last.converged) break;
     }
     if (!last.converged) break;
   }
-  solution.converged = !solution.stages.empty() &&
-                       std::all_of(solution.stages.begin(), solution.stages.end(),
-                                   [](const SolveStage& st) {
-                                     return st.result.converged;
-                                   });
+  solution.converged =
+      !solution.stages.empty() &&
+      std::all_of(solution.stages.begin(), solution.stages.end(),
+                  [](const SolveStage& st) { return st.result.converged; });
   solution.trajectory = previous;
-  solution.wall_time = std::chrono::duration<double>(
-                           std::chrono::steady_clock::now() - start)
-                           .count();
+  solution.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   return solution;
 }
 
@@ -300,7 +302,8 @@ std::vector<std::string> Header(const DynamicsModel& model, bool points) {
   }
   const std::vector<std::string> cn = model.ControlNames();
   const std::vector<std::string> cu = model.ControlUnits();
-  for (size_t i = 0; i < cn.size(); ++i) h.push_back(cn[i] + " [" + cu[i] + "]");
+  for (size_t i = 0; i < cn.size(); ++i)
+    h.push_back(cn[i] + " [" + cu[i] + "]");
   if (const MultibodyModel* mb = model.multibody()) {
     for (const auto& c : mb->contacts()) {
       h.push_back("lambda_n." + c.name + " [N]");
@@ -328,7 +331,8 @@ void AppendRow(const DynamicsModel& model, double t, const Eigen::VectorXd& x,
   if (const MultibodyModel* mb = model.multibody()) {
     const int nc = mb->contact_count();
     const Eigen::VectorXd gap = Gap<double>(*mb, x.head(nq));
-    const Eigen::VectorXd slip = SlipVelocity<double>(*mb, x.head(nq), x.tail(nq));
+    const Eigen::VectorXd slip =
+        SlipVelocity<double>(*mb, x.head(nq), x.tail(nq));
     for (int c = 0; c < nc; ++c) {
       row->push_back(FormatCsvNumber(lambda[c]));
       row->push_back(FormatCsvNumber(lambda[nc + c]));
@@ -445,7 +449,8 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     const SolveStage& final_stage = solution.stages.back();
     summary["status"] = final_stage.result.status;
     summary["objective"] = final_stage.result.objective;
-    summary["max_constraint_violation"] = final_stage.result.constraint_violation;
+    summary["max_constraint_violation"] =
+        final_stage.result.constraint_violation;
     summary["complementarity_normal_m_N"] = final_stage.complementarity.normal;
     summary["complementarity_friction_N_m_per_s"] =
         final_stage.complementarity.friction;

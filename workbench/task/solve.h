@@ -1,12 +1,12 @@
 #ifndef WORKBENCH_TASK_SOLVE_H_
 #define WORKBENCH_TASK_SOLVE_H_
 
+#include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/nlp/ipopt_solver.h"
 #include "workbench/task/task.h"
@@ -43,7 +43,10 @@ Transcription::Sampler MakeGuess(const TaskSpec& task);
 // Solves the task's stages in order, each warm-started from the previous
 // solution's interpolant. Never throws for solver failures (they end the
 // sequence with converged = false); throws InputError for bad settings.
-TaskSolution SolveTask(const TaskSpec& task);
+// `on_stage`, if set, is called after each stage (progress reports).
+TaskSolution SolveTask(
+    const TaskSpec& task,
+    const std::function<void(const SolveStage&)>& on_stage = nullptr);
 
 // Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv
 // (the scheme's interpolant at `samples_per_segment` per segment) and

@@ -1,12 +1,11 @@
 #ifndef WORKBENCH_TASK_TASK_H_
 #define WORKBENCH_TASK_TASK_H_
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/multibody_model.h"

@@ -1,10 +1,9 @@
 #ifndef WORKBENCH_TRANSCRIPTION_TRAJECTORY_H_
 #define WORKBENCH_TRANSCRIPTION_TRAJECTORY_H_
 
+#include <Eigen/Core>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/collocation/collocation_scheme.h"
 
@@ -12,7 +11,7 @@ namespace workbench {
 
 // Values at one knot or collocation point, in physical units.
 struct TrajectoryPoint {
-  double time = 0.0;      // s
+  double time = 0.0;  // s
   bool is_knot = false;
   bool collocated = false;
   Eigen::VectorXd x;       // state (q, v)
@@ -37,8 +36,7 @@ class CollocationTrajectory {
                         std::vector<double> knot_times,
                         std::vector<int> degrees,
                         std::vector<std::vector<int>> segment_points,
-                        std::vector<TrajectoryPoint> points,
-                        int position_size);
+                        std::vector<TrajectoryPoint> points, int position_size);
 
   const CollocationScheme& scheme() const { return *scheme_; }
   std::shared_ptr<const CollocationScheme> scheme_ptr() const {

@@ -1,5 +1,6 @@
 #include "workbench/transcription/transcription.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -7,8 +8,6 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
-
-#include <Eigen/Cholesky>
 
 #include "workbench/common/input_error.h"
 #include "workbench/contact/contact_constraints.h"
@@ -137,8 +136,9 @@ struct PointDynamicsFunctor {
       for (int e = 0; e < ne; ++e) {
         const int c = enabled[e];
         lambda[c] += w * z[offset + e];
-        lambda[nc + c] += slip ? w * (z[offset + ne + e] - z[offset + 2 * ne + e])
-                               : w * z[offset + ne + e];
+        lambda[nc + c] +=
+            slip ? w * (z[offset + ne + e] - z[offset + 2 * ne + e])
+                 : w * z[offset + ne + e];
       }
     }
     if (multibody == nullptr) {
@@ -152,8 +152,9 @@ struct PointDynamicsFunctor {
     const auto v = x.tail(nq);
     VectorX<T> external = VectorX<T>::Constant(nq, FromDouble<T>(0.0));
     for (const auto& [body, point, force] : pushes) {
-      external += PointJacobian<T>(*multibody, q, body, point).transpose() *
-                  Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
+      external +=
+          PointJacobian<T>(*multibody, q, body, point).transpose() *
+          Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
     }
     if (implicit) {
       const VectorX<T> r =
@@ -241,7 +242,8 @@ struct PointEffortFunctor {
   template <typename T>
   void operator()(const T* z, T* out) const {
     T sum = FromDouble<T>(0.0);
-    for (int i = 0; i < nu; ++i) sum += FromDouble<T>(control_weight) * z[i] * z[i];
+    for (int i = 0; i < nu; ++i)
+      sum += FromDouble<T>(control_weight) * z[i] * z[i];
     for (size_t i = 0; i < force_weights.size(); ++i) {
       if (force_weights[i] != 0.0) {
         sum += FromDouble<T>(force_weights[i]) * z[nu + i] * z[nu + i];
@@ -311,10 +313,11 @@ Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
   scheme_ = FindScheme(options_.scheme);
   if (scheme_ == nullptr) {
     std::string names;
-    for (const std::string& n : SchemeNames()) names += (names.empty() ? "" : ", ") + n;
-    ThrowInputError(kOptions, 0, "scheme",
-                    "unknown scheme '" + options_.scheme +
-                        "', expected one of: " + names);
+    for (const std::string& n : SchemeNames())
+      names += (names.empty() ? "" : ", ") + n;
+    ThrowInputError(
+        kOptions, 0, "scheme",
+        "unknown scheme '" + options_.scheme + "', expected one of: " + names);
   }
   nx_ = model_->state_size();
   nq_ = model_->position_size();
@@ -326,7 +329,8 @@ Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
                         "' needs a second-order model x = (q, v)");
   }
   if (!(options_.duration > 0.0) || !std::isfinite(options_.duration)) {
-    ThrowInputError(kOptions, 0, "duration", "expected a positive horizon in s");
+    ThrowInputError(kOptions, 0, "duration",
+                    "expected a positive horizon in s");
   }
   if (options_.free_final_time &&
       !(options_.min_duration > 0.0 &&
@@ -335,7 +339,8 @@ Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
     ThrowInputError(kOptions, 0, "free_final_time",
                     "expected 0 < min_duration <= duration <= max_duration");
   }
-  if (options_.form == DynamicsForm::kImplicit && model_->multibody() == nullptr) {
+  if (options_.form == DynamicsForm::kImplicit &&
+      model_->multibody() == nullptr) {
     // A functor model has no inverse dynamics: its implicit form is xdot - f.
     options_.form = DynamicsForm::kExplicit;
   }
@@ -355,7 +360,8 @@ Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
   }
   for (size_t k = 1; k < mesh_.size(); ++k) {
     if (!(mesh_[k] > mesh_[k - 1])) {
-      ThrowInputError(kOptions, 0, "mesh", "expected increasing knot fractions");
+      ThrowInputError(kOptions, 0, "mesh",
+                      "expected increasing knot fractions");
     }
   }
   const int segments = static_cast<int>(mesh_.size()) - 1;
@@ -433,7 +439,8 @@ void Transcription::BuildPoints() {
   // Knot 0, then per segment its interior points and its end knot. Knot 0
   // is collocated if the first segment's scheme collocates at tau = 0.
   const std::vector<CollocationPoint> first = scheme_->Points(degrees_[0]);
-  knot_points_.push_back(add_point(0.0, true, true, first.front().collocated, true));
+  knot_points_.push_back(
+      add_point(0.0, true, true, first.front().collocated, true));
   for (int s = 0; s < segments; ++s) {
     const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
     const double f0 = mesh_[s], f1 = mesh_[s + 1];
@@ -448,7 +455,8 @@ void Transcription::BuildPoints() {
       ids.push_back(add_point(f0 + pts[i].tau * (f1 - f0), false,
                               pts[i].has_state, pts[i].collocated, own_forces));
     }
-    knot_points_.push_back(add_point(f1, true, true, pts.back().collocated, true));
+    knot_points_.push_back(
+        add_point(f1, true, true, pts.back().collocated, true));
     ids.push_back(knot_points_.back());
     segment_points_.push_back(ids);
     // Quadrature weights (times T): integral over the segment.
@@ -489,7 +497,8 @@ void Transcription::ApplyBoundsAndBoxes() {
   const std::vector<std::string> names = model_->StateNames();
   for (size_t p = 0; p < points_.size(); ++p) {
     const PointLayout& pt = points_[p];
-    for (int i = 0; i < nu_; ++i) nlp_.SetBounds(pt.u + i, u_lower[i], u_upper[i]);
+    for (int i = 0; i < nu_; ++i)
+      nlp_.SetBounds(pt.u + i, u_lower[i], u_upper[i]);
     if (pt.x < 0) continue;
     const bool first = p == 0;
     const bool last = p + 1 == points_.size();
@@ -803,9 +812,9 @@ void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
   const int pairs = products.pair_count();
   if (pairs == 0) return;
   if (opt.strategy == ComplementarityStrategy::kPenalty) {
-    nlp->AddObjectiveTerm(Wrap("complementarity_penalty", inputs, 1, sum,
-                               sum.NonlinearInputs()),
-                          vars, opt.penalty_weight, "penalty");
+    nlp->AddObjectiveTerm(
+        Wrap("complementarity_penalty", inputs, 1, sum, sum.NonlinearInputs()),
+        vars, opt.penalty_weight, "penalty");
   } else {
     nlp->AddConstraint(Wrap("complementarity", inputs, pairs, products,
                             products.NonlinearInputs()),
@@ -851,9 +860,9 @@ void Transcription::AddContacts() {
       std::vector<int> normal_vars = chain_vars(points_[gap_point].x);
       normal_vars.push_back(pt.contact + e);
       AddPairBlocks(&nlp_, opt, NormalPair(mb, c, PairOutput::kFactors),
-              NormalPair(mb, c, PairOutput::kProducts),
-              NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
-              epsilon, false);
+                    NormalPair(mb, c, PairOutput::kProducts),
+                    NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
+                    epsilon, false);
       contact_blocks_.push_back({normal_vars, c, true});
       // Friction pairs at (q, v).
       std::vector<int> friction_vars = chain_vars(pt.x);
@@ -864,9 +873,9 @@ void Transcription::AddContacts() {
       }
       AddPairBlocks(&nlp_, opt,
                     FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
-              FrictionPairs(mb, c, opt.slip, PairOutput::kProducts),
-              FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
-              friction_vars, epsilon, !opt.slip);
+                    FrictionPairs(mb, c, opt.slip, PairOutput::kProducts),
+                    FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
+                    friction_vars, epsilon, !opt.slip);
       contact_blocks_.push_back({friction_vars, c, false});
     }
   }
@@ -986,8 +995,8 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
                                     double duration) const {
   Eigen::VectorXd z = nlp_.initial();
   if (duration_var_ >= 0) {
-    z[duration_var_] = std::clamp(duration, options_.min_duration,
-                                  options_.max_duration);
+    z[duration_var_] =
+        std::clamp(duration, options_.min_duration, options_.max_duration);
   }
   const MultibodyModel* mb = model_->multibody();
   const int ne = static_cast<int>(enabled_.size());
@@ -1006,7 +1015,8 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
       for (int e = 0; e < ne; ++e) {
         const int c = enabled_[e];
         const double normal = s.lambda.size() == 2 * nc ? s.lambda[c] : 0.0;
-        const double tangent = s.lambda.size() == 2 * nc ? s.lambda[nc + c] : 0.0;
+        const double tangent =
+            s.lambda.size() == 2 * nc ? s.lambda[nc + c] : 0.0;
         z[p.contact + e] = std::max(normal, 0.0) / force_scale_;
         if (options_.contact.slip) {
           z[p.contact + ne + e] = std::max(tangent, 0.0) / force_scale_;
@@ -1033,8 +1043,9 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
       const int c = enabled_[e];
       (*lambda)[c] += weight * force_scale_ * z[contact_var + e];
       if (options_.contact.slip) {
-        (*lambda)[nc + c] += weight * force_scale_ *
-                             (z[contact_var + ne + e] - z[contact_var + 2 * ne + e]);
+        (*lambda)[nc + c] +=
+            weight * force_scale_ *
+            (z[contact_var + ne + e] - z[contact_var + 2 * ne + e]);
         (*gamma)[c] += weight * z[contact_var + 3 * ne + e];
       } else {
         (*lambda)[nc + c] += weight * force_scale_ * z[contact_var + ne + e];
@@ -1063,7 +1074,8 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
       const PointLayout& pt = points_[ids[i]];
       TrajectoryPoint& o = out[ids[i]];
       if (pt.contact < 0 && contact_width_ > 0) {
-        forces(points_[ids.front()].contact, &o.lambda, &o.gamma, 1.0 - pts[i].tau);
+        forces(points_[ids.front()].contact, &o.lambda, &o.gamma,
+               1.0 - pts[i].tau);
         forces(points_[ids.back()].contact, &o.lambda, &o.gamma, pts[i].tau);
       }
       if (pt.x >= 0) continue;
@@ -1128,9 +1140,9 @@ Transcription::ComplementarityReport Transcription::Complementarity(
       continue;
     }
     // Friction: the products (slip) or the sticking product (no slip).
-    const FrictionPairs pairs(mb, block.contact, slip,
-                              slip ? PairOutput::kProducts
-                                   : PairOutput::kFactors);
+    const FrictionPairs pairs(
+        mb, block.contact, slip,
+        slip ? PairOutput::kProducts : PairOutput::kFactors);
     pairs(zl.data(), out.data());
     for (int i = slip ? 0 : 2; i < 3; ++i) {
       const double scaled = std::abs(out[i]);

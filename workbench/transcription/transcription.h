@@ -1,12 +1,11 @@
 #ifndef WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
 #define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_H_
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"

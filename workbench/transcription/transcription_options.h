@@ -1,10 +1,9 @@
 #ifndef WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
 #define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace workbench {
 
