@@ -55,3 +55,4 @@ workbench_add_test(kneeling_pose_test model/kneeling_pose_test.cc)
 
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)
+workbench_add_test(transcription_derivatives_test transcription/transcription_derivatives_test.cc)

@@ -1,6 +1,7 @@
 # The workbench command. Each subcommand lives in its own *_command.cc.
 add_executable(workbench
   main.cc
+  cli_options.cc
   model_info_command.cc
   simulate_command.cc
   solve_command.cc

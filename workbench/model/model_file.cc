@@ -1,21 +1,17 @@
 #include "workbench/model/model_file.h"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 #include <system_error>
 #include <utility>
 
 #include "workbench/common/input_error.h"
+#include "workbench/common/toml_reader.h"
 
 namespace workbench {
 
@@ -25,112 +21,28 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// How a real value may be written and what it means.
-struct Quantity {
-  const char* unit;        // for messages, e.g. "m" or "kg"
-  bool expression = true;  // a pi expression string is accepted
-  bool infinite = false;   // inf and -inf are accepted (limits)
-};
+using toml_reader::DisplayName;
+using toml_reader::FormatValue;
+using toml_reader::Join;
+using toml_reader::KeyLine;
+using toml_reader::LineOf;
+using toml_reader::Path;
+using toml_reader::Quantity;
+using toml_reader::TypeName;
 
-constexpr Quantity kMeters{"m"};
-constexpr Quantity kRadians{"rad"};
-
-const char* TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
-}
-
-int LineOf(const toml::node& node) {
-  return static_cast<int>(node.source().begin.line);
-}
-
-std::string Join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-std::string FormatValue(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-// The key written at the start of line `line` (1-based) of `text`, for
-// syntax errors: the text before '=' or inside a [header].
-std::string KeyOnLine(std::string_view text, int line) {
-  size_t begin = 0;
-  for (int l = 1; l < line && begin != std::string_view::npos; ++l) {
-    begin = text.find('\n', begin);
-    if (begin != std::string_view::npos) ++begin;
-  }
-  if (begin == std::string_view::npos || begin >= text.size()) return "";
-  std::string_view row = text.substr(begin, text.find('\n', begin) - begin);
-  auto trim = [](std::string_view s) {
-    const size_t a = s.find_first_not_of(" \t\r");
-    if (a == std::string_view::npos) return std::string_view();
-    const size_t b = s.find_last_not_of(" \t\r");
-    return s.substr(a, b - a + 1);
-  };
-  row = trim(row);
-  std::string_view key;
-  if (!row.empty() && row.front() == '[') {
-    const size_t close = row.find(']');
-    key =
-        row.substr(0, close == std::string_view::npos ? row.size() : close + 1);
-    if (key.size() > 1 && key[1] == '[' && close != std::string_view::npos &&
-        close + 1 < row.size() && row[close + 1] == ']') {
-      key = row.substr(0, close + 2);
-    }
-  } else {
-    const size_t eq = row.find('=');
-    if (eq == std::string_view::npos) return "";
-    key = trim(row.substr(0, eq));
-  }
-  std::string out;
-  for (char c : key) {
-    if (static_cast<unsigned char>(c) >= 0x20 && c != '\'') out += c;
-  }
-  return out.size() > 60 ? out.substr(0, 60) : out;
-}
+constexpr Quantity kMeters{"m", true};
+constexpr Quantity kRadians{"rad", true};
 
 // Reads a TOML document into ModelSpec, checking every key and value.
-class ModelFileParser {
+class ModelFileParser : public toml_reader::Reader {
  public:
   ModelFileParser(std::string_view text, const std::string& source)
-      : text_(text), source_(source) {}
+      : Reader(text, source) {}
 
   ModelSpec Parse() {
-    toml::table root;
-    try {
-      root = toml::parse(text_, std::string_view(source_));
-    } catch (const toml::parse_error& e) {
-      const int line = static_cast<int>(e.source().begin.line);
-      Fail(line, KeyOnLine(text_, line),
-           "expected valid TOML (" + std::string(e.description()) + ")");
-    }
+    const toml::table root = ParseDocument();
     ModelSpec spec;
-    spec.source = source_;
+    spec.source = source();
     CheckKeys(root, "", 1,
               {"name", "description", "gravity", "friction", "floor", "body",
                "contact", "pose"});
@@ -149,37 +61,27 @@ class ModelFileParser {
                  FormatValue(spec.friction));
       }
     }
-    if (const toml::node* n = root.get("floor")) ParseFloor(*n, &spec.floor);
+    ParseFloor(Section(root, "floor"), &spec.floor);
 
     const toml::node* bodies = root.get("body");
     if (bodies == nullptr) {
       Fail(1, "body", "expected at least one [[body]] table");
     }
-    const toml::array* body_array = bodies->as_array();
-    if (body_array == nullptr || !body_array->is_array_of_tables()) {
-      Fail(LineOf(*bodies), "body",
-           std::string("expected an array of tables [[body]], got ") +
-               TypeName(*bodies));
-    }
-    if (body_array->empty()) {
+    const toml::array& body_array = ArrayOfTables(*bodies, "body");
+    if (body_array.empty()) {
       Fail(LineOf(*bodies), "body", "expected at least one [[body]] table");
     }
-    for (size_t i = 0; i < body_array->size(); ++i) {
+    for (size_t i = 0; i < body_array.size(); ++i) {
       spec.bodies.push_back(
-          ParseBody(*(*body_array)[i].as_table(), static_cast<int>(i)));
+          ParseBody(*body_array[i].as_table(), static_cast<int>(i)));
     }
     CheckTree(spec);
 
     if (const toml::node* contacts = root.get("contact")) {
-      const toml::array* array = contacts->as_array();
-      if (array == nullptr || !array->is_array_of_tables()) {
-        Fail(LineOf(*contacts), "contact",
-             std::string("expected an array of tables [[contact]], got ") +
-                 TypeName(*contacts));
-      }
-      for (size_t i = 0; i < array->size(); ++i) {
+      const toml::array& array = ArrayOfTables(*contacts, "contact");
+      for (size_t i = 0; i < array.size(); ++i) {
         spec.contacts.push_back(
-            ParseContact(*(*array)[i].as_table(), static_cast<int>(i)));
+            ParseContact(*array[i].as_table(), static_cast<int>(i)));
       }
     }
 
@@ -202,162 +104,9 @@ class ModelFileParser {
   }
 
  private:
-  [[noreturn]] void Fail(int line, const std::string& key,
-                         const std::string& expected) const {
-    ThrowInputError(source_, line, key, expected);
-  }
-
-  // "body.NAME" when the table has a string name, else "body[INDEX]".
-  static std::string DisplayName(const toml::table& table,
-                                 const std::string& kind, int index) {
-    const auto* name = table.get_as<std::string>("name");
-    if (name != nullptr && !name->get().empty()) {
-      return kind + "." + name->get();
-    }
-    return kind + "[" + std::to_string(index) + "]";
-  }
-
-  static std::string Path(const std::string& prefix, std::string_view key) {
-    return prefix.empty() ? std::string(key) : prefix + "." + std::string(key);
-  }
-
-  // Rejects keys of `table` outside `allowed`, naming the first by line.
-  void CheckKeys(const toml::table& table, const std::string& prefix,
-                 int fallback_line,
-                 const std::vector<std::string>& allowed) const {
-    const toml::key* bad = nullptr;
-    for (auto&& [key, node] : table) {
-      if (std::find(allowed.begin(), allowed.end(), key.str()) !=
-          allowed.end()) {
-        continue;
-      }
-      if (bad == nullptr ||
-          key.source().begin.line < bad->source().begin.line) {
-        bad = &key;
-      }
-    }
-    if (bad != nullptr) {
-      int line = static_cast<int>(bad->source().begin.line);
-      if (line <= 0) line = fallback_line;
-      Fail(line, Path(prefix, bad->str()),
-           "unknown key, expected one of: " + Join(allowed));
-    }
-  }
-
-  std::string String(const toml::node& node, const std::string& key,
-                     const std::string& what) const {
-    const auto* s = node.as_string();
-    if (s == nullptr) {
-      Fail(LineOf(node), key,
-           "expected a string (" + what + "), got " + TypeName(node));
-    }
-    return s->get();
-  }
-
-  std::string RequireString(const toml::table& table, std::string_view key,
-                            const std::string& prefix, int table_line,
-                            const std::string& what) const {
-    const toml::node* node = table.get(key);
-    if (node == nullptr) {
-      Fail(table_line, Path(prefix, key),
-           "missing required key, expected a string (" + what + ")");
-    }
-    std::string value = String(*node, Path(prefix, key), what);
-    if (value.empty()) {
-      Fail(LineOf(*node), Path(prefix, key),
-           "expected a non-empty string (" + what + ")");
-    }
-    return value;
-  }
-
-  const toml::node& Require(const toml::table& table, std::string_view key,
-                            const std::string& prefix, int table_line,
-                            const std::string& what) const {
-    const toml::node* node = table.get(key);
-    if (node == nullptr) {
-      Fail(table_line, Path(prefix, key),
-           "missing required key, expected " + what);
-    }
-    return *node;
-  }
-
-  bool Bool(const toml::node& node, const std::string& key) const {
-    const auto* b = node.as_boolean();
-    if (b == nullptr) {
-      Fail(LineOf(node), key,
-           std::string("expected true or false, got ") + TypeName(node));
-    }
-    return b->get();
-  }
-
-  double Real(const toml::node& node, const std::string& key,
-              const Quantity& quantity) const {
-    const std::string unit = quantity.unit;
-    double value = 0.0;
-    if (const auto* i = node.as_integer()) {
-      value = static_cast<double>(i->get());
-    } else if (const auto* f = node.as_floating_point()) {
-      value = f->get();
-    } else if (const auto* s = node.as_string(); s && quantity.expression) {
-      const std::optional<double> parsed = ParsePiExpression(s->get());
-      if (!parsed) {
-        Fail(LineOf(node), key,
-             "expected a number or a pi expression such as \"-pi/4\" or "
-             "\"0.8*pi\" (" +
-                 unit + "), got \"" + s->get() + "\"");
-      }
-      value = *parsed;
-    } else {
-      Fail(LineOf(node), key,
-           std::string("expected a number") +
-               (quantity.expression ? " or a pi expression" : "") + " (" +
-               unit + "), got " + TypeName(node) +
-               (node.is_string() ? " \"" + *node.value<std::string>() + "\""
-                                 : ""));
-    }
-    if (std::isnan(value)) {
-      Fail(LineOf(node), key, "expected a number (" + unit + "), got nan");
-    }
-    if (std::isinf(value) && !quantity.infinite) {
-      Fail(
-          LineOf(node), key,
-          "expected a finite number (" + unit + "), got " + FormatValue(value));
-    }
-    return value;
-  }
-
-  // The array at `node`, which must have exactly `count` elements.
-  const toml::array& Array(const toml::node& node, const std::string& key,
-                           size_t count, const std::string& what) const {
-    const toml::array* array = node.as_array();
-    if (array == nullptr) {
-      Fail(LineOf(node), key,
-           "expected an array of " + std::to_string(count) + " " + what +
-               ", got " + TypeName(node));
-    }
-    if (array->size() != count) {
-      Fail(LineOf(node), key,
-           "expected an array of " + std::to_string(count) + " " + what +
-               ", got " + std::to_string(array->size()) + " element(s)");
-    }
-    return *array;
-  }
-
-  Eigen::Vector2d Vector2(const toml::node& node, const std::string& key,
-                          const Quantity& quantity) const {
-    const toml::array& array = Array(
-        node, key, 2, std::string("numbers [x, y] (") + quantity.unit + ")");
-    return {Real(array[0], key + "[0]", quantity),
-            Real(array[1], key + "[1]", quantity)};
-  }
-
-  void ParseFloor(const toml::node& node, FloorSpec* floor) const {
-    const toml::table* table = node.as_table();
-    if (table == nullptr) {
-      Fail(LineOf(node), "floor",
-           std::string("expected a table [floor], got ") + TypeName(node));
-    }
-    CheckKeys(*table, "floor", LineOf(node), {"height", "slope"});
+  void ParseFloor(const toml::table* table, FloorSpec* floor) const {
+    if (table == nullptr) return;
+    CheckKeys(*table, "floor", LineOf(*table), {"height", "slope"});
     if (const toml::node* n = table->get("height")) {
       floor->height = Real(*n, "floor.height", kMeters);
     }
@@ -483,7 +232,7 @@ class ModelFileParser {
       joint.angle_offset = Real(*n, prefix + ".angle_offset", kRadians);
     }
     if (const toml::node* n = table->get("axis")) {
-      joint.axis = Vector2(*n, prefix + ".axis", {"unit vector"});
+      joint.axis = Vector2(*n, prefix + ".axis", {"unit vector", true});
       if (joint.axis.norm() < 1e-12) {
         Fail(LineOf(*n), prefix + ".axis", "expected a non-zero axis");
       }
@@ -587,7 +336,7 @@ class ModelFileParser {
             Fail(LineOf(n), key,
                  "expected lower <= upper for coordinate '" + c.name +
                      "', got lower " + FormatValue(c.lower) + " > upper " +
-                     FormatValue(c.upper) + " " + position(c).unit);
+                     FormatValue(c.upper) + " " + std::string(position(c).unit));
           }
         });
     ForEachCoordinate(
@@ -743,16 +492,15 @@ class ModelFileParser {
           for (const auto& [known, line] : coordinate_lines_) {
             names.push_back(known);
           }
-          int line = static_cast<int>(coordinate.source().begin.line);
-          if (line <= 0) line = LineOf(value);
-          Fail(line, entry,
+          Fail(KeyLine(coordinate, value), entry,
                "unknown coordinate '" + c +
                    "', expected one of: " + Join(names));
         }
         // Units follow the coordinate: rad for angles, m for lengths.
         const bool angular = IsAngular(c);
-        const Quantity quantity{key == "q" ? (angular ? "rad" : "m")
-                                           : (angular ? "rad/s" : "m/s")};
+        const Quantity quantity{
+            key == "q" ? (angular ? "rad" : "m") : (angular ? "rad/s" : "m/s"),
+            true};
         out->emplace_back(c, Real(value, entry, quantity));
       }
     };
@@ -765,8 +513,6 @@ class ModelFileParser {
     return angular_.count(coordinate) > 0;
   }
 
-  std::string_view text_;
-  std::string source_;
   std::map<std::string, int> body_lines_;        // name -> line
   std::map<std::string, int> joint_lines_;       // name -> line
   std::map<std::string, int> coordinate_lines_;  // name -> line
@@ -867,18 +613,8 @@ ModelSpec LoadModelSpec(const std::string& path) {
   if (!fs::exists(path, error)) {
     ThrowInputError(path, 0, "", "no such file, expected a model file");
   }
-  if (!fs::is_regular_file(path, error)) {
-    ThrowInputError(path, 0, "", "not a regular file, expected a model file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || in.bad()) {
-    ThrowInputError(path, 0, "",
-                    "cannot read the file, expected a readable "
-                    "model file");
-  }
-  return ParseModelSpec(text.str(), path);
+  return ParseModelSpec(toml_reader::ReadDocumentFile(path, "model file"),
+                        path);
 }
 
 std::shared_ptr<const MultibodyModel> ParseModel(

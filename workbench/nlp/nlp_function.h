@@ -32,6 +32,8 @@ class NlpFunction {
   virtual std::vector<int> NonlinearInputs() const { return {}; }
   // True when c is affine in z: no second derivatives at all.
   virtual bool IsLinear() const { return false; }
+  // True when c(z) = sum_i c_i(z_i): the Hessian is diagonal.
+  virtual bool IsSeparable() const { return false; }
 
   // Structural dependence of output r on input i; the default is dense.
   // Entries declared false must have a zero derivative everywhere.
@@ -53,13 +55,14 @@ class FunctorNlpFunction final : public NlpFunction {
  public:
   FunctorNlpFunction(std::string name, int input_size, int output_size,
                      Functor functor, std::vector<int> nonlinear_inputs = {},
-                     bool linear = false)
+                     bool linear = false, bool separable = false)
       : name_(std::move(name)),
         input_size_(input_size),
         output_size_(output_size),
         functor_(std::move(functor)),
         nonlinear_inputs_(std::move(nonlinear_inputs)),
-        linear_(linear) {}
+        linear_(linear),
+        separable_(separable) {}
 
   int input_size() const override { return input_size_; }
   int output_size() const override { return output_size_; }
@@ -68,6 +71,7 @@ class FunctorNlpFunction final : public NlpFunction {
     return nonlinear_inputs_;
   }
   bool IsLinear() const override { return linear_; }
+  bool IsSeparable() const override { return separable_; }
 
 #define WORKBENCH_DEFINE_NLP_EVALUATE(T) \
   void Evaluate(const T* z, T* c) const override { functor_(z, c); }
@@ -81,15 +85,17 @@ class FunctorNlpFunction final : public NlpFunction {
   Functor functor_;
   std::vector<int> nonlinear_inputs_;
   bool linear_;
+  bool separable_;
 };
 
 template <typename Functor>
 std::shared_ptr<const NlpFunction> MakeNlpFunction(
     std::string name, int input_size, int output_size, Functor functor,
-    std::vector<int> nonlinear_inputs = {}, bool linear = false) {
+    std::vector<int> nonlinear_inputs = {}, bool linear = false,
+    bool separable = false) {
   return std::make_shared<const FunctorNlpFunction<Functor>>(
       std::move(name), input_size, output_size, std::move(functor),
-      std::move(nonlinear_inputs), linear);
+      std::move(nonlinear_inputs), linear, separable);
 }
 
 }  // namespace workbench

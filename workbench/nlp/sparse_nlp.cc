@@ -57,50 +57,71 @@ Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
   return jacobian;
 }
 
-Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
-                                     const Eigen::VectorXd& z,
-                                     const Eigen::VectorXd& weights) {
+namespace {
+
+// Hessian of sum_r w_r c_r(z) by Jet2 chunk pairs: outer directions over
+// the nonlinear inputs (ordered[0, nonlinear_count)), inner directions over
+// all inputs (`ordered`). Writes H(i, j) and H(j, i) for every pair with a
+// nonlinear input into `dense` (n x n, entries elsewhere untouched).
+void WeightedHessian(const NlpFunction& function, const double* z,
+                     const double* weights, const std::vector<int>& ordered,
+                     int nonlinear_count, Eigen::MatrixXd* dense) {
   const int n = function.input_size();
   const int m = function.output_size();
-  std::vector<int> nonlinear, linear;
-  SplitInputs(function, &nonlinear, &linear);
-  std::vector<int> ordered = nonlinear;
-  ordered.insert(ordered.end(), linear.begin(), linear.end());
-  const int nonlinear_chunks = ChunkCount(static_cast<int>(nonlinear.size()));
+  const int nonlinear_chunks = ChunkCount(nonlinear_count);
   const int ordered_chunks = ChunkCount(n);
-
-  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
-  VectorX<Jet2> zj(n);
-  VectorX<Jet2> cj(m);
+  const bool separable = function.IsSeparable();
+  thread_local std::vector<Jet2> zj, cj;
+  zj.resize(n);
+  cj.resize(m);
   for (int i = 0; i < n; ++i) zj[i] = Jet2(Dual1(z[i]));
   for (int a = 0; a < nonlinear_chunks; ++a) {
     const int a0 = a * kJetChunk;
-    const int a_width =
-        std::min(kJetChunk, static_cast<int>(nonlinear.size()) - a0);
+    const int a_width = std::min(kJetChunk, nonlinear_count - a0);
     for (int b = 0; b < ordered_chunks; ++b) {
       // Chunk pairs inside the nonlinear block are symmetric: do each once.
       if (b < nonlinear_chunks && b < a) continue;
+      // A separable function has a diagonal Hessian.
+      if (separable && b != a) continue;
       const int b0 = b * kJetChunk;
       const int b_width = std::min(kJetChunk, n - b0);
-      for (int k = 0; k < a_width; ++k) zj[nonlinear[a0 + k]].v[k] = 1.0;
+      for (int k = 0; k < a_width; ++k) zj[ordered[a0 + k]].v[k] = 1.0;
       for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 1.0;
       function.Evaluate(zj.data(), cj.data());
       Jet2 s(0.0);
       for (int r = 0; r < m; ++r) {
-        if (weights[r] != 0.0) s += cj[r] * Jet2(weights[r]);
+        if (weights[r] == 0.0) continue;
+        // s += w_r c_r, the weight a constant.
+        s.a += cj[r].a * weights[r];
+        for (int k = 0; k < kJetChunk; ++k) s.v[k] += cj[r].v[k] * weights[r];
       }
       for (int k = 0; k < a_width; ++k) {
         for (int l = 0; l < b_width; ++l) {
-          const int i = nonlinear[a0 + k];
+          const int i = ordered[a0 + k];
           const int j = ordered[b0 + l];
-          hessian(i, j) = s.v[k].v[l];
-          hessian(j, i) = s.v[k].v[l];
+          (*dense)(i, j) = s.v[k].v[l];
+          (*dense)(j, i) = s.v[k].v[l];
         }
       }
-      for (int k = 0; k < a_width; ++k) zj[nonlinear[a0 + k]].v[k] = 0.0;
+      for (int k = 0; k < a_width; ++k) zj[ordered[a0 + k]].v[k] = 0.0;
       for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 0.0;
     }
   }
+}
+
+}  // namespace
+
+Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
+                                     const Eigen::VectorXd& z,
+                                     const Eigen::VectorXd& weights) {
+  std::vector<int> nonlinear, linear;
+  SplitInputs(function, &nonlinear, &linear);
+  std::vector<int> ordered = nonlinear;
+  ordered.insert(ordered.end(), linear.begin(), linear.end());
+  const int n = function.input_size();
+  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
+  WeightedHessian(function, z.data(), weights.data(), ordered,
+                  static_cast<int>(nonlinear.size()), &hessian);
   return hessian;
 }
 
@@ -230,6 +251,8 @@ SparseNlp::BlockStructure SparseNlp::BuildStructure(
   const NlpFunction& f = *block.function;
   BlockStructure s;
   SplitInputs(f, &s.nonlinear, &s.linear);
+  s.ordered = s.nonlinear;
+  s.ordered.insert(s.ordered.end(), s.linear.begin(), s.linear.end());
   if (is_constraint) {
     // Terms adding into the same rows share Jacobian entries.
     for (int r = 0; r < f.output_size(); ++r) {
@@ -248,12 +271,23 @@ SparseNlp::BlockStructure SparseNlp::BuildStructure(
       }
     }
   }
-  if (f.IsLinear()) return s;  // no second derivatives
+  if (f.IsLinear()) {
+    // No second derivatives, and a constant Jacobian: evaluate it once.
+    if (is_constraint) {
+      const Eigen::MatrixXd jac =
+          BlockJacobian(f, Eigen::VectorXd::Zero(f.input_size()));
+      for (const JacobianEntry& e : s.jacobian) {
+        s.constant_jacobian.push_back(jac(e.output, e.input));
+      }
+    }
+    return s;
+  }
   // Lower-triangle pairs with at least one nonlinear input.
   std::vector<bool> is_nonlinear(f.input_size(), false);
   for (int i : s.nonlinear) is_nonlinear[i] = true;
   for (int a = 0; a < f.input_size(); ++a) {
     for (int b = 0; b < f.input_size(); ++b) {
+      if (f.IsSeparable() && a != b) continue;
       const int ga = block.variables[a], gb = block.variables[b];
       if (ga < gb) continue;  // keep row >= col
       if (!is_nonlinear[a] && !is_nonlinear[b]) continue;
@@ -345,9 +379,18 @@ void SparseNlp::JacobianValues(const double* x, double* values) const {
   std::fill(values, values + jac_rows_.size(), 0.0);
   for (size_t b = 0; b < constraints_.size(); ++b) {
     const Block& block = constraints_[b];
+    const BlockStructure& structure = constraint_structure_[b];
+    if (!structure.constant_jacobian.empty()) {
+      // Affine block: its Jacobian was computed once.
+      for (size_t k = 0; k < structure.jacobian.size(); ++k) {
+        values[structure.jacobian[k].value_index] +=
+            structure.constant_jacobian[k];
+      }
+      continue;
+    }
     const Eigen::MatrixXd jac =
         BlockJacobian(*block.function, Gather(x, block.variables));
-    for (const JacobianEntry& e : constraint_structure_[b].jacobian) {
+    for (const JacobianEntry& e : structure.jacobian) {
       values[e.value_index] += jac(e.output, e.input);
     }
   }
@@ -360,10 +403,15 @@ void SparseNlp::HessianValues(const double* x, double sigma, const double* y,
                         const Eigen::VectorXd& weights) {
     if (structure.hessian.empty()) return;
     if (weights.cwiseAbs().maxCoeff() == 0.0) return;
-    const Eigen::MatrixXd h = BlockWeightedHessian(
-        *block.function, Gather(x, block.variables), weights);
+    thread_local Eigen::MatrixXd dense;
+    const int n = block.function->input_size();
+    if (dense.rows() < n) dense.resize(n, n);
+    const Eigen::VectorXd z = Gather(x, block.variables);
+    WeightedHessian(*block.function, z.data(), weights.data(),
+                    structure.ordered,
+                    static_cast<int>(structure.nonlinear.size()), &dense);
     for (const HessianEntry& e : structure.hessian) {
-      values[e.value_index] += h(e.input_a, e.input_b);
+      values[e.value_index] += dense(e.input_a, e.input_b);
     }
   };
   for (size_t b = 0; b < objective_.size(); ++b) {

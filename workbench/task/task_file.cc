@@ -96,23 +96,18 @@
 // one-line message "FILE:LINE: key 'SECTION.KEY': expected ...". Errors in
 // a model file name that file.
 
-#include <toml++/toml.h>
-
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <optional>
-#include <sstream>
 #include <system_error>
 #include <tuple>
 #include <utility>
 
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/common/toml_reader.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/task.h"
@@ -131,92 +126,12 @@ const std::vector<std::string>& BuiltinModelNames() {
   return names;
 }
 
-// How a real value may be written.
-struct Quantity {
-  std::string unit;         // for messages, e.g. "s" or "N"
-  bool expression = false;  // a pi expression string is accepted
-  bool infinite = false;    // inf and -inf are accepted
-};
-
-const char* TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
-}
-
-int LineOf(const toml::node& node) {
-  return static_cast<int>(node.source().begin.line);
-}
-
-std::string Join(const std::vector<std::string>& words) {
-  if (words.empty()) return "(none)";
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-std::string FormatValue(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-// The key written at the start of line `line` (1-based) of `text`, for
-// syntax errors: the text before '=' or inside a [header].
-std::string KeyOnLine(std::string_view text, int line) {
-  size_t begin = 0;
-  for (int l = 1; l < line && begin != std::string_view::npos; ++l) {
-    begin = text.find('\n', begin);
-    if (begin != std::string_view::npos) ++begin;
-  }
-  if (begin == std::string_view::npos || begin >= text.size()) return "";
-  std::string_view row = text.substr(begin, text.find('\n', begin) - begin);
-  auto trim = [](std::string_view s) {
-    const size_t a = s.find_first_not_of(" \t\r");
-    if (a == std::string_view::npos) return std::string_view();
-    const size_t b = s.find_last_not_of(" \t\r");
-    return s.substr(a, b - a + 1);
-  };
-  row = trim(row);
-  std::string_view key;
-  if (!row.empty() && row.front() == '[') {
-    const size_t close = row.find(']');
-    key =
-        row.substr(0, close == std::string_view::npos ? row.size() : close + 1);
-    if (key.size() > 1 && key[1] == '[' && close != std::string_view::npos &&
-        close + 1 < row.size() && row[close + 1] == ']') {
-      key = row.substr(0, close + 2);
-    }
-  } else {
-    const size_t eq = row.find('=');
-    if (eq == std::string_view::npos) return "";
-    key = trim(row.substr(0, eq));
-  }
-  std::string out;
-  for (char c : key) {
-    if (static_cast<unsigned char>(c) >= 0x20 && c != '\'') out += c;
-  }
-  return out.size() > 60 ? out.substr(0, 60) : out;
-}
+using toml_reader::FormatValue;
+using toml_reader::JoinOrNone;
+using toml_reader::KeyLine;
+using toml_reader::LineOf;
+using toml_reader::Quantity;
+using toml_reader::TypeName;
 
 // Where a box entry was last set, for messages.
 struct Origin {
@@ -225,24 +140,15 @@ struct Origin {
 };
 
 // Reads a task file into TaskSpec, checking every key and value.
-class TaskFileParser {
+class TaskFileParser : public toml_reader::Reader {
  public:
   TaskFileParser(std::string_view text, const std::string& source)
-      : text_(text),
-        source_(source),
-        directory_(fs::path(source).parent_path()) {}
+      : Reader(text, source), directory_(fs::path(source).parent_path()) {}
 
   TaskSpec Parse() {
-    toml::table root;
-    try {
-      root = toml::parse(text_, std::string_view(source_));
-    } catch (const toml::parse_error& e) {
-      const int line = static_cast<int>(e.source().begin.line);
-      Fail(line, KeyOnLine(text_, line),
-           "expected valid TOML (" + std::string(e.description()) + ")");
-    }
+    const toml::table root = ParseDocument();
     TaskSpec spec;
-    spec.source = source_;
+    spec.source = source();
     CheckKeys(
         root, "", 1,
         {"name", "description", "model", "horizon", "mesh", "contact",
@@ -277,52 +183,6 @@ class TaskFileParser {
   }
 
  private:
-  [[noreturn]] void Fail(int line, const std::string& key,
-                         const std::string& expected) const {
-    ThrowInputError(source_, line, key, expected);
-  }
-
-  static std::string Path(const std::string& prefix, std::string_view key) {
-    return prefix.empty() ? std::string(key) : prefix + "." + std::string(key);
-  }
-
-  // Rejects keys of `table` outside `allowed`, naming the first by line.
-  void CheckKeys(const toml::table& table, const std::string& prefix,
-                 int fallback_line,
-                 const std::vector<std::string>& allowed) const {
-    const toml::key* bad = nullptr;
-    for (auto&& [key, node] : table) {
-      if (std::find(allowed.begin(), allowed.end(), key.str()) !=
-          allowed.end()) {
-        continue;
-      }
-      if (bad == nullptr ||
-          key.source().begin.line < bad->source().begin.line) {
-        bad = &key;
-      }
-    }
-    if (bad != nullptr) {
-      int line = static_cast<int>(bad->source().begin.line);
-      if (line <= 0) line = fallback_line;
-      Fail(line, Path(prefix, bad->str()),
-           "unknown key, expected one of: " + Join(allowed));
-    }
-  }
-
-  // The table [key] of the root, or nullptr when absent.
-  const toml::table* Section(const toml::table& root,
-                             std::string_view key) const {
-    const toml::node* node = root.get(key);
-    if (node == nullptr) return nullptr;
-    const toml::table* table = node->as_table();
-    if (table == nullptr) {
-      Fail(LineOf(*node), std::string(key),
-           "expected a table [" + std::string(key) + "], got " +
-               TypeName(*node));
-    }
-    return table;
-  }
-
   const toml::table& Table(const toml::node& node, const std::string& key,
                            const std::string& what) const {
     const toml::table* table = node.as_table();
@@ -333,86 +193,15 @@ class TaskFileParser {
     return *table;
   }
 
-  std::string String(const toml::node& node, const std::string& key,
-                     const std::string& what) const {
-    const auto* s = node.as_string();
-    if (s == nullptr) {
-      Fail(LineOf(node), key,
-           "expected a string (" + what + "), got " + TypeName(node));
-    }
-    return s->get();
-  }
-
-  std::string RequireString(const toml::table& table, std::string_view key,
-                            const std::string& prefix, int table_line,
-                            const std::string& what) const {
-    const toml::node* node = table.get(key);
-    if (node == nullptr) {
-      Fail(table_line, Path(prefix, key),
-           "missing required key, expected a string (" + what + ")");
-    }
-    std::string value = String(*node, Path(prefix, key), what);
-    if (value.empty()) {
-      Fail(LineOf(*node), Path(prefix, key),
-           "expected a non-empty string (" + what + ")");
-    }
-    return value;
-  }
-
   // The index of the string at `node` in `choices`.
   int Choice(const toml::node& node, const std::string& key,
              const std::vector<std::string>& choices) const {
-    const std::string value = String(node, key, "one of: " + Join(choices));
+    const std::string value = String(node, key, "one of: " + JoinOrNone(choices));
     for (size_t i = 0; i < choices.size(); ++i) {
       if (choices[i] == value) return static_cast<int>(i);
     }
     Fail(LineOf(node), key,
-         "unknown value '" + value + "', expected one of: " + Join(choices));
-  }
-
-  bool Bool(const toml::node& node, const std::string& key) const {
-    const auto* b = node.as_boolean();
-    if (b == nullptr) {
-      Fail(LineOf(node), key,
-           std::string("expected true or false, got ") + TypeName(node));
-    }
-    return b->get();
-  }
-
-  double Real(const toml::node& node, const std::string& key,
-              const Quantity& quantity) const {
-    const std::string& unit = quantity.unit;
-    double value = 0.0;
-    if (const auto* i = node.as_integer()) {
-      value = static_cast<double>(i->get());
-    } else if (const auto* f = node.as_floating_point()) {
-      value = f->get();
-    } else if (const auto* s = node.as_string(); s && quantity.expression) {
-      const std::optional<double> parsed = ParsePiExpression(s->get());
-      if (!parsed) {
-        Fail(LineOf(node), key,
-             "expected a number or a pi expression such as \"-pi/4\" or "
-             "\"0.8*pi\" (" +
-                 unit + "), got \"" + s->get() + "\"");
-      }
-      value = *parsed;
-    } else {
-      Fail(LineOf(node), key,
-           std::string("expected a number") +
-               (quantity.expression ? " or a pi expression" : "") + " (" +
-               unit + "), got " + TypeName(node) +
-               (node.is_string() ? " \"" + *node.value<std::string>() + "\""
-                                 : ""));
-    }
-    if (std::isnan(value)) {
-      Fail(LineOf(node), key, "expected a number (" + unit + "), got nan");
-    }
-    if (std::isinf(value) && !quantity.infinite) {
-      Fail(
-          LineOf(node), key,
-          "expected a finite number (" + unit + "), got " + FormatValue(value));
-    }
-    return value;
+         "unknown value '" + value + "', expected one of: " + JoinOrNone(choices));
   }
 
   double NonNegative(const toml::node& node, const std::string& key,
@@ -456,20 +245,6 @@ class TaskFileParser {
     return i->get();
   }
 
-  Eigen::Vector2d Vector2(const toml::node& node, const std::string& key,
-                          const std::string& unit) const {
-    const toml::array* array = node.as_array();
-    if (array == nullptr || array->size() != 2) {
-      Fail(LineOf(node), key,
-           "expected an array of 2 numbers [x, y] (" + unit + "), got " +
-               (array == nullptr
-                    ? std::string(TypeName(node))
-                    : std::to_string(array->size()) + " element(s)"));
-    }
-    return {Real((*array)[0], key + "[0]", {unit}),
-            Real((*array)[1], key + "[1]", {unit})};
-  }
-
   // A path from the task file: tried from the task file's directory, then
   // as given (the working directory).
   std::string RelativeToTask(const std::string& path) const {
@@ -495,10 +270,10 @@ class TaskFileParser {
       } catch (const InputError&) {
         Fail(LineOf(node), "model",
              "unknown model '" + value + "', expected a shipped model (" +
-                 Join(ShippedModelNames()) +
+                 JoinOrNone(ShippedModelNames()) +
                  "), a model file path (from the task file's directory or "
                  "the working directory) or a built-in model (" +
-                 Join(BuiltinModelNames()) + ")");
+                 JoinOrNone(BuiltinModelNames()) + ")");
       }
     }
     if (!fs::is_regular_file(path, error)) {
@@ -585,7 +360,7 @@ class TaskFileParser {
         if (FindScheme(tr.scheme) == nullptr) {
           Fail(LineOf(*n), "mesh.scheme",
                "unknown scheme '" + tr.scheme +
-                   "', expected one of: " + Join(SchemeNames()));
+                   "', expected one of: " + JoinOrNone(SchemeNames()));
         }
       }
       if (const toml::node* n = table->get("degree")) {
@@ -611,7 +386,7 @@ class TaskFileParser {
     if (FindScheme(tr.scheme) == nullptr) {
       Fail(table != nullptr ? LineOf(*table) : 1, "mesh.scheme",
            "unknown default scheme '" + tr.scheme +
-               "', expected one of: " + Join(SchemeNames()));
+               "', expected one of: " + JoinOrNone(SchemeNames()));
     }
     tr.knots = spec->knots.front();
   }
@@ -632,7 +407,7 @@ class TaskFileParser {
     if (it == names.end()) {
       Fail(line, key,
            "unknown contact '" + name + "' of model '" + model_->name() +
-               "', expected one of: " + Join(names));
+               "', expected one of: " + JoinOrNone(names));
     }
     return static_cast<int>(it - names.begin());
   }
@@ -763,14 +538,10 @@ class TaskFileParser {
     }
   }
 
-  static int KeyLine(const toml::key& key, const toml::node& value) {
-    const int line = static_cast<int>(key.source().begin.line);
-    return line > 0 ? line : LineOf(value);
-  }
-
   Quantity StateQuantity(int index, bool infinite) const {
     const size_t i = static_cast<size_t>(index);
-    return {i < state_units_.size() ? state_units_[i] : std::string("unit"),
+    return {i < state_units_.size() ? std::string_view(state_units_[i])
+                                    : std::string_view("unit"),
             true, infinite};
   }
 
@@ -784,7 +555,7 @@ class TaskFileParser {
         names.push_back(s);
       }
     }
-    return Join(names);
+    return JoinOrNone(names);
   }
 
   // The state index of `name`: "q.NAME" and "v.NAME" as such, a bare
@@ -867,7 +638,7 @@ class TaskFileParser {
         }
         Fail(LineOf(*node), key,
              "unknown pose '" + name + "' of model '" + model_->name() +
-                 "', expected one of: " + Join(names));
+                 "', expected one of: " + JoinOrNone(names));
       }
       const int dof = mb->dof();
       for (int i = 0; i < dof; ++i) {
@@ -953,7 +724,7 @@ class TaskFileParser {
     const Eigen::VectorXd model_lower = model_->StateLower();
     const Eigen::VectorXd model_upper = model_->StateUpper();
     for (int i = 0; i < n; ++i) {
-      const std::string& unit = StateQuantity(i, true).unit;
+      const std::string unit(StateQuantity(i, true).unit);
       if (box.lower[i] > box.upper[i]) {
         Fail(origin[i].line, origin[i].key,
              "expected lower <= upper for '" + state_names_[i] +
@@ -1112,15 +883,10 @@ class TaskFileParser {
                           std::vector<Perturbation>* out) const {
     const toml::node* node = root.get("perturbation");
     if (node == nullptr) return;
-    const toml::array* array = node->as_array();
-    if (array == nullptr || !array->is_array_of_tables()) {
-      Fail(LineOf(*node), "perturbation",
-           std::string("expected an array of tables [[perturbation]], got ") +
-               TypeName(*node));
-    }
+    const toml::array& array = ArrayOfTables(*node, "perturbation");
     const MultibodyModel* mb = model_->multibody();
-    for (size_t k = 0; k < array->size(); ++k) {
-      const toml::table& table = *(*array)[k].as_table();
+    for (size_t k = 0; k < array.size(); ++k) {
+      const toml::table& table = *array[k].as_table();
       const std::string prefix = "perturbation[" + std::to_string(k) + "]";
       const int line = LineOf(table);
       CheckKeys(table, prefix, line,
@@ -1134,28 +900,22 @@ class TaskFileParser {
         }
         Fail(LineOf(*table.get("body")), prefix + ".body",
              "unknown body '" + p.body + "' of model '" + model_->name() +
-                 "', expected one of: " + Join(names));
+                 "', expected one of: " + JoinOrNone(names));
       }
       if (const toml::node* n = table.get("point")) {
-        p.point = Vector2(*n, prefix + ".point", "m");
+        p.point = Vector2(*n, prefix + ".point", {"m"});
       }
-      const toml::node* force = table.get("force");
-      if (force == nullptr) {
-        Fail(line, prefix + ".force",
-             "missing required key, expected a force [x, y] in N");
-      }
-      p.force = Vector2(*force, prefix + ".force", "N");
+      p.force = Vector2(
+          Require(table, "force", prefix, line, "a force [x, y] in N"),
+          prefix + ".force", {"N"});
       if (const toml::node* n = table.get("start")) {
         p.start = NonNegative(*n, prefix + ".start", "s");
       }
-      const toml::node* end = table.get("end");
-      if (end == nullptr) {
-        Fail(line, prefix + ".end",
-             "missing required key, expected an end time in s");
-      }
-      p.end = Real(*end, prefix + ".end", {"s"});
+      const toml::node& end =
+          Require(table, "end", prefix, line, "an end time in s");
+      p.end = Real(end, prefix + ".end", {"s"});
       if (!(p.end > p.start)) {
-        Fail(LineOf(*end), prefix + ".end",
+        Fail(LineOf(end), prefix + ".end",
              "expected end > start = " + FormatValue(p.start) + " s, got " +
                  FormatValue(p.end) + " s");
       }
@@ -1163,8 +923,6 @@ class TaskFileParser {
     }
   }
 
-  std::string_view text_;
-  std::string source_;
   fs::path directory_;  // of the task file, for relative paths
   const DynamicsModel* model_ = nullptr;
   std::vector<std::string> state_names_, state_units_;
@@ -1179,18 +937,7 @@ TaskSpec ParseTask(std::string_view text, const std::string& source_name) {
 
 TaskSpec LoadTask(const std::string& name_or_path) {
   const std::string path = ResolveShippedFile("tasks", name_or_path, ".toml");
-  std::error_code error;
-  if (!fs::is_regular_file(path, error)) {
-    ThrowInputError(path, 0, "", "not a regular file, expected a task file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || in.bad()) {
-    ThrowInputError(path, 0, "",
-                    "cannot read the file, expected a readable task file");
-  }
-  return ParseTask(text.str(), path);
+  return ParseTask(toml_reader::ReadDocumentFile(path, "task file"), path);
 }
 
 std::vector<std::string> ShippedTaskNames() {

@@ -290,9 +290,10 @@ template <typename Functor>
 std::shared_ptr<const NlpFunction> Wrap(const std::string& name, int inputs,
                                         int outputs, Functor f,
                                         std::vector<int> nonlinear = {},
-                                        bool linear = false) {
+                                        bool linear = false,
+                                        bool separable = false) {
   return MakeNlpFunction(name, inputs, outputs, std::move(f),
-                         std::move(nonlinear), linear);
+                         std::move(nonlinear), linear, separable);
 }
 
 std::vector<int> Range(int first, int count) {
@@ -937,7 +938,10 @@ void Transcription::AddObjective() {
       f.weight *= options_.duration;
     }
     const int inputs = static_cast<int>(vars.size());
-    nlp_.AddObjectiveTerm(Wrap("effort", inputs, 1, f), vars, 1.0, "effort");
+    // A sum of squares: separable unless the free horizon multiplies it.
+    const bool separable = f.t_local < 0;
+    nlp_.AddObjectiveTerm(Wrap("effort", inputs, 1, f, {}, false, separable),
+                          vars, 1.0, "effort");
   }
   if (obj.control_rate_weight > 0.0 && nu_ > 0) {
     for (size_t p = 0; p + 1 < points_.size(); ++p) {

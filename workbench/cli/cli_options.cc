@@ -1,0 +1,41 @@
+#include "workbench/cli/cli_options.h"
+
+#include <iostream>
+
+#include "workbench/common/input_error.h"
+
+namespace workbench::cli {
+
+namespace po = boost::program_options;
+
+po::variables_map ParseCommandLine(const std::string& program,
+                                   const std::vector<std::string>& args,
+                                   const po::options_description& visible,
+                                   const char* positional_name,
+                                   const po::value_semantic* positional_value,
+                                   const std::string& expected) {
+  po::options_description all;
+  all.add(visible).add_options()(positional_name, positional_value);
+  po::positional_options_description positional;
+  positional.add(positional_name, 1);
+  po::variables_map vm;
+  try {
+    po::store(
+        po::command_line_parser(args).options(all).positional(positional).run(),
+        vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    ThrowInputError(
+        program, 0, "",
+        expected.empty() ? std::string(e.what())
+                         : std::string(e.what()) + ", expected: " + expected);
+  }
+  return vm;
+}
+
+void PrintHelp(const std::string& text,
+               const po::options_description& visible) {
+  std::cout << text << visible;
+}
+
+}  // namespace workbench::cli

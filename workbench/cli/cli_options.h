@@ -1,0 +1,29 @@
+#ifndef WORKBENCH_CLI_CLI_OPTIONS_H_
+#define WORKBENCH_CLI_CLI_OPTIONS_H_
+
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+namespace workbench::cli {
+
+// Parses the arguments of a subcommand: the `visible` options (those --help
+// prints) and one positional argument, the hidden option `positional_name`
+// with value `positional_value` (owned by the parser from here on). A
+// malformed command line throws InputError naming `program` with the parser's
+// message, followed by ", expected: " and `expected` unless that is empty.
+boost::program_options::variables_map ParseCommandLine(
+    const std::string& program, const std::vector<std::string>& args,
+    const boost::program_options::options_description& visible,
+    const char* positional_name,
+    const boost::program_options::value_semantic* positional_value,
+    const std::string& expected);
+
+// Writes the --help text of a subcommand to stdout: `text` (usage and
+// description), then the `visible` options.
+void PrintHelp(const std::string& text,
+               const boost::program_options::options_description& visible);
+
+}  // namespace workbench::cli
+
+#endif  // WORKBENCH_CLI_CLI_OPTIONS_H_
