@@ -2,6 +2,7 @@
 add_library(workbench_core
   common/input_error.cc
   common/file_output.cc
+  common/pi_expression.cc
   common/toml_reader.cc
   model/multibody_model.cc
   model/multibody_algorithms.cc

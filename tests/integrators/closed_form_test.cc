@@ -13,20 +13,18 @@
 
 #include "integrators/cvode_integrator.h"
 #include "integrators/multibody_ode.h"
+#include "tests/support/cvode_options.h"
+#include "tests/support/test_models.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {
 namespace {
 
-constexpr double kGravity = 9.81;  // m/s^2
+using workbench::testing::Body;
+using workbench::testing::Coordinate;
+using workbench::testing::TightCvodeOptions;
 
-CvodeOptions TightOptions(CvodeOptions::Method method) {
-  CvodeOptions options;
-  options.method = method;
-  options.rtol = 1e-10;
-  options.atol = 1e-12;
-  return options;
-}
+constexpr double kGravity = 9.81;  // m/s^2
 
 // One body on a revolute pivot at the world origin, CoM at distance
 // `length` below the pivot at theta = 0.
@@ -36,16 +34,10 @@ std::shared_ptr<const MultibodyModel> PivotedBody(double mass, double inertia,
   spec.name = "pivoted_body";
   spec.source = "<test>";
   spec.gravity = kGravity;
-  BodySpec body;
-  body.name = "body";
-  body.parent = "world";
-  body.mass = mass;
-  body.inertia = inertia;
-  body.com = Eigen::Vector2d(0.0, -length);
-  body.joint.type = JointType::kRevolute;
-  CoordinateSpec theta;
-  theta.name = "theta";
-  body.joint.coordinates = {theta};
+  BodySpec body =
+      Body("body", "world", JointType::kRevolute, Eigen::Vector2d::Zero(), mass,
+           inertia, Eigen::Vector2d(0.0, -length));
+  body.joint.coordinates = {Coordinate("theta")};
   spec.bodies.push_back(body);
   return std::make_shared<const MultibodyModel>(spec);
 }
@@ -62,7 +54,7 @@ double MeasuredPeriod(const std::shared_ptr<const MultibodyModel>& model,
       UniformOutputTimes(0.0, 3.2 * expected_period, 1.0 / h);
   const IntegrationResult result =
       Integrate(MakeMultibodyOde(model), Eigen::Vector2d(theta0, 0.0), times,
-                TightOptions(method));
+                TightCvodeOptions(method));
   EXPECT_TRUE(result.ok()) << result.message;
   std::vector<double> crossings;
   for (size_t k = 0; k + 1 < result.times.size(); ++k) {
@@ -181,19 +173,8 @@ std::shared_ptr<const MultibodyModel> FloatingBody(const Eigen::Vector2d& com) {
   spec.name = "floating_body";
   spec.source = "<test>";
   spec.gravity = kGravity;
-  BodySpec body;
-  body.name = "body";
-  body.parent = "world";
-  body.mass = 2.0;
-  body.inertia = 0.3;
-  body.com = com;
-  body.joint.type = JointType::kFloating;
-  for (const char* name : {"x", "y", "theta"}) {
-    CoordinateSpec c;
-    c.name = name;
-    body.joint.coordinates.push_back(c);
-  }
-  spec.bodies.push_back(body);
+  spec.bodies.push_back(Body("body", "world", JointType::kFloating,
+                             Eigen::Vector2d::Zero(), 2.0, 0.3, com));
   return std::make_shared<const MultibodyModel>(spec);
 }
 
@@ -209,7 +190,7 @@ TEST(FreeFlightTest, CentreOfMassIsBallistic) {
       const auto model = FloatingBody(com);
       const IntegrationResult result =
           Integrate(MakeMultibodyOde(model), MultibodyState(q0, qd0), times,
-                    TightOptions(method));
+                    TightCvodeOptions(method));
       ASSERT_TRUE(result.ok()) << result.message;
       // Initial CoM position and velocity: p = o + R(theta) c,
       // v = o_dot + omega z x (R(theta) c).

@@ -18,40 +18,22 @@
 
 #include "integrators/cvode_integrator.h"
 #include "integrators/multibody_ode.h"
+#include "tests/support/cvode_options.h"
+#include "tests/support/test_models.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {
 namespace {
 
+using workbench::testing::Body;
+using workbench::testing::FloatingChainSpec;
+using workbench::testing::FloatingPrismaticChainSpec;
+using workbench::testing::RodPendulumSpec;
+using workbench::testing::TightCvodeOptions;
+
 constexpr double kDuration = 2.0;           // s
 constexpr double kMaxRelativeDrift = 1e-6;  // |E(t) - E(0)| / |E(0)|
-
-CoordinateSpec Coordinate(const std::string& name) {
-  CoordinateSpec c;
-  c.name = name;
-  return c;
-}
-
-BodySpec Body(const std::string& name, const std::string& parent,
-              JointType type, const Eigen::Vector2d& offset, double mass,
-              double inertia, const Eigen::Vector2d& com) {
-  BodySpec body;
-  body.name = name;
-  body.parent = parent;
-  body.joint.type = type;
-  body.joint.offset = offset;
-  body.mass = mass;
-  body.inertia = inertia;
-  body.com = com;
-  if (type == JointType::kFloating) {
-    body.joint.coordinates = {Coordinate("x"), Coordinate("y"),
-                              Coordinate("theta")};
-  } else if (type != JointType::kFixed) {
-    body.joint.coordinates = {Coordinate(name)};
-  }
-  return body;
-}
 
 // A model under test: its spec (gravity set per case) and initial state.
 struct Case {
@@ -62,10 +44,7 @@ struct Case {
 
 Case PendulumCase() {
   Case c;
-  c.spec.name = "rod_pendulum";
-  c.spec.bodies.push_back(Body("rod", "world", JointType::kRevolute,
-                               Eigen::Vector2d::Zero(), 1.0, 1.0 / 12,
-                               Eigen::Vector2d(0.0, -0.5)));
+  c.spec = RodPendulumSpec();
   c.q0 = Eigen::VectorXd::Constant(1, 1.2);   // rad
   c.qd0 = Eigen::VectorXd::Constant(1, 1.5);  // rad/s
   return c;
@@ -87,19 +66,7 @@ Case DoublePendulumCase() {
 
 Case FloatingChainCase() {
   Case c;
-  c.spec.name = "floating_chain";
-  c.spec.bodies.push_back(Body("base", "world", JointType::kFloating,
-                               Eigen::Vector2d::Zero(), 3.0, 0.2,
-                               Eigen::Vector2d(0.05, 0.1)));
-  c.spec.bodies.push_back(Body("link1", "base", JointType::kRevolute,
-                               Eigen::Vector2d(0.2, -0.1), 1.0, 0.03,
-                               Eigen::Vector2d(0.0, -0.2)));
-  c.spec.bodies.push_back(Body("link2", "link1", JointType::kRevolute,
-                               Eigen::Vector2d(0.0, -0.4), 0.8, 0.02,
-                               Eigen::Vector2d(0.01, -0.15)));
-  c.spec.bodies.push_back(Body("link3", "link2", JointType::kRevolute,
-                               Eigen::Vector2d(0.0, -0.3), 0.5, 0.01,
-                               Eigen::Vector2d(0.0, -0.1)));
+  c.spec = FloatingChainSpec();
   c.q0.resize(6);
   c.q0 << 0.1, 2.0, 0.3, 0.5, -0.7, 0.9;  // m, m, rad, rad, rad, rad
   c.qd0.resize(6);
@@ -109,21 +76,7 @@ Case FloatingChainCase() {
 
 Case FloatingPrismaticCase() {
   Case c;
-  c.spec.name = "floating_prismatic_chain";
-  c.spec.bodies.push_back(Body("base", "world", JointType::kFloating,
-                               Eigen::Vector2d::Zero(), 4.0, 0.3,
-                               Eigen::Vector2d(0.0, 0.05)));
-  BodySpec slider =
-      Body("slider", "base", JointType::kPrismatic, Eigen::Vector2d(0.1, -0.2),
-           1.5, 0.04, Eigen::Vector2d(0.0, -0.1));
-  slider.joint.axis = Eigen::Vector2d(0.2, -1.0);
-  c.spec.bodies.push_back(slider);
-  c.spec.bodies.push_back(Body("arm", "slider", JointType::kRevolute,
-                               Eigen::Vector2d(0.0, -0.3), 0.6, 0.02,
-                               Eigen::Vector2d(0.1, -0.2)));
-  c.spec.bodies.push_back(Body("tip", "arm", JointType::kFixed,
-                               Eigen::Vector2d(0.0, -0.5), 0.3, 0.001,
-                               Eigen::Vector2d::Zero()));
+  c.spec = FloatingPrismaticChainSpec();
   c.q0.resize(5);
   c.q0 << -0.2, 1.5, 0.4, 0.1, 1.0;  // m, m, rad, m, rad
   c.qd0.resize(5);
@@ -170,14 +123,6 @@ Drift MeasureDrift(const ModelSpec& spec, const Eigen::VectorXd& q0,
                  (x - result.states.front()).head(n).cwiseAbs().maxCoeff());
   }
   return drift;
-}
-
-CvodeOptions TightOptions(CvodeOptions::Method method) {
-  CvodeOptions options;
-  options.method = method;
-  options.rtol = 1e-10;
-  options.atol = 1e-12;
-  return options;
 }
 
 struct EnergyParam {
@@ -232,7 +177,7 @@ TEST_P(EnergyDriftTest, TotalEnergyIsConserved) {
   if (!MakeCase(GetParam(), &c, &why)) GTEST_SKIP() << why;
   if (!GetParam().gravity) c.spec.gravity = 0.0;
   const Drift drift =
-      MeasureDrift(c.spec, c.q0, c.qd0, TightOptions(GetParam().method));
+      MeasureDrift(c.spec, c.q0, c.qd0, TightCvodeOptions(GetParam().method));
   ASSERT_TRUE(drift.ok) << drift.message;
   char text[32];
   std::snprintf(text, sizeof(text), "%.3e", drift.relative);
@@ -281,7 +226,7 @@ TEST(EnergyToleranceTest, LooseToleranceDriftsMore) {
   loose.atol = 1e-7;
   const Drift coarse = MeasureDrift(c.spec, c.q0, c.qd0, loose);
   const Drift fine =
-      MeasureDrift(c.spec, c.q0, c.qd0, TightOptions(CvodeOptions::kBdf));
+      MeasureDrift(c.spec, c.q0, c.qd0, TightCvodeOptions(CvodeOptions::kBdf));
   ASSERT_TRUE(coarse.ok && fine.ok);
   EXPECT_GT(coarse.relative, 1e-7);
   EXPECT_GT(coarse.relative, 100.0 * fine.relative);

@@ -17,6 +17,7 @@
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
+#include "tests/support/test_models.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_file.h"
@@ -25,53 +26,21 @@
 namespace workbench::integrators {
 namespace {
 
+using workbench::testing::Body;
 using workbench::testing::CentralDifferenceJacobian;
+using workbench::testing::FloatingChainSpec;
+using workbench::testing::FloatingPrismaticChainSpec;
 using workbench::testing::RandomConfiguration;
 using workbench::testing::RandomVector;
 using workbench::testing::RelativeDifference;
+using workbench::testing::RodPendulumSpec;
 
 constexpr double kFdTolerance = 1e-6;  // relative, max norm
 constexpr int kStatesPerModel = 10;
 
-CoordinateSpec Coordinate(const std::string& name) {
-  CoordinateSpec c;
-  c.name = name;
-  return c;
-}
-
-BodySpec Body(const std::string& name, const std::string& parent,
-              JointType type, const Eigen::Vector2d& offset, double mass,
-              double inertia, const Eigen::Vector2d& com) {
-  BodySpec body;
-  body.name = name;
-  body.parent = parent;
-  body.joint.type = type;
-  body.joint.offset = offset;
-  body.mass = mass;
-  body.inertia = inertia;
-  body.com = com;
-  if (type == JointType::kFloating) {
-    body.joint.coordinates = {Coordinate("x"), Coordinate("y"),
-                              Coordinate("theta")};
-  } else if (type != JointType::kFixed) {
-    body.joint.coordinates = {Coordinate(name)};
-  }
-  return body;
-}
-
 std::shared_ptr<const MultibodyModel> Build(ModelSpec spec) {
   spec.source = "<test:" + spec.name + ">";
   return std::make_shared<const MultibodyModel>(spec);
-}
-
-// A rod on a pivot at the world origin (fixed base).
-std::shared_ptr<const MultibodyModel> Pendulum() {
-  ModelSpec spec;
-  spec.name = "rod_pendulum";
-  spec.bodies.push_back(Body("rod", "world", JointType::kRevolute,
-                             Eigen::Vector2d::Zero(), 1.0, 1.0 / 12,
-                             Eigen::Vector2d(0.0, -0.5)));
-  return Build(spec);
 }
 
 std::shared_ptr<const MultibodyModel> DoublePendulum() {
@@ -86,51 +55,10 @@ std::shared_ptr<const MultibodyModel> DoublePendulum() {
   return Build(spec);
 }
 
-// A floating base carrying a chain of three revolute links.
-std::shared_ptr<const MultibodyModel> FloatingChain() {
-  ModelSpec spec;
-  spec.name = "floating_chain";
-  spec.bodies.push_back(Body("base", "world", JointType::kFloating,
-                             Eigen::Vector2d::Zero(), 3.0, 0.2,
-                             Eigen::Vector2d(0.05, 0.1)));
-  spec.bodies.push_back(Body("link1", "base", JointType::kRevolute,
-                             Eigen::Vector2d(0.2, -0.1), 1.0, 0.03,
-                             Eigen::Vector2d(0.0, -0.2)));
-  spec.bodies.push_back(Body("link2", "link1", JointType::kRevolute,
-                             Eigen::Vector2d(0.0, -0.4), 0.8, 0.02,
-                             Eigen::Vector2d(0.01, -0.15)));
-  spec.bodies.push_back(Body("link3", "link2", JointType::kRevolute,
-                             Eigen::Vector2d(0.0, -0.3), 0.5, 0.01,
-                             Eigen::Vector2d(0.0, -0.1)));
-  return Build(spec);
-}
-
-// A floating base with a prismatic slider, a revolute link on the slider
-// and a welded tip mass.
-std::shared_ptr<const MultibodyModel> FloatingPrismaticChain() {
-  ModelSpec spec;
-  spec.name = "floating_prismatic_chain";
-  spec.bodies.push_back(Body("base", "world", JointType::kFloating,
-                             Eigen::Vector2d::Zero(), 4.0, 0.3,
-                             Eigen::Vector2d(0.0, 0.05)));
-  BodySpec slider =
-      Body("slider", "base", JointType::kPrismatic, Eigen::Vector2d(0.1, -0.2),
-           1.5, 0.04, Eigen::Vector2d(0.0, -0.1));
-  slider.joint.axis = Eigen::Vector2d(0.2, -1.0);
-  slider.joint.coordinates[0].angular = false;
-  spec.bodies.push_back(slider);
-  spec.bodies.push_back(Body("arm", "slider", JointType::kRevolute,
-                             Eigen::Vector2d(0.0, -0.3), 0.6, 0.02,
-                             Eigen::Vector2d(0.1, -0.2)));
-  spec.bodies.push_back(Body("tip", "arm", JointType::kFixed,
-                             Eigen::Vector2d(0.0, -0.5), 0.3, 0.001,
-                             Eigen::Vector2d::Zero()));
-  return Build(spec);
-}
-
 std::vector<std::shared_ptr<const MultibodyModel>> TestModels() {
   std::vector<std::shared_ptr<const MultibodyModel>> models = {
-      Pendulum(), DoublePendulum(), FloatingChain(), FloatingPrismaticChain()};
+      Build(RodPendulumSpec()), DoublePendulum(), Build(FloatingChainSpec()),
+      Build(FloatingPrismaticChainSpec())};
   // The shipped models, where their files exist.
   for (const std::string& name : ShippedModelNames()) {
     models.push_back(LoadModel(name));

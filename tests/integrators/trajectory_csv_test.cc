@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/test_models.h"
 #include "workbench/common/input_error.h"
 #include "workbench/model/multibody_algorithms.h"
 
@@ -24,41 +25,26 @@ namespace workbench::integrators {
 namespace {
 
 namespace fs = std::filesystem;
+using workbench::testing::Body;
+using workbench::testing::Coordinate;
 
 // A floating base with a revolute and a prismatic child: every unit.
 std::shared_ptr<const MultibodyModel> TestModel() {
   ModelSpec spec;
   spec.name = "csv_model";
   spec.source = "<test>";
-  auto coordinate = [](const std::string& name) {
-    CoordinateSpec c;
-    c.name = name;
-    return c;
-  };
-  BodySpec base;
-  base.name = "base";
-  base.parent = "world";
-  base.mass = 2.0;
-  base.inertia = 0.1;
-  base.joint.type = JointType::kFloating;
-  base.joint.coordinates = {coordinate("x"), coordinate("y"),
-                            coordinate("theta")};
-  BodySpec arm;
-  arm.name = "arm";
-  arm.parent = "base";
-  arm.mass = 1.0;
-  arm.inertia = 0.02;
-  arm.com = Eigen::Vector2d(0.0, -0.3);
-  arm.joint.type = JointType::kRevolute;
-  arm.joint.coordinates = {coordinate("shoulder")};
-  BodySpec slider;
-  slider.name = "slider";
-  slider.parent = "arm";
-  slider.mass = 0.5;
-  slider.inertia = 0.01;
-  slider.joint.type = JointType::kPrismatic;
+  const BodySpec base =
+      Body("base", "world", JointType::kFloating, Eigen::Vector2d::Zero(), 2.0,
+           0.1, Eigen::Vector2d::Zero());
+  BodySpec arm =
+      Body("arm", "base", JointType::kRevolute, Eigen::Vector2d::Zero(), 1.0,
+           0.02, Eigen::Vector2d(0.0, -0.3));
+  arm.joint.coordinates = {Coordinate("shoulder")};
+  BodySpec slider =
+      Body("slider", "arm", JointType::kPrismatic, Eigen::Vector2d::Zero(), 0.5,
+           0.01, Eigen::Vector2d::Zero());
   slider.joint.axis = Eigen::Vector2d(0.0, -1.0);
-  slider.joint.coordinates = {coordinate("extension")};
+  slider.joint.coordinates = {Coordinate("extension")};
   spec.bodies = {base, arm, slider};
   return std::make_shared<const MultibodyModel>(spec);
 }

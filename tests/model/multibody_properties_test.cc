@@ -13,6 +13,7 @@
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
+#include "tests/support/test_models.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/model/multibody_algorithms_impl.h"
@@ -20,7 +21,9 @@
 namespace workbench {
 namespace {
 
+using testing::Body;
 using testing::CentralDifferenceJacobian;
+using testing::Coordinate;
 using testing::JetJacobian;
 using testing::RandomConfiguration;
 using testing::RandomVector;
@@ -35,13 +38,6 @@ std::string Sci(double value) {
   return buffer;
 }  // random states per model and property
 
-CoordinateSpec Coordinate(const std::string& name, bool actuated) {
-  CoordinateSpec c;
-  c.name = name;
-  c.actuated = actuated;
-  return c;
-}
-
 // Floating base, a prismatic slider, a revolute link, a welded tip body and
 // two contact points: every joint type in one tree.
 std::shared_ptr<const MultibodyModel> AllJointTypesModel() {
@@ -49,44 +45,23 @@ std::shared_ptr<const MultibodyModel> AllJointTypesModel() {
   spec.name = "all_joint_types";
   spec.source = "<test>";
   spec.floor.slope = 0.1;  // rad, exercises the sloped-floor gap
-  BodySpec base;
-  base.name = "base";
-  base.parent = "world";
-  base.mass = 5.0;
-  base.inertia = 0.2;
-  base.com = Eigen::Vector2d(0.05, -0.02);
-  base.joint.type = JointType::kFloating;
-  base.joint.coordinates = {Coordinate("x", false), Coordinate("y", false),
-                            Coordinate("theta", false)};
-  BodySpec slider;
-  slider.name = "slider";
-  slider.parent = "base";
-  slider.mass = 1.5;
-  slider.inertia = 0.03;
-  slider.com = Eigen::Vector2d(0.1, 0.0);
-  slider.joint.type = JointType::kPrismatic;
-  slider.joint.offset = Eigen::Vector2d(0.2, 0.1);
+  const BodySpec base =
+      Body("base", "world", JointType::kFloating, Eigen::Vector2d::Zero(), 5.0,
+           0.2, Eigen::Vector2d(0.05, -0.02));
+  BodySpec slider =
+      Body("slider", "base", JointType::kPrismatic, Eigen::Vector2d(0.2, 0.1),
+           1.5, 0.03, Eigen::Vector2d(0.1, 0.0));
   slider.joint.angle_offset = 0.3;
   slider.joint.axis = Eigen::Vector2d(0.6, -0.8);
   slider.joint.coordinates = {Coordinate("slide", true)};
-  BodySpec link;
-  link.name = "link";
-  link.parent = "slider";
-  link.mass = 2.0;
-  link.inertia = 0.05;
-  link.com = Eigen::Vector2d(0.0, -0.3);
-  link.joint.type = JointType::kRevolute;
-  link.joint.offset = Eigen::Vector2d(0.1, -0.05);
+  BodySpec link =
+      Body("link", "slider", JointType::kRevolute, Eigen::Vector2d(0.1, -0.05),
+           2.0, 0.05, Eigen::Vector2d(0.0, -0.3));
   link.joint.angle_offset = -0.4;
   link.joint.coordinates = {Coordinate("pivot", true)};
-  BodySpec tip;
-  tip.name = "tip";
-  tip.parent = "link";
-  tip.mass = 0.5;
-  tip.inertia = 0.01;
-  tip.com = Eigen::Vector2d(0.02, 0.03);
-  tip.joint.type = JointType::kFixed;
-  tip.joint.offset = Eigen::Vector2d(0.0, -0.6);
+  BodySpec tip =
+      Body("tip", "link", JointType::kFixed, Eigen::Vector2d(0.0, -0.6), 0.5,
+           0.01, Eigen::Vector2d(0.02, 0.03));
   tip.joint.angle_offset = 0.7;
   spec.bodies = {base, slider, link, tip};
   ContactPointSpec foot{"foot", "tip", Eigen::Vector2d(0.1, -0.1), 0};

@@ -23,8 +23,8 @@ inline CoordinateSpec Coordinate(const std::string& name,
 // floating joint gets the coordinates x, y and theta, a revolute or
 // prismatic joint one coordinate named after the body, a fixed joint none.
 inline BodySpec Body(const std::string& name, const std::string& parent,
-                     JointType type, const Eigen::Vector2d& offset,
-                     double mass, double inertia, const Eigen::Vector2d& com) {
+                     JointType type, const Eigen::Vector2d& offset, double mass,
+                     double inertia, const Eigen::Vector2d& com) {
   BodySpec body;
   body.name = name;
   body.parent = parent;

@@ -4,6 +4,7 @@
 // differences at random points: the constraint Jacobian, the objective
 // gradient, and the Hessian of the Lagrangian.
 
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -125,8 +126,11 @@ TEST_P(TranscriptionDerivativesTest, MatchFiniteDifferences) {
   const double hes_error = RelativeDifference(
       dense_hes, CentralDifferenceJacobian(lagrangian_gradient, x, 1e-5));
   EXPECT_LE(hes_error, 1e-6);
-  RecordProperty("jacobian_fd_rel", std::to_string(jac_error));
-  RecordProperty("hessian_fd_rel", std::to_string(hes_error));
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.3e", jac_error);
+  RecordProperty("jacobian_fd_rel", buffer);
+  std::snprintf(buffer, sizeof(buffer), "%.3e", hes_error);
+  RecordProperty("hessian_fd_rel", buffer);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -25,10 +25,10 @@ po::variables_map ParseCommandLine(const std::string& program,
         vm);
     po::notify(vm);
   } catch (const po::error& e) {
-    ThrowInputError(
-        program, 0, "",
-        expected.empty() ? std::string(e.what())
-                         : std::string(e.what()) + ", expected: " + expected);
+    ThrowInputError(program, 0, "",
+                    expected.empty()
+                        ? std::string(e.what())
+                        : std::string(e.what()) + ", expected: " + expected);
   }
   return vm;
 }

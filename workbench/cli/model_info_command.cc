@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/input_error.h"
 #include "workbench/model/model_file.h"
@@ -174,46 +175,28 @@ void PrintModel(std::ostream& out, const MultibodyModel& model) {
 
 int RunModelInfo(const std::string& program,
                  const std::vector<std::string>& args) {
+  const std::string synopsis = program + " FILE_OR_NAME [--help]";
   po::options_description visible("options");
   visible.add_options()("help,h", "print this help and exit");
-  po::options_description all;
-  all.add(visible).add_options()("model", po::value<std::string>(),
-                                 "model file or shipped model name");
-  po::positional_options_description positional;
-  positional.add("model", 1);
-
-  po::variables_map vm;
-  try {
-    po::store(
-        po::command_line_parser(args).options(all).positional(positional).run(),
-        vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    ThrowInputError(program, 0, "",
-                    std::string(e.what()) + ", expected: " + program +
-                        " FILE_OR_NAME [--help]");
-  }
-  const std::string usage = "usage: " + program + " FILE_OR_NAME [--help]\n";
+  const po::variables_map vm = ParseCommandLine(
+      program, args, visible, "model", po::value<std::string>(), synopsis);
   if (vm.count("help")) {
-    std::cout << usage
-              << "\nPrints a model's coordinates, bodies, masses, contact "
-                 "points, limits and poses.\nFILE_OR_NAME is a model file or "
-                 "the name of a shipped model ("
-              <<
-        [] {
-          std::string names;
-          for (const std::string& n : ShippedModelNames()) {
-            names += (names.empty() ? "" : ", ") + n;
-          }
-          return names;
-        }() << ").\n\n"
-              << visible;
+    std::string names;
+    for (const std::string& n : ShippedModelNames()) {
+      names += (names.empty() ? "" : ", ") + n;
+    }
+    PrintHelp("usage: " + synopsis +
+                  "\n"
+                  "\nPrints a model's coordinates, bodies, masses, contact "
+                  "points, limits and poses.\nFILE_OR_NAME is a model file or "
+                  "the name of a shipped model (" +
+                  names + ").\n\n",
+              visible);
     return kExitOk;
   }
   if (!vm.count("model")) {
-    ThrowInputError(
-        program, 0, "FILE_OR_NAME",
-        "missing argument, expected: " + program + " FILE_OR_NAME [--help]");
+    ThrowInputError(program, 0, "FILE_OR_NAME",
+                    "missing argument, expected: " + synopsis);
   }
   const std::shared_ptr<const MultibodyModel> model =
       LoadModel(vm["model"].as<std::string>());

@@ -20,6 +20,7 @@
 #include "integrators/cvode_integrator.h"
 #include "integrators/multibody_ode.h"
 #include "integrators/trajectory_csv.h"
+#include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
@@ -190,34 +191,21 @@ int RunSimulate(const std::string& program,
   add("atol", po::value<std::string>()->default_value("1e-10"),
       "absolute tolerance (rad, m, rad/s, m/s), > 0");
   add("help,h", "print this help and exit");
-  po::options_description all;
-  all.add(visible).add_options()("model", po::value<std::string>(),
-                                 "model file or shipped model name");
-  po::positional_options_description positional;
-  positional.add("model", 1);
-
-  po::variables_map vm;
-  try {
-    po::store(
-        po::command_line_parser(args).options(all).positional(positional).run(),
-        vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    ThrowInputError(program, 0, "",
-                    std::string(e.what()) + ", expected: " + program +
-                        " FILE_OR_NAME --out DIR [options] (see --help)");
-  }
+  const po::variables_map vm = ParseCommandLine(
+      program, args, visible, "model", po::value<std::string>(),
+      program + " FILE_OR_NAME --out DIR [options] (see --help)");
   if (vm.count("help")) {
-    std::cout << Usage(program)
-              << "\nIntegrates the passive dynamics (zero torque, no contact "
-                 "force) of a model with\nCVODE and writes DIR/states.csv "
-                 "(t, q, v, energies, with units) and\nDIR/summary.txt; the "
-                 "relative energy drift there is max_k |E(t_k) - E(0)| / "
-                 "|E(0)|.\nFILE_OR_NAME is a model file or a shipped model ("
-              << Join(ShippedModelNames()) << ").\n"
-              << "Exit codes: 0 success, 2 bad input (nothing written), 3 "
-                 "CVODE failed (what was\nintegrated is still written).\n\n"
-              << visible;
+    PrintHelp(Usage(program) +
+                  "\nIntegrates the passive dynamics (zero torque, no contact "
+                  "force) of a model with\nCVODE and writes DIR/states.csv "
+                  "(t, q, v, energies, with units) and\nDIR/summary.txt; the "
+                  "relative energy drift there is max_k |E(t_k) - E(0)| / "
+                  "|E(0)|.\nFILE_OR_NAME is a model file or a shipped model (" +
+                  Join(ShippedModelNames()) +
+                  ").\n"
+                  "Exit codes: 0 success, 2 bad input (nothing written), 3 "
+                  "CVODE failed (what was\nintegrated is still written).\n\n",
+              visible);
     return kExitOk;
   }
 

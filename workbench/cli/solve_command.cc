@@ -3,11 +3,11 @@
 
 #include <boost/program_options.hpp>
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
@@ -62,28 +62,15 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "form", po::value(&form), "dynamics: explicit | implicit")(
       "hessian", po::value(&hessian), "exact | limited-memory")(
       "out", po::value(&out), "result directory (default results/<task>)");
-  po::options_description hidden;
   std::string task_name;
-  hidden.add_options()("task", po::value(&task_name));
-  po::positional_options_description positional;
-  positional.add("task", 1);
-  po::options_description all;
-  all.add(options).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(
-        po::command_line_parser(args).options(all).positional(positional).run(),
-        vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    ThrowInputError(program, 0, "", std::string(e.what()));
-  }
+  const po::variables_map vm = ParseCommandLine(program, args, options, "task",
+                                                po::value(&task_name), "");
   if (vm.count("help")) {
-    std::cout << "usage: " << program
-              << " TASK [options]\n"
-                 "Solves a task file (or shipped task name) and writes "
-                 "trajectory.csv, dense.csv and summary.json.\n"
-              << options;
+    PrintHelp("usage: " + program +
+                  " TASK [options]\n"
+                  "Solves a task file (or shipped task name) and writes "
+                  "trajectory.csv, dense.csv and summary.json.\n",
+              options);
     return kExitOk;
   }
   if (task_name.empty()) {

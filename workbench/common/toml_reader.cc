@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "workbench/common/input_error.h"
-#include "workbench/model/model_file.h"
+#include "workbench/common/pi_expression.h"
 
 namespace workbench::toml_reader {
 
@@ -173,8 +173,7 @@ const toml::table* Reader::Section(const toml::table& root,
   const toml::table* table = node->as_table();
   if (table == nullptr) {
     Fail(LineOf(*node), std::string(key),
-         "expected a table [" + std::string(key) + "], got " +
-             TypeName(*node));
+         "expected a table [" + std::string(key) + "], got " + TypeName(*node));
   }
   return table;
 }
@@ -195,7 +194,8 @@ const toml::node& Reader::Require(const toml::table& table,
                                   const std::string& what) const {
   const toml::node* node = table.get(key);
   if (node == nullptr) {
-    Fail(table_line, Path(prefix, key), "missing required key, expected " + what);
+    Fail(table_line, Path(prefix, key),
+         "missing required key, expected " + what);
   }
   return *node;
 }
@@ -289,9 +289,8 @@ const toml::array& Reader::Array(const toml::node& node, const std::string& key,
 
 Eigen::Vector2d Reader::Vector2(const toml::node& node, const std::string& key,
                                 const Quantity& quantity) const {
-  const toml::array& array =
-      Array(node, key, 2,
-            "numbers [x, y] (" + std::string(quantity.unit) + ")");
+  const toml::array& array = Array(
+      node, key, 2, "numbers [x, y] (" + std::string(quantity.unit) + ")");
   return {Real(array[0], key + "[0]", quantity),
           Real(array[1], key + "[1]", quantity)};
 }

@@ -84,6 +84,7 @@
 #include <string_view>
 #include <vector>
 
+#include "workbench/common/pi_expression.h"
 #include "workbench/model/model_spec.h"
 #include "workbench/model/multibody_model.h"
 
@@ -123,11 +124,6 @@ std::vector<std::string> ShippedFileNames(const std::string& subdir,
 std::string ResolveShippedFile(const std::string& subdir,
                                const std::string& name_or_path,
                                const std::string& extension);
-
-// Evaluates a number or a product/quotient of numbers and `pi` with an
-// optional leading sign ("-pi/4", "0.8*pi", "5/3*pi"). Empty when the text
-// is not such an expression or its value is not finite.
-std::optional<double> ParsePiExpression(std::string_view text);
 
 }  // namespace workbench
 

@@ -196,12 +196,14 @@ class TaskFileParser : public toml_reader::Reader {
   // The index of the string at `node` in `choices`.
   int Choice(const toml::node& node, const std::string& key,
              const std::vector<std::string>& choices) const {
-    const std::string value = String(node, key, "one of: " + JoinOrNone(choices));
+    const std::string value =
+        String(node, key, "one of: " + JoinOrNone(choices));
     for (size_t i = 0; i < choices.size(); ++i) {
       if (choices[i] == value) return static_cast<int>(i);
     }
     Fail(LineOf(node), key,
-         "unknown value '" + value + "', expected one of: " + JoinOrNone(choices));
+         "unknown value '" + value +
+             "', expected one of: " + JoinOrNone(choices));
   }
 
   double NonNegative(const toml::node& node, const std::string& key,
@@ -905,9 +907,9 @@ class TaskFileParser : public toml_reader::Reader {
       if (const toml::node* n = table.get("point")) {
         p.point = Vector2(*n, prefix + ".point", {"m"});
       }
-      p.force = Vector2(
-          Require(table, "force", prefix, line, "a force [x, y] in N"),
-          prefix + ".force", {"N"});
+      p.force =
+          Vector2(Require(table, "force", prefix, line, "a force [x, y] in N"),
+                  prefix + ".force", {"N"});
       if (const toml::node* n = table.get("start")) {
         p.start = NonNegative(*n, prefix + ".start", "s");
       }
