@@ -185,24 +185,13 @@ class NlpAdapter : public Ipopt::TNLP {
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x,
                          const Number* z_L, const Number* z_U, Index m,
-                         const Number* g, const Number* lambda,
-                         Number obj_value, const Ipopt::IpoptData* ip_data,
+                         const Number* /*g*/, const Number* lambda,
+                         Number /*obj_value*/, const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities*) override {
     result_->x = Eigen::Map<const Eigen::VectorXd>(x, n);
     result_->z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
     result_->z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
     result_->multipliers = Eigen::Map<const Eigen::VectorXd>(lambda, m);
-    result_->objective = obj_value;
-    double violation = 0.0;
-    for (Index j = 0; j < m; ++j) {
-      violation = std::max({violation, nlp_.constraint_lower()[j] - g[j],
-                            g[j] - nlp_.constraint_upper()[j]});
-    }
-    for (Index i = 0; i < n; ++i) {
-      violation = std::max({violation, nlp_.variable_lower()[i] - x[i],
-                            x[i] - nlp_.variable_upper()[i]});
-    }
-    result_->constraint_violation = violation;
     if (ip_data != nullptr) {
       Ipopt::TimingStatistics& timing =
           const_cast<Ipopt::IpoptData*>(ip_data)->TimingStats();
@@ -306,6 +295,23 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   result.status_code = static_cast<int>(status);
   result.converged = status == Ipopt::Solve_Succeeded ||
                      status == Ipopt::Solved_To_Acceptable_Level;
+  // Objective and violation of the returned point, recomputed here: Ipopt
+  // does not report them for every failure status.
+  if (result.x.size() == nlp.num_variables()) {
+    result.objective = nlp.Objective(result.x.data());
+    Eigen::VectorXd g(nlp.num_constraints());
+    nlp.Constraints(result.x.data(), g.data());
+    double violation = 0.0;
+    for (int j = 0; j < g.size(); ++j) {
+      violation = std::max({violation, nlp.constraint_lower()[j] - g[j],
+                            g[j] - nlp.constraint_upper()[j]});
+    }
+    for (int i = 0; i < nlp.num_variables(); ++i) {
+      violation = std::max({violation, nlp.variable_lower()[i] - result.x[i],
+                            result.x[i] - nlp.variable_upper()[i]});
+    }
+    result.constraint_violation = violation;
+  }
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   if (Ipopt::IsValid(stats)) {
     result.iterations = stats->IterationCount();
