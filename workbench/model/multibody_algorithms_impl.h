@@ -48,6 +48,38 @@ struct BodyPose {
   T angle;
 };
 
+// World pose of body `b` from its parent's pose and its joint coordinate.
+template <typename T>
+BodyPose<T> ChildPose(const MultibodyModel::Body& link,
+                      const BodyPose<T>& parent,
+                      const Eigen::Ref<const VectorX<T>>& q) {
+  BodyPose<T> pose;
+  const int i = link.first_coordinate;
+  const Vector2<T> d = Rotation(parent.angle) * Cast<T>(link.joint_offset);
+  pose.origin = parent.origin + d;
+  pose.angle = parent.angle + FromDouble<T>(link.angle_offset);
+  switch (link.joint_type) {
+    case JointType::kFloating:
+      pose.origin += Vector2<T>(q[i], q[i + 1]);
+      pose.angle += q[i + 2];
+      break;
+    case JointType::kRevolute:
+      pose.angle += q[i];
+      break;
+    case JointType::kPrismatic:
+      pose.origin += Rotation(parent.angle) * Cast<T>(link.axis) * q[i];
+      break;
+    case JointType::kFixed:
+      break;
+  }
+  return pose;
+}
+
+template <typename T>
+BodyPose<T> WorldPose() {
+  return {Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)), FromDouble<T>(0)};
+}
+
 // World pose of every body frame (positions-only forward pass).
 template <typename T>
 void ComputeBodyPoses(const MultibodyModel& model,
@@ -56,32 +88,9 @@ void ComputeBodyPoses(const MultibodyModel& model,
   const auto& bodies = model.bodies();
   poses->resize(bodies.size());
   for (size_t b = 0; b < bodies.size(); ++b) {
-    const MultibodyModel::Body& body = bodies[b];
-    BodyPose<T> parent{Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)),
-                       FromDouble<T>(0)};
-    if (body.parent >= 0) parent = (*poses)[body.parent];
-    BodyPose<T>& pose = (*poses)[b];
-    const int i = body.first_coordinate;
-    const Vector2<T> d = Rotation(parent.angle) * Cast<T>(body.joint_offset);
-    switch (body.joint_type) {
-      case JointType::kFloating:
-        pose.origin = parent.origin + d + Vector2<T>(q[i], q[i + 1]);
-        pose.angle = parent.angle + FromDouble<T>(body.angle_offset) + q[i + 2];
-        break;
-      case JointType::kRevolute:
-        pose.origin = parent.origin + d;
-        pose.angle = parent.angle + FromDouble<T>(body.angle_offset) + q[i];
-        break;
-      case JointType::kPrismatic:
-        pose.origin = parent.origin + d +
-                      Rotation(parent.angle) * Cast<T>(body.axis) * q[i];
-        pose.angle = parent.angle + FromDouble<T>(body.angle_offset);
-        break;
-      case JointType::kFixed:
-        pose.origin = parent.origin + d;
-        pose.angle = parent.angle + FromDouble<T>(body.angle_offset);
-        break;
-    }
+    const MultibodyModel::Body& link = bodies[b];
+    (*poses)[b] = ChildPose<T>(
+        link, link.parent >= 0 ? (*poses)[link.parent] : WorldPose<T>(), q);
   }
 }
 
@@ -94,31 +103,8 @@ void ComputeChainPoses(const MultibodyModel& model,
   poses->resize(model.bodies().size());
   for (int b : model.chain(body)) {
     const MultibodyModel::Body& link = model.bodies()[b];
-    BodyPose<T> parent{Vector2<T>(FromDouble<T>(0), FromDouble<T>(0)),
-                       FromDouble<T>(0)};
-    if (link.parent >= 0) parent = (*poses)[link.parent];
-    BodyPose<T>& pose = (*poses)[b];
-    const int i = link.first_coordinate;
-    const Vector2<T> d = Rotation(parent.angle) * Cast<T>(link.joint_offset);
-    switch (link.joint_type) {
-      case JointType::kFloating:
-        pose.origin = parent.origin + d + Vector2<T>(q[i], q[i + 1]);
-        pose.angle = parent.angle + FromDouble<T>(link.angle_offset) + q[i + 2];
-        break;
-      case JointType::kRevolute:
-        pose.origin = parent.origin + d;
-        pose.angle = parent.angle + FromDouble<T>(link.angle_offset) + q[i];
-        break;
-      case JointType::kPrismatic:
-        pose.origin = parent.origin + d +
-                      Rotation(parent.angle) * Cast<T>(link.axis) * q[i];
-        pose.angle = parent.angle + FromDouble<T>(link.angle_offset);
-        break;
-      case JointType::kFixed:
-        pose.origin = parent.origin + d;
-        pose.angle = parent.angle + FromDouble<T>(link.angle_offset);
-        break;
-    }
+    (*poses)[b] = ChildPose<T>(
+        link, link.parent >= 0 ? (*poses)[link.parent] : WorldPose<T>(), q);
   }
 }
 
