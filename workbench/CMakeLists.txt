@@ -1,4 +1,5 @@
-# Core library: models, (later) collocation, contact, transcription, NLP, tasks.
+# Core library: models, autodiff scalars, NLP, collocation, contact,
+# transcription, tasks and their file formats.
 add_library(workbench_core
   common/input_error.cc
   common/file_output.cc
