@@ -2,8 +2,6 @@
 // naming the file or option, nothing written.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,34 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/command_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "'";
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using workbench::testing::ReadTextFile;
+using workbench::testing::RunResult;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -47,48 +25,14 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-class CliErrorsTest : public ::testing::Test {
+class CliErrorsTest : public workbench::testing::WorkbenchCommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cli_errors_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code error;
-    fs::remove_all(dir_, error);
-  }
-
   // Writes `text` to DIR/name and returns the path.
   std::string Write(const std::string& name, const std::string& text) {
     const fs::path path = dir_ / name;
     std::ofstream out(path);
     out << text;
     return path.string();
-  }
-
-  RunResult Workbench(const std::vector<std::string>& args) {
-    std::string command = Quote(WORKBENCH_BINARY);
-    for (const std::string& a : args) {
-      command += ' ';
-      command += Quote(a);
-    }
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    command += " >";
-    command += Quote(out.string());
-    command += " 2>";
-    command += Quote(err.string());
-    const int status = std::system(command.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = ReadFile(out);
-    run.err = ReadFile(err);
-    fs::remove(out);
-    fs::remove(err);
-    return run;
   }
 
   // Exit code 2 and exactly one stderr line containing every `needle`.
@@ -103,8 +47,6 @@ class CliErrorsTest : public ::testing::Test {
           << "expected '" << needle << "' in: " << lines[0];
     }
   }
-
-  fs::path dir_;
 };
 
 constexpr const char* kGoodModel = R"(name = "good"

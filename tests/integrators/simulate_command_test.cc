@@ -4,8 +4,6 @@
 // settings; for the initial states, the pose values of pendulum.toml.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +16,7 @@
 
 #include "integrators/cvode_integrator.h"
 #include "integrators/multibody_ode.h"
+#include "tests/support/command_runner.h"
 #include "workbench/model/model_file.h"
 
 namespace workbench::integrators {
@@ -25,23 +24,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg)
-    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using workbench::testing::ReadTextFile;
 
 std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
   std::vector<std::vector<std::string>> rows;
-  std::istringstream in(ReadFile(path));
+  std::istringstream in(ReadTextFile(path));
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> fields;
     std::istringstream fields_in(line);
@@ -54,7 +41,7 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
 // "key = value" lines of summary.txt.
 std::map<std::string, std::string> ReadSummary(const fs::path& path) {
   std::map<std::string, std::string> summary;
-  std::istringstream in(ReadFile(path));
+  std::istringstream in(ReadTextFile(path));
   for (std::string line; std::getline(in, line);) {
     const size_t equals = line.find(" = ");
     EXPECT_NE(equals, std::string::npos) << line;
@@ -65,38 +52,15 @@ std::map<std::string, std::string> ReadSummary(const fs::path& path) {
   return summary;
 }
 
-class SimulateCommandTest : public ::testing::Test {
+class SimulateCommandTest : public workbench::testing::WorkbenchCommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("simulate_command_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code error;
-    fs::remove_all(dir_, error);
-  }
-
   // Runs the command; returns its exit code, stdout in *out.
-  int Simulate(const std::vector<std::string>& args, std::string* out) {
-    std::string command = Quote(WORKBENCH_BINARY) + " simulate";
-    for (const std::string& a : args) {
-      command += ' ';
-      command += Quote(a);
-    }
-    const fs::path stdout_path = dir_ / "stdout.txt";
-    command += " >";
-    command += Quote(stdout_path.string());
-    command += " 2>";
-    command += Quote((dir_ / "stderr.txt").string());
-    const int status = std::system(command.c_str());
-    *out = ReadFile(stdout_path);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  int Simulate(std::vector<std::string> args, std::string* out) {
+    args.insert(args.begin(), "simulate");
+    const workbench::testing::RunResult run = Workbench(args);
+    *out = run.out;
+    return run.exit_code;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SimulateCommandTest, WritesStatesAndSummary) {
@@ -107,7 +71,7 @@ TEST_F(SimulateCommandTest, WritesStatesAndSummary) {
                       "--out", out.string()},
                      &stdout_text),
             0)
-      << ReadFile(dir_ / "stderr.txt");
+      << ReadTextFile(dir_ / "stderr.txt");
   EXPECT_NE(stdout_text.find((out / "states.csv").string()), std::string::npos);
   EXPECT_NE(stdout_text.find((out / "summary.txt").string()),
             std::string::npos);
@@ -200,7 +164,7 @@ TEST_F(SimulateCommandTest, SolverFailureExitsWithThree) {
   const auto rows = ReadCsv(out / "states.csv");
   ASSERT_EQ(rows.size(), 2u);  // header and the initial state
   EXPECT_EQ(rows[1][1], "1");
-  EXPECT_NE(ReadFile(dir_ / "stderr.txt").find("CV_TOO_MUCH_ACC"),
+  EXPECT_NE(ReadTextFile(dir_ / "stderr.txt").find("CV_TOO_MUCH_ACC"),
             std::string::npos);
 }
 
