@@ -7,7 +7,7 @@ include(GoogleTest)
 function(workbench_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE workbench_test_support workbench_core
+  target_link_libraries(${name} PRIVATE workbench_test_support workbench_task
                         ${ARG_LIBS} GTest::gtest_main workbench_warnings)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,5 @@
-# Core library: models, autodiff scalars, NLP, collocation, contact,
-# transcription, tasks and their file formats.
+# Core library: models, autodiff scalars, NLP, collocation, contact and
+# transcription.
 add_library(workbench_core
   common/input_error.cc
   common/file_output.cc
@@ -17,8 +17,6 @@ add_library(workbench_core
   collocation/radau.cc
   transcription/trajectory.cc
   transcription/transcription.cc
-  task/solve.cc
-  task/task_file.cc
   nlp/ipopt_solver.cc
 )
 add_library(workbench::core ALIAS workbench_core)
@@ -29,3 +27,16 @@ target_link_libraries(workbench_core
   PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT)
 target_compile_definitions(workbench_core PUBLIC
   WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}")
+
+# Tasks: task files, guesses, staged solves and result folders. Above the
+# core and the integrators (physics-based guesses and error measurements
+# integrate the dynamics with CVODE).
+add_library(workbench_task
+  task/solve.cc
+  task/task_file.cc
+)
+add_library(workbench::task ALIAS workbench_task)
+target_link_libraries(workbench_task
+  PUBLIC workbench_core workbench_integrators
+  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+          workbench_warnings)

@@ -6,5 +6,5 @@ add_executable(workbench
   simulate_command.cc
   solve_command.cc
 )
-target_link_libraries(workbench PRIVATE workbench_core workbench_integrators
+target_link_libraries(workbench PRIVATE workbench_task workbench_integrators
   Boost::program_options workbench_warnings)
