@@ -44,6 +44,9 @@ enum class PairOutput {
   kFactors,     // the non-variable factors a_i (>= 0); sticking extras
   kProducts,    // a_i * b_i (<= epsilon)
   kProductSum,  // sum_i a_i * b_i (penalty objective)
+  // [a_1..a_k, a_1 b_1..a_k b_k]: factors and products from one evaluation
+  // of the kinematics (one block where the NLP imposes both).
+  kFactorsAndProducts,
 };
 
 namespace internal {
@@ -68,7 +71,9 @@ class NormalPair {
   const std::vector<int>& chain() const { return *chain_; }
   int input_size() const { return static_cast<int>(chain_->size()) + 1; }
   int pair_count() const { return 1; }
-  int output_size() const { return 1; }
+  int output_size() const {
+    return output_ == PairOutput::kFactorsAndProducts ? 2 : 1;
+  }
   std::vector<int> NonlinearInputs() const {
     std::vector<int> nonlinear(chain_->size());
     for (size_t i = 0; i < nonlinear.size(); ++i)
@@ -86,6 +91,11 @@ class NormalPair {
                   FromDouble<T>(normal.y()) *
                       (p.y() - FromDouble<T>(model_->floor().height));
     const T& force = z[chain_->size()];
+    if (output_ == PairOutput::kFactorsAndProducts) {
+      out[0] = gap;
+      out[1] = gap * force;
+      return;
+    }
     out[0] = output_ == PairOutput::kFactors ? gap : gap * force;
   }
 
@@ -120,7 +130,8 @@ class FrictionPairs {
   int pair_count() const { return slip_ ? 3 : 0; }
   int output_size() const {
     if (output_ == PairOutput::kProductSum) return 1;
-    return slip_ ? 3 : (output_ == PairOutput::kFactors ? 3 : 0);
+    if (slip_) return output_ == PairOutput::kFactorsAndProducts ? 6 : 3;
+    return output_ == PairOutput::kProducts ? 0 : 3;
   }
   // q and v enter nonlinearly; gamma (slip) or the forces (no slip) enter
   // bilinearly with the other variables.
@@ -150,7 +161,8 @@ class FrictionPairs {
     const T* vars = z + 2 * m;
     const T mu = FromDouble<T>(model_->friction());
     if (!slip_) {
-      if (output_ == PairOutput::kFactors) {
+      if (output_ == PairOutput::kFactors ||
+          output_ == PairOutput::kFactorsAndProducts) {
         out[0] = mu * vars[0] - vars[1];
         out[1] = mu * vars[0] + vars[1];
         out[2] = vars[0] * slip;
@@ -171,6 +183,12 @@ class FrictionPairs {
         break;
       case PairOutput::kProductSum:
         out[0] = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        break;
+      case PairOutput::kFactorsAndProducts:
+        for (int i = 0; i < 3; ++i) {
+          out[i] = a[i];
+          out[3 + i] = a[i] * b[i];
+        }
         break;
     }
   }

@@ -278,6 +278,10 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   const bool warm = settings.z_lower0.size() == nlp.num_variables() &&
                     settings.multipliers0.size() == nlp.num_constraints();
   if (warm) app->Options()->SetStringValue("warm_start_init_point", "yes");
+  // MUMPS with the approximate minimum degree ordering: on the walker's
+  // collocation KKT systems it factorizes about three times faster than the
+  // automatic choice (studies/benchmarks/README.md). Overridable by name.
+  app->Options()->SetIntegerValue("mumps_pivot_order", 0);
   for (const auto& [name, value] : settings.options) {
     SetOption(app.operator->(), name, value);
   }

@@ -173,24 +173,34 @@ struct PointDynamicsFunctor {
 // rows): RNEA(q, v, a) - B u - J_push^T F_push here, and one
 // ContactForceTerm per contact point, so the Hessian of each term costs only
 // its own inputs.
+// M(q) a + C(q, v) v + g(q) - J_p(q)^T f_push (eq. 3.3.1 without the
+// actuation and contact terms, which are added to the same rows by their
+// own terms). Inputs [q, v, a].
 struct InverseDynamicsTerm {
   const MultibodyModel* model;
-  int nu;
   std::vector<std::tuple<int, Eigen::Vector2d, Eigen::Vector2d>> pushes;
   template <typename T>
   void operator()(const T* z, T* out) const {
     const int n = model->dof();
     using ConstMap = Eigen::Map<const VectorX<T>>;
-    const ConstMap q(z, n), v(z + n, n), a(z + 2 * n, n), u(z + 3 * n, nu);
+    const ConstMap q(z, n), v(z + n, n), a(z + 2 * n, n);
     VectorX<T> tau = InverseDynamics<T>(*model, q, v, a);
-    const std::vector<int>& actuated = model->actuated_coordinates();
-    for (int j = 0; j < nu; ++j) tau[actuated[j]] -= u[j];
     for (const auto& [body, point, force] : pushes) {
       tau -= PointJacobian<T>(*model, q, body, point).transpose() *
              Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
     }
     for (int i = 0; i < n; ++i) out[i] = tau[i];
   }
+};
+
+// -B u: the actuated coordinates' rows of eq. 3.3.1, affine (no Hessian,
+// a constant Jacobian). Inputs u.
+struct ActuationTerm {
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    for (int j = 0; j < size; ++j) out[j] = -z[j];
+  }
+  int size;
 };
 
 // -J_c(q)^T s (n lambda_perp + t lambda_par) of one contact point, the
@@ -653,7 +663,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const MultibodyModel* mb = model_->multibody();
   const PointLayout& p = points_[ids[i]];
   const int n = nq_;
-  InverseDynamicsTerm body{mb, nu_, {}};
+  InverseDynamicsTerm body{mb, {}};
   const double t = p.fraction * options_.duration;
   for (const Perturbation& push : options_.perturbations) {
     const int b = mb->FindBody(push.body);
@@ -667,11 +677,17 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   }
   std::vector<int> vars = Range(p.x, 2 * n);
   Append(&vars, Range(p.a, n));
-  Append(&vars, Range(p.u, nu_));
   const int row = nlp_.AddConstraint(
       Wrap("inverse_dynamics", static_cast<int>(vars.size()), n, body,
            Range(0, 2 * n)),
       vars, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), "dynamics");
+  if (nu_ > 0) {
+    std::vector<int> rows;
+    for (int k : mb->actuated_coordinates()) rows.push_back(row + k);
+    nlp_.AddConstraintTerm(
+        rows, Wrap("actuation", nu_, nu_, ActuationTerm{nu_}, {}, true),
+        Range(p.u, nu_));
+  }
   if (contact_width_ == 0) return;
   // Force sources: the point's own variables or the knots' interpolation.
   std::vector<std::pair<int, double>> sources;
@@ -796,11 +812,25 @@ namespace {
 // penalty strategy, their sum in the objective.
 template <typename Pair>
 void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
-                   const Pair& factors, const Pair& products, const Pair& sum,
+                   const Pair& factors, const Pair& both, const Pair& sum,
                    const std::vector<int>& vars, double epsilon,
                    bool sticking_extras) {
   const int inputs = factors.input_size();
   const int outputs = factors.output_size();
+  const int pairs = factors.pair_count();
+  if (pairs > 0 && opt.strategy != ComplementarityStrategy::kPenalty) {
+    // 0 <= a_i and a_i b_i <= epsilon in one block: the kinematics behind
+    // a_i is evaluated once for values, Jacobian and Hessian.
+    Eigen::VectorXd lo(outputs + pairs), hi(outputs + pairs);
+    lo << Eigen::VectorXd::Zero(outputs),
+        Eigen::VectorXd::Constant(pairs, -kInfinity);
+    hi << Eigen::VectorXd::Constant(outputs, kInfinity),
+        Eigen::VectorXd::Constant(pairs, epsilon);
+    nlp->AddConstraint(Wrap("complementarity", inputs, outputs + pairs, both,
+                            both.NonlinearInputs()),
+                       vars, lo, hi, "complementarity");
+    return;
+  }
   Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
   Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
   if (sticking_extras) {
@@ -810,19 +840,10 @@ void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
   nlp->AddConstraint(Wrap("contact_factors", inputs, outputs, factors,
                           factors.NonlinearInputs()),
                      vars, lo, hi, "contact");
-  const int pairs = products.pair_count();
   if (pairs == 0) return;
-  if (opt.strategy == ComplementarityStrategy::kPenalty) {
-    nlp->AddObjectiveTerm(
-        Wrap("complementarity_penalty", inputs, 1, sum, sum.NonlinearInputs()),
-        vars, opt.penalty_weight, "penalty");
-  } else {
-    nlp->AddConstraint(Wrap("complementarity", inputs, pairs, products,
-                            products.NonlinearInputs()),
-                       vars, Eigen::VectorXd::Constant(pairs, -kInfinity),
-                       Eigen::VectorXd::Constant(pairs, epsilon),
-                       "complementarity");
-  }
+  nlp->AddObjectiveTerm(
+      Wrap("complementarity_penalty", inputs, 1, sum, sum.NonlinearInputs()),
+      vars, opt.penalty_weight, "penalty");
 }
 
 }  // namespace
@@ -861,7 +882,7 @@ void Transcription::AddContacts() {
       std::vector<int> normal_vars = chain_vars(points_[gap_point].x);
       normal_vars.push_back(pt.contact + e);
       AddPairBlocks(&nlp_, opt, NormalPair(mb, c, PairOutput::kFactors),
-                    NormalPair(mb, c, PairOutput::kProducts),
+                    NormalPair(mb, c, PairOutput::kFactorsAndProducts),
                     NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
                     epsilon, false);
       contact_blocks_.push_back({normal_vars, c, true});
@@ -872,11 +893,11 @@ void Transcription::AddContacts() {
       for (int j = 0; j < per_contact; ++j) {
         friction_vars.push_back(pt.contact + j * ne + e);
       }
-      AddPairBlocks(&nlp_, opt,
-                    FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
-                    FrictionPairs(mb, c, opt.slip, PairOutput::kProducts),
-                    FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
-                    friction_vars, epsilon, !opt.slip);
+      AddPairBlocks(
+          &nlp_, opt, FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
+          FrictionPairs(mb, c, opt.slip, PairOutput::kFactorsAndProducts),
+          FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
+          friction_vars, epsilon, !opt.slip);
       contact_blocks_.push_back({friction_vars, c, false});
     }
   }

@@ -1,0 +1,116 @@
+// Cost of the NLP callbacks of a task's transcription, per block: the
+// median time (over repetitions) of its Jacobian values and of its share of
+// the exact Hessian of the Lagrangian, on the task's first guess.
+//
+//   nlp_evaluation_benchmark [TASK] [KNOTS] [REPETITIONS]
+//
+// Prints one row per block name: blocks, Jacobian ms, Hessian ms, and the
+// whole-NLP callback times. Timings are medians over REPETITIONS (default 5)
+// of the process CPU time, in ms.
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "workbench/nlp/sparse_nlp.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+#include "workbench/transcription/transcription.h"
+
+namespace {
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Process CPU time (ms): on a shared machine it is far less noisy than
+// wall time for a single-threaded computation.
+double CpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) +
+         1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+template <typename F>
+double MedianMilliseconds(int repetitions, const F& f) {
+  std::vector<double> times;
+  for (int r = 0; r < repetitions; ++r) {
+    const double start = CpuMilliseconds();
+    f();
+    times.push_back(CpuMilliseconds() - start);
+  }
+  return Median(times);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string task_name = argc > 1 ? argv[1] : "gait";
+  workbench::TaskSpec task = workbench::LoadTask(task_name);
+  workbench::TranscriptionOptions options = task.transcription;
+  options.knots = argc > 2 ? std::stoi(argv[2]) : task.knots.back();
+  const int repetitions = argc > 3 ? std::stoi(argv[3]) : 5;
+  if (!task.homotopy.empty()) options.contact.relaxation = task.homotopy.back();
+  const workbench::Transcription transcription(task.model, options);
+  const workbench::SparseNlp& nlp = transcription.nlp();
+  const Eigen::VectorXd x =
+      transcription.Pack(workbench::MakeGuess(task), options.duration);
+  const Eigen::VectorXd y = Eigen::VectorXd::Ones(nlp.num_constraints());
+
+  struct Group {
+    int blocks = 0;
+    std::vector<const workbench::SparseNlp::Block*> members;
+  };
+  std::map<std::string, Group> groups;
+  for (const auto& block : nlp.constraints()) {
+    Group& g = groups[block.function->name()];
+    ++g.blocks;
+    g.members.push_back(&block);
+  }
+  std::printf(
+      "task %s, %d knots, %d variables, %d constraints, %d repetitions\n",
+      task_name.c_str(), options.knots, nlp.num_variables(),
+      nlp.num_constraints(), repetitions);
+  std::printf("%-28s %7s %8s %12s %12s\n", "block", "count", "inputs",
+              "jacobian_ms", "hessian_ms");
+  for (const auto& [name, group] : groups) {
+    const auto& first = *group.members.front();
+    const double jac = MedianMilliseconds(repetitions, [&] {
+      for (const auto* b : group.members) {
+        Eigen::VectorXd z(b->variables.size());
+        for (size_t i = 0; i < b->variables.size(); ++i)
+          z[i] = x[b->variables[i]];
+        workbench::BlockJacobian(*b->function, z);
+      }
+    });
+    const double hes = MedianMilliseconds(repetitions, [&] {
+      for (const auto* b : group.members) {
+        Eigen::VectorXd z(b->variables.size());
+        for (size_t i = 0; i < b->variables.size(); ++i)
+          z[i] = x[b->variables[i]];
+        workbench::BlockWeightedHessian(
+            *b->function, z, Eigen::VectorXd::Ones(b->function->output_size()));
+      }
+    });
+    std::printf("%-28s %7d %8d %12.2f %12.2f\n", name.c_str(), group.blocks,
+                first.function->input_size(), jac, hes);
+  }
+  std::vector<double> jac_values(nlp.jacobian_rows().size());
+  std::vector<double> hes_values(nlp.hessian_rows().size());
+  const double jac_total = MedianMilliseconds(
+      repetitions, [&] { nlp.JacobianValues(x.data(), jac_values.data()); });
+  const double hes_total = MedianMilliseconds(repetitions, [&] {
+    nlp.HessianValues(x.data(), 1.0, y.data(), hes_values.data());
+  });
+  std::printf(
+      "whole NLP: jacobian %.2f ms, hessian %.2f ms (median CPU time)\n",
+      jac_total, hes_total);
+  return 0;
+}
