@@ -133,14 +133,23 @@ class FrictionPairs {
     if (slip_) return output_ == PairOutput::kFactorsAndProducts ? 6 : 3;
     return output_ == PairOutput::kProducts ? 0 : 3;
   }
-  // q and v enter nonlinearly; gamma (slip) or the forces (no slip) enter
-  // bilinearly with the other variables.
+  // The slip velocity J_par(q) v is linear in v and independent of the root
+  // translations (MultibodyModel::coordinate_translates_root), so the
+  // second derivatives pair the other chain coordinates with anything, and
+  // the pair variables with each other and with v: listing those
+  // coordinates and the force/slack variables that multiply v or gamma
+  // (slip: lambda_par+, lambda_par-, gamma; no slip: lambda_perp) covers
+  // every nonzero second derivative.
   std::vector<int> NonlinearInputs() const {
     const int m = static_cast<int>(chain_->size());
     std::vector<int> nonlinear;
-    for (int i = 0; i < 2 * m; ++i) nonlinear.push_back(i);
+    for (int i = 0; i < m; ++i) {
+      if (!model_->coordinate_translates_root((*chain_)[i])) {
+        nonlinear.push_back(i);
+      }
+    }
     if (slip_) {
-      nonlinear.push_back(2 * m + 3);  // gamma
+      for (int j = 1; j < 4; ++j) nonlinear.push_back(2 * m + j);
     } else {
       nonlinear.push_back(2 * m);  // lambda_perp
     }

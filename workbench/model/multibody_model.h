@@ -79,6 +79,14 @@ class MultibodyModel {
   int coordinate_body(int i) const { return coordinate_body_[i]; }
   // True when coordinate i rotates its body (revolute or floating theta).
   bool coordinate_rotates(int i) const { return coordinate_rotates_[i]; }
+  // True when coordinate i translates the root body (floating x, y or a
+  // prismatic root joint). Gravity is uniform and the floor enters only
+  // through the gap, so M, C, g, every point Jacobian and every point
+  // velocity are independent of such a coordinate and of its rate
+  // (translation and Galilean invariance); point positions are affine in it.
+  bool coordinate_translates_root(int i) const {
+    return !coordinate_rotates_[i] && bodies_[coordinate_body_[i]].parent < 0;
+  }
 
   double total_mass() const;  // kg
 

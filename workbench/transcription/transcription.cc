@@ -175,15 +175,25 @@ struct PointDynamicsFunctor {
 // its own inputs.
 // M(q) a + C(q, v) v + g(q) - J_p(q)^T f_push (eq. 3.3.1 without the
 // actuation and contact terms, which are added to the same rows by their
-// own terms). Inputs [q, v, a].
+// own terms). Inputs [q_r, v_r, a]: q and v without the root translations,
+// on which none of these terms depends (translation and Galilean
+// invariance, MultibodyModel::coordinate_translates_root); they are passed
+// as zeros.
 struct InverseDynamicsTerm {
   const MultibodyModel* model;
+  std::vector<int> coordinates;  // q_r / v_r entries: model coordinates
   std::vector<std::tuple<int, Eigen::Vector2d, Eigen::Vector2d>> pushes;
   template <typename T>
   void operator()(const T* z, T* out) const {
     const int n = model->dof();
-    using ConstMap = Eigen::Map<const VectorX<T>>;
-    const ConstMap q(z, n), v(z + n, n), a(z + 2 * n, n);
+    const int r = static_cast<int>(coordinates.size());
+    VectorX<T> q = VectorX<T>::Constant(n, FromDouble<T>(0.0));
+    VectorX<T> v = q;
+    for (int k = 0; k < r; ++k) {
+      q[coordinates[k]] = z[k];
+      v[coordinates[k]] = z[r + k];
+    }
+    const Eigen::Map<const VectorX<T>> a(z + 2 * r, n);
     VectorX<T> tau = InverseDynamics<T>(*model, q, v, a);
     for (const auto& [body, point, force] : pushes) {
       tau -= PointJacobian<T>(*model, q, body, point).transpose() *
@@ -204,27 +214,30 @@ struct ActuationTerm {
 };
 
 // -J_c(q)^T s (n lambda_perp + t lambda_par) of one contact point, the
-// forces a weighted sum of one or two points' variables. Inputs and outputs
-// are the coordinates of the contact body's chain only (J_c is zero on the
-// others).
+// forces a weighted sum of one or two points' variables. Outputs are the
+// rows of the contact body's chain coordinates (J_c is zero on the others);
+// inputs the chain coordinates that do not translate the root (J_c does not
+// depend on those), then the force variables.
 struct ContactForceTerm {
   const MultibodyModel* model;
   int contact;
   bool slip;
   double force_scale;
-  std::vector<double> weights;  // per source, each `slip ? 3 : 2` inputs
+  std::vector<double> weights;   // per source, each `slip ? 3 : 2` inputs
+  std::vector<int> coordinates;  // configuration inputs: model coordinates
   template <typename T>
   void operator()(const T* z, T* out) const {
     const int n = model->dof();
     const MultibodyModel::ContactPoint& point = model->contacts()[contact];
     const std::vector<int>& chain = model->chain_coordinates(point.body);
     const int m = static_cast<int>(chain.size());
+    const int r = static_cast<int>(coordinates.size());
     VectorX<T> q = VectorX<T>::Constant(n, FromDouble<T>(0.0));
-    for (int k = 0; k < m; ++k) q[chain[k]] = z[k];
+    for (int k = 0; k < r; ++k) q[coordinates[k]] = z[k];
     const int width = slip ? 3 : 2;
     T normal = FromDouble<T>(0.0), tangential = FromDouble<T>(0.0);
     for (size_t k = 0; k < weights.size(); ++k) {
-      const T* vars = z + m + width * k;
+      const T* vars = z + r + width * k;
       const T w = FromDouble<T>(weights[k] * force_scale);
       normal += w * vars[0];
       tangential += slip ? w * (vars[1] - vars[2]) : w * vars[1];
@@ -663,7 +676,11 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const MultibodyModel* mb = model_->multibody();
   const PointLayout& p = points_[ids[i]];
   const int n = nq_;
-  InverseDynamicsTerm body{mb, {}};
+  InverseDynamicsTerm body{mb, {}, {}};
+  for (int k = 0; k < n; ++k) {
+    if (!mb->coordinate_translates_root(k)) body.coordinates.push_back(k);
+  }
+  const int r = static_cast<int>(body.coordinates.size());
   const double t = p.fraction * options_.duration;
   for (const Perturbation& push : options_.perturbations) {
     const int b = mb->FindBody(push.body);
@@ -675,11 +692,13 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
       body.pushes.push_back({b, push.point, push.force});
     }
   }
-  std::vector<int> vars = Range(p.x, 2 * n);
+  std::vector<int> vars;
+  for (int k : body.coordinates) vars.push_back(p.x + k);
+  for (int k : body.coordinates) vars.push_back(p.x + n + k);
   Append(&vars, Range(p.a, n));
   const int row = nlp_.AddConstraint(
       Wrap("inverse_dynamics", static_cast<int>(vars.size()), n, body,
-           Range(0, 2 * n)),
+           Range(0, 2 * r)),
       vars, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), "dynamics");
   if (nu_ > 0) {
     std::vector<int> rows;
@@ -705,12 +724,15 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
     const std::vector<int>& chain =
         mb->chain_coordinates(mb->contacts()[c].body);
     const int m = static_cast<int>(chain.size());
-    ContactForceTerm term{mb, c, slip, force_scale_, {}};
+    ContactForceTerm term{mb, c, slip, force_scale_, {}, {}};
     std::vector<int> term_vars, rows;
     for (int k : chain) {
-      term_vars.push_back(p.x + k);
       rows.push_back(row + k);
+      if (mb->coordinate_translates_root(k)) continue;
+      term.coordinates.push_back(k);
+      term_vars.push_back(p.x + k);
     }
+    const int r_term = static_cast<int>(term.coordinates.size());
     for (const auto& [first, weight] : sources) {
       term.weights.push_back(weight);
       for (int j = 0; j < width; ++j) term_vars.push_back(first + j * ne + e);
@@ -718,7 +740,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
     nlp_.AddConstraintTerm(
         rows,
         Wrap("contact_force", static_cast<int>(term_vars.size()), m, term,
-             Range(0, m)),
+             Range(0, r_term)),
         term_vars);
   }
 }
