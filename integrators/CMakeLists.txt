@@ -1,8 +1,13 @@
 # Time integration of the real dynamics (SUNDIALS CVODE).
 add_library(workbench_integrators STATIC
+  compliant_ground.cc
   cvode_integrator.cc
   multibody_ode.cc
   trajectory_csv.cc
+  quadrature.cc
+  collocation_error.cc
+  replay.cc
+  rollout.cc
 )
 add_library(workbench::integrators ALIAS workbench_integrators)
 target_link_libraries(workbench_integrators

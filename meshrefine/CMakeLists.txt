@@ -1,3 +1,10 @@
-# Error-driven mesh refinement.
-add_library(workbench_meshrefine INTERFACE)
-target_link_libraries(workbench_meshrefine INTERFACE workbench_core)
+# Error-driven mesh refinement: strategies (uniform, h, hp) and the refine
+# loop above the task solver.
+add_library(workbench_meshrefine STATIC
+  refinement_strategy.cc
+  refine_loop.cc
+)
+add_library(workbench::meshrefine ALIAS workbench_meshrefine)
+target_link_libraries(workbench_meshrefine
+  PUBLIC workbench_task
+  PRIVATE workbench_warnings)

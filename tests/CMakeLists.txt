@@ -40,9 +40,16 @@ workbench_add_test(collocation_scheme_test collocation/collocation_scheme_test.c
 # Integrators
 workbench_add_test(cvode_integrator_test integrators/cvode_integrator_test.cc LIBS workbench_integrators)
 workbench_add_test(multibody_ode_test integrators/multibody_ode_test.cc LIBS workbench_integrators)
+workbench_add_test(compliant_ground_test integrators/compliant_ground_test.cc LIBS workbench_integrators)
+workbench_add_test(physics_guess_test guess/physics_guess_test.cc)
 workbench_add_test(energy_test integrators/energy_test.cc LIBS workbench_integrators)
 workbench_add_test(closed_form_test integrators/closed_form_test.cc LIBS workbench_integrators)
 workbench_add_test(trajectory_csv_test integrators/trajectory_csv_test.cc LIBS workbench_integrators)
+workbench_add_test(collocation_error_test integrators/collocation_error_test.cc LIBS workbench_integrators)
+workbench_add_test(replay_test integrators/replay_test.cc LIBS workbench_integrators)
+workbench_add_test(convergence_order_test integrators/convergence_order_test.cc LIBS workbench_integrators)
+workbench_add_test(analyze_command_test integrators/analyze_command_test.cc LIBS workbench_integrators)
+add_dependencies(analyze_command_test workbench)
 workbench_add_test(simulate_command_test integrators/simulate_command_test.cc LIBS workbench_integrators)
 add_dependencies(simulate_command_test workbench)
 
@@ -52,6 +59,19 @@ workbench_add_test(sliding_block_test transcription/sliding_block_test.cc)
 
 # Poses
 workbench_add_test(kneeling_pose_test model/kneeling_pose_test.cc)
+
+# Plots
+workbench_add_test(plot_data_test plots/plot_data_test.cc LIBS workbench_plots)
+workbench_add_test(plot_command_test plots/plot_command_test.cc)
+add_dependencies(plot_command_test workbench)
+
+# Mesh refinement
+workbench_add_test(refinement_strategy_test meshrefine/refinement_strategy_test.cc LIBS workbench_meshrefine)
+workbench_add_test(solve_task_on_mesh_test meshrefine/solve_task_on_mesh_test.cc)
+workbench_add_test(refine_loop_test meshrefine/refine_loop_test.cc LIBS workbench_meshrefine)
+workbench_add_test(refine_command_test meshrefine/refine_command_test.cc)
+add_dependencies(refine_command_test workbench)
+workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc)
 
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)

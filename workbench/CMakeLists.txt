@@ -34,6 +34,8 @@ target_compile_definitions(workbench_core PUBLIC
 add_library(workbench_task
   task/solve.cc
   task/task_file.cc
+  guess/physics_guess.cc
+  task/result_reader.cc
 )
 add_library(workbench::task ALIAS workbench_task)
 target_link_libraries(workbench_task

@@ -3,9 +3,11 @@
 with the thesis's setting (1st-order trapezoidal, explicit dynamics, strict
 complementarity, limited-memory quasi-Newton Hessian).
 
-Prints, per task and setting: median wall time over the runs (s), Ipopt
-iterations, status, objective, and the final complementarity residuals
-(normal pairs in m N, friction pairs in N m/s).
+Prints, per task and setting: median wall time and median process CPU time
+over the runs (s; CPU time is the steadier figure on a shared machine),
+Ipopt iterations, status, objective, and the final complementarity residuals
+(normal pairs in m N, friction pairs in N m/s). The thesis's setting solves
+the gait on 4 and then 49 knots, as the thesis did (§4.6.1).
 
 usage: studies/benchmarks/thesis_tasks.py [--runs 3] [--tasks gait,...]
                                           [--workbench build/workbench/cli/workbench]
@@ -13,6 +15,7 @@ usage: studies/benchmarks/thesis_tasks.py [--runs 3] [--tasks gait,...]
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -26,6 +29,18 @@ SETTINGS = {
 
 THESIS_MINUTES = {"gait": 38, "perturbation": 14, "falling": 83,
                   "getting_up": 37}
+
+# Knot sequences of the thesis's own runs where they differ from the task's.
+THESIS_KNOTS = {"gait": "4,49"}
+
+
+def task_name(task):
+    return os.path.splitext(os.path.basename(task))[0]
+
+
+def child_cpu_seconds():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def run(workbench, task, flags, out):
@@ -54,21 +69,30 @@ def main():
                 if setting not in SETTINGS:
                     sys.exit(f"--settings: unknown setting '{setting}', "
                              f"expected one of {', '.join(SETTINGS)}")
-                times, last = [], None
+                flags = list(SETTINGS[setting])
+                name = task_name(task)
+                if setting == "thesis" and name in THESIS_KNOTS:
+                    flags += ["--knots", THESIS_KNOTS[name]]
+                times, cpu, last = [], [], None
                 for r in range(args.runs):
-                    out = os.path.join(scratch, f"{task}_{setting}_{r}")
-                    last = run(args.workbench, task, SETTINGS[setting], out)
+                    out = os.path.join(scratch, f"{name}_{setting}_{r}")
+                    before = child_cpu_seconds()
+                    last = run(args.workbench, task, flags, out)
+                    cpu.append(child_cpu_seconds() - before)
                     times.append(last["wall_time_s"])
-                rows.append((task, setting, statistics.median(times), last))
-                print(f"  {task} / {setting}: {last['status']}, "
-                      f"median {statistics.median(times):.1f} s", flush=True)
+                rows.append((name, setting, statistics.median(times),
+                             statistics.median(cpu), last))
+                print(f"  {name} / {setting}: {last['status']}, "
+                      f"median {statistics.median(times):.1f} s wall, "
+                      f"{statistics.median(cpu):.1f} s CPU", flush=True)
     print()
-    print("| task | setting | wall time [s], median of "
-          f"{args.runs} | iterations | status | objective | "
-          "complementarity normal [m N] | friction [N m/s] | thesis [min] |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for task, setting, median, s in rows:
-        print(f"| {task} | {setting} | {median:.1f} | {s['iterations']} | "
+    print(f"| task | setting | wall time [s] | CPU time [s] | iterations | "
+          "status | objective | complementarity normal [m N] | "
+          "friction [N m/s] | thesis [min] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for task, setting, median, cpu, s in rows:
+        print(f"| {task} | {setting} | {median:.1f} | {cpu:.1f} | "
+              f"{s['iterations']} | "
               f"{s['status']} | {s['objective']:.4g} | "
               f"{s['complementarity_normal_m_N']:.2e} | "
               f"{s['complementarity_friction_N_m_per_s']:.2e} | "

@@ -148,6 +148,28 @@ TEST_P(CollocationSchemeTest, ControlInterpolationIsAPartitionOfUnity) {
   }
 }
 
+// u and lambda at a point enter the dynamics only where the point is
+// collocated, so the interpolant must reproduce them there and ignore the
+// others (backward Euler and Radau do not collocate knot k in segment k).
+TEST_P(CollocationSchemeTest, ControlInterpolationUsesCollocatedPointsOnly) {
+  for (size_t i = 0; i < points_.size(); ++i) {
+    if (!points_[i].collocated) continue;
+    const std::vector<double> w =
+        scheme_->InterpolateControl(points_[i].tau, degree_);
+    for (size_t j = 0; j < points_.size(); ++j) {
+      EXPECT_NEAR(w[j], i == j ? 1.0 : 0.0, 1e-12) << "point " << i;
+    }
+  }
+  for (double tau : {0.0, 0.3, 0.7, 1.0}) {
+    const std::vector<double> w = scheme_->InterpolateControl(tau, degree_);
+    for (size_t j = 0; j < points_.size(); ++j) {
+      if (!points_[j].collocated) {
+        EXPECT_EQ(w[j], 0.0) << "point " << j;
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     EveryScheme, CollocationSchemeTest,
     ::testing::Values(SchemeCase{"backward_euler", 1, 1, 1, 0},

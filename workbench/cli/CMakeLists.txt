@@ -5,6 +5,10 @@ add_executable(workbench
   model_info_command.cc
   simulate_command.cc
   solve_command.cc
+  analyze_command.cc
+  plot_command.cc
+  refine_command.cc
 )
 target_link_libraries(workbench PRIVATE workbench_task workbench_integrators
+  workbench_plots workbench_meshrefine
   Boost::program_options workbench_warnings)

@@ -14,6 +14,11 @@ int RunModelInfo(const std::string& program,
 int RunSimulate(const std::string& program,
                 const std::vector<std::string>& args);
 int RunSolve(const std::string& program, const std::vector<std::string>& args);
+int RunAnalyze(const std::string& program,
+               const std::vector<std::string>& args);
+int RunPlot(const std::string& program, const std::vector<std::string>& args);
+int RunRefine(const std::string& program,
+              const std::vector<std::string>& args);
 
 }  // namespace workbench::cli
 

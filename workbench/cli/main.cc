@@ -29,6 +29,15 @@ const std::vector<Subcommand>& Subcommands() {
       {{"solve"},
        "solve a task (trajectory optimization through contact) with Ipopt",
        workbench::cli::RunSolve},
+      {{"analyze"},
+       "measure a solved plan's dynamics error and its CVODE replay drift",
+       workbench::cli::RunAnalyze},
+      {{"plot"},
+       "draw the figures of a result or study folder with gnuplot",
+       workbench::cli::RunPlot},
+      {{"refine"},
+       "refine a task's mesh until its collocation error meets a tolerance",
+       workbench::cli::RunRefine},
   };
   return subcommands;
 }

@@ -22,8 +22,11 @@ class BackwardEulerScheme final : public CollocationScheme {
     const PointCombination rate{{0.0, 0.0}, {0.0, 1.0}, {}};
     return {x, x, rate, rate};
   }
-  std::vector<double> InterpolateControl(double tau, int) const override {
-    return {1.0 - tau, tau};
+  // u and lambda held at their collocated end value over the segment: the
+  // first knot's values enter neither the defect nor the dynamics of this
+  // segment (the rectangle rule below uses the end value only).
+  std::vector<double> InterpolateControl(double, int) const override {
+    return {0.0, 1.0};
   }
   // Rectangle rule at the collocated end point.
   std::vector<double> QuadratureWeights(int) const override {

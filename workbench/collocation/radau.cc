@@ -97,9 +97,17 @@ class RadauScheme final : public CollocationScheme {
     return {x, x, rate, rate};
   }
 
+  // u and lambda by the degree d - 1 Lagrange polynomial through the d
+  // collocation points (Garg et al., "A unified framework for the numerical
+  // solution of optimal control problems using pseudospectral methods",
+  // Automatica 46, 2010: the controls live on the collocation points only);
+  // tau_0, not collocated in this segment, carries no weight.
   std::vector<double> InterpolateControl(double tau,
                                          int degree) const override {
-    return LagrangeBasis(Taus(degree), tau);
+    const std::vector<double> basis = LagrangeBasis(RadauNodes(degree), tau);
+    std::vector<double> weights = {0.0};
+    weights.insert(weights.end(), basis.begin(), basis.end());
+    return weights;
   }
 
   // Radau quadrature on the collocation points (exact for degree 2d - 2);

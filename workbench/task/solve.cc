@@ -1,5 +1,6 @@
 #include "workbench/task/solve.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "workbench/common/file_output.h"
+#include "workbench/guess/physics_guess.h"
 #include "workbench/common/input_error.h"
 #include "workbench/model/multibody_algorithms.h"
 
@@ -157,6 +159,16 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
   for (int i = 0; i < nx; ++i) {
     if (IsFree(task.final, i)) x1[i] = x0[i];
   }
+  if (task.guess.method == GuessMethod::kPhysics) {
+    // Fitted on the first solve's mesh, then sampled by its interpolant.
+    const Transcription first(task.model, FirstSolveOptions(task));
+    auto fitted = std::make_shared<const CollocationTrajectory>(
+        first.Unpack(FitPhysicsGuess(task, first).z));
+    return [fitted](double f) {
+      return fitted->Evaluate(fitted->start_time() +
+                              f * (fitted->end_time() - fitted->start_time()));
+    };
+  }
   if (task.guess.method == GuessMethod::kFile) {
     auto file =
         std::make_shared<FileGuess>(ReadTrajectoryCsv(task.guess.file, model));
@@ -187,84 +199,156 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
   };
 }
 
+namespace {
+
+// The complementarity setting of one homotopy step: epsilon (relaxed) or
+// rho (penalty).
+void SetHomotopyStep(ComplementarityStrategy strategy, double value,
+                     TranscriptionOptions* options) {
+  if (strategy == ComplementarityStrategy::kRelaxed) {
+    options->contact.relaxation = value;
+  } else if (strategy == ComplementarityStrategy::kPenalty) {
+    options->contact.penalty_weight = value;
+  }
+}
+
+// The solves of one mesh, the stage loop SolveTask and SolveTaskOnMesh
+// share: one Ipopt solve per homotopy value in `steps` (a single solve at
+// the options' own complementarity setting when `steps` is empty). The
+// first is warm-started from `warm_start` (primal, through Pack), or from
+// the task's guess when there is none; each next step on the same layout
+// from the previous solve's primal and dual point. Every stage is appended
+// to `solution`, with the transcription, NLP vector and trajectory of the
+// last one that returned an iterate. Stops at the first failure; true when
+// every solve converged.
+bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
+               const std::vector<double>& steps,
+               const std::optional<CollocationTrajectory>& warm_start,
+               TaskSolution* solution,
+               const std::function<void(const SolveStage&)>& on_stage) {
+  const ComplementarityStrategy strategy = task.transcription.contact.strategy;
+  const size_t solves = std::max<size_t>(steps.size(), 1);
+  std::shared_ptr<const Transcription> same_layout;
+  IpoptResult last;
+  for (size_t h = 0; h < solves; ++h) {
+    TranscriptionOptions options = mesh_options;
+    if (!steps.empty()) SetHomotopyStep(strategy, steps[h], &options);
+    auto transcription =
+        std::make_shared<const Transcription>(task.model, options);
+    IpoptSettings settings = task.ipopt;
+    if (same_layout != nullptr) {
+      // Next homotopy step on the same layout: primal and dual warm start.
+      settings.x0 = last.x;
+      settings.z_lower0 = last.z_lower;
+      settings.z_upper0 = last.z_upper;
+      settings.multipliers0 = last.multipliers;
+      settings.options.insert(settings.options.begin(), {"mu_init", "1e-4"});
+    } else if (warm_start.has_value()) {
+      settings.x0 = transcription->Pack(*warm_start);
+    } else {
+      if (task.guess.method == GuessMethod::kPhysics) {
+        // Fitted on this very transcription: its NLP vector as is.
+        PhysicsGuess physics = FitPhysicsGuess(task, *transcription);
+        settings.x0 = physics.z;
+        solution->physics_guess = physics.report;
+      } else {
+        settings.x0 = transcription->Pack(MakeGuess(task), options.duration);
+      }
+      AddNoise(task, *transcription, &settings.x0);
+    }
+    last = SolveWithIpopt(transcription->nlp(), settings);
+    SolveStage stage;
+    stage.knots = options.mesh.empty() ? options.knots
+                                       : static_cast<int>(options.mesh.size());
+    stage.homotopy = steps.empty() ? 0.0 : steps[h];
+    stage.result = last;
+    stage.variables = transcription->nlp().num_variables();
+    stage.constraints = transcription->nlp().num_constraints();
+    if (last.x.size() == transcription->nlp().num_variables()) {
+      stage.complementarity = transcription->Complementarity(last.x);
+      solution->trajectory = transcription->Unpack(last.x);
+      solution->z = last.x;
+    }
+    solution->stages.push_back(stage);
+    if (on_stage) on_stage(stage);
+    solution->transcription = transcription;
+    same_layout = transcription;
+    if (!last.converged) return false;
+  }
+  return true;
+}
+
+bool HasHomotopy(const TaskSpec& task) {
+  return !task.homotopy.empty() && task.transcription.contact.strategy !=
+                                       ComplementarityStrategy::kStrict;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
 TaskSolution SolveTask(const TaskSpec& task,
                        const std::function<void(const SolveStage&)>& on_stage) {
   TaskSolution solution;
   const auto start = std::chrono::steady_clock::now();
-  const ComplementarityStrategy strategy = task.transcription.contact.strategy;
-  const bool has_homotopy =
-      !task.homotopy.empty() && strategy != ComplementarityStrategy::kStrict;
-  std::optional<CollocationTrajectory> previous;
-  IpoptResult last;
+  const bool has_homotopy = HasHomotopy(task);
   for (size_t s = 0; s < task.knots.size(); ++s) {
     const bool last_mesh = s + 1 == task.knots.size();
-    std::vector<double> steps = {0.0};
-    if (has_homotopy && last_mesh) steps = task.homotopy;
-    std::shared_ptr<const Transcription> same_layout;
-    for (size_t h = 0; h < steps.size(); ++h) {
-      TranscriptionOptions options = task.transcription;
-      options.knots = task.knots[s];
-      options.mesh.clear();
-      options.degrees.clear();
-      if (has_homotopy && last_mesh) {
-        if (strategy == ComplementarityStrategy::kRelaxed) {
-          options.contact.relaxation = steps[h];
-        } else {
-          options.contact.penalty_weight = steps[h];
-        }
-      } else if (has_homotopy) {
-        // Coarse meshes of a homotopy solve at its first, loosest step.
-        if (strategy == ComplementarityStrategy::kRelaxed) {
-          options.contact.relaxation = task.homotopy.front();
-        } else {
-          options.contact.penalty_weight = task.homotopy.front();
-        }
-      }
-      auto transcription =
-          std::make_shared<const Transcription>(task.model, options);
-      IpoptSettings settings = task.ipopt;
-      if (same_layout != nullptr) {
-        // Next homotopy step on the same layout: primal and dual warm start.
-        settings.x0 = last.x;
-        settings.z_lower0 = last.z_lower;
-        settings.z_upper0 = last.z_upper;
-        settings.multipliers0 = last.multipliers;
-        settings.options.insert(settings.options.begin(), {"mu_init", "1e-4"});
-      } else if (previous.has_value()) {
-        settings.x0 = transcription->Pack(*previous);
-      } else {
-        settings.x0 = transcription->Pack(MakeGuess(task), options.duration);
-        AddNoise(task, *transcription, &settings.x0);
-      }
-      last = SolveWithIpopt(transcription->nlp(), settings);
-      SolveStage stage;
-      stage.knots = task.knots[s];
-      stage.homotopy =
-          has_homotopy ? (last_mesh ? steps[h] : task.homotopy.front()) : 0.0;
-      stage.result = last;
-      stage.variables = transcription->nlp().num_variables();
-      stage.constraints = transcription->nlp().num_constraints();
-      if (last.x.size() == transcription->nlp().num_variables()) {
-        stage.complementarity = transcription->Complementarity(last.x);
-        previous = transcription->Unpack(last.x);
-        solution.z = last.x;
-      }
-      solution.stages.push_back(stage);
-      if (on_stage) on_stage(stage);
-      solution.transcription = transcription;
-      same_layout = transcription;
-      if (!last.converged) break;
+    TranscriptionOptions options = task.transcription;
+    options.knots = task.knots[s];
+    options.mesh.clear();
+    options.degrees.clear();
+    // The last mesh runs the whole homotopy; coarse meshes of a homotopy
+    // solve at its first, loosest step.
+    std::vector<double> steps;
+    if (has_homotopy) {
+      steps = last_mesh ? task.homotopy
+                        : std::vector<double>{task.homotopy.front()};
     }
-    if (!last.converged) break;
+    const std::optional<CollocationTrajectory> warm_start = solution.trajectory;
+    if (!SolveMesh(task, options, steps, warm_start, &solution, on_stage)) {
+      break;
+    }
   }
   solution.converged =
       !solution.stages.empty() &&
       std::all_of(solution.stages.begin(), solution.stages.end(),
                   [](const SolveStage& st) { return st.result.converged; });
-  solution.trajectory = previous;
-  solution.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  solution.wall_time = SecondsSince(start);
+  return solution;
+}
+
+TaskSolution SolveTaskOnMesh(
+    const TaskSpec& task, const TaskMesh& mesh,
+    const std::optional<CollocationTrajectory>& warm_start, HomotopyPlan plan,
+    const std::function<void(const SolveStage&)>& on_stage) {
+  TaskSolution solution;
+  const auto start = std::chrono::steady_clock::now();
+  TranscriptionOptions options = task.transcription;
+  if (!mesh.scheme.empty()) options.scheme = mesh.scheme;
+  options.mesh = mesh.fractions;
+  options.degrees = mesh.degrees;
+  options.knots = static_cast<int>(mesh.fractions.size());
+  std::vector<double> all_steps;
+  if (HasHomotopy(task)) all_steps = task.homotopy;
+  // Without a warm start the homotopy cannot be shortened.
+  if (!warm_start.has_value()) plan = HomotopyPlan::kAllSteps;
+  const bool shortened =
+      plan != HomotopyPlan::kAllSteps && all_steps.size() > 1;
+  const std::vector<double> first_try =
+      shortened ? std::vector<double>{all_steps.back()} : all_steps;
+  solution.converged =
+      SolveMesh(task, options, first_try, warm_start, &solution, on_stage);
+  if (!solution.converged && shortened &&
+      plan == HomotopyPlan::kLastStepThenAll) {
+    // Fallback: the whole homotopy from the same warm start.
+    solution.converged =
+        SolveMesh(task, options, all_steps, warm_start, &solution, on_stage);
+  }
+  solution.wall_time = SecondsSince(start);
   return solution;
 }
 
@@ -442,6 +526,9 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     stages.push_back(j);
   }
   summary["stages"] = stages;
+  if (solution.physics_guess.has_value()) {
+    summary["guess"] = nlohmann::json::parse(solution.physics_guess->Json());
+  }
   summary["iterations"] = iterations;
   summary["function_time_s"] = function_time;
   summary["linear_solver_time_s"] = linear_time;

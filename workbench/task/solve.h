@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/guess/physics_guess.h"
 #include "workbench/nlp/ipopt_solver.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/trajectory.h"
@@ -35,6 +36,8 @@ struct TaskSolution {
   std::optional<CollocationTrajectory> trajectory;
   bool converged = false;  // every stage optimal or acceptable
   double wall_time = 0.0;  // s, all stages
+  // The physics-first guess's report (guess method "physics").
+  std::optional<PhysicsGuessReport> physics_guess;
 };
 
 // The first guess of a task (GuessSpec) as a sampler over t / T.
@@ -46,6 +49,45 @@ Transcription::Sampler MakeGuess(const TaskSpec& task);
 // `on_stage`, if set, is called after each stage (progress reports).
 TaskSolution SolveTask(
     const TaskSpec& task,
+    const std::function<void(const SolveStage&)>& on_stage = nullptr);
+
+// A mesh of the horizon for SolveTaskOnMesh: knot fractions t / T (from 0
+// to 1, increasing, non-uniform allowed), one degree per segment (mixed
+// degrees for Radau; 1 for the fixed schemes) and the scheme (empty = the
+// task's).
+struct TaskMesh {
+  std::string scheme;
+  std::vector<double> fractions;
+  std::vector<int> degrees;
+};
+
+// Which steps of the task's complementarity homotopy a mesh solve runs.
+//   kAllSteps: every value of task.homotopy in order (what a cold start
+//     needs: the thesis tasks fail when solved at the last epsilon from a
+//     linear guess).
+//   kLastStep: only the last value. A warm start from a solution converged
+//     at that value already satisfies the complementarity to it up to the
+//     interpolation error of the new mesh, so the loose steps would only
+//     undo it.
+//   kLastStepThenAll: kLastStep; when that solve fails, every step again
+//     from the same warm start (the fallback of mesh refinement).
+// Tasks without a homotopy (strict strategy, or no values) solve once.
+enum class HomotopyPlan { kAllSteps, kLastStep, kLastStepThenAll };
+
+// Solves the task once on `mesh` (the task's knot stages are not used),
+// warm-started (primal) from `warm_start`'s interpolant, or from the task's
+// guess (with its noise) when there is none, in which case the whole
+// homotopy runs whatever `plan` says. Within one mesh, homotopy steps are
+// warm-started primal and dual as in SolveTask; across meshes only the
+// primal point carries over (the layouts differ). `converged` is that of
+// the last attempt: a failed kLastStep solve followed by a converged
+// fallback counts as converged (both attempts are in `stages`). Never throws
+// for solver failures; throws InputError for a mesh the transcription
+// rejects.
+TaskSolution SolveTaskOnMesh(
+    const TaskSpec& task, const TaskMesh& mesh,
+    const std::optional<CollocationTrajectory>& warm_start,
+    HomotopyPlan plan = HomotopyPlan::kLastStepThenAll,
     const std::function<void(const SolveStage&)>& on_stage = nullptr);
 
 // Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "workbench/guess/physics_guess_options.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/multibody_model.h"
 #include "workbench/nlp/ipopt_solver.h"
@@ -19,6 +20,8 @@ enum class GuessMethod {
   kLinear,  // linear interpolation from the initial to the final state
   kHold,    // the initial state held over the horizon
   kFile,    // a trajectory CSV written by `workbench solve`
+  kPhysics,  // simulated on a compliant floor, then fitted to the mesh
+             // (workbench/guess/physics_guess.h)
 };
 
 struct GuessSpec {
@@ -28,12 +31,23 @@ struct GuessSpec {
   double noise = 0.0;
   unsigned seed = 1;
   std::string file;  // kFile: path of a trajectory.csv
+  PhysicsGuessOptions physics;  // kPhysics
 };
 
 // A state given as a box: lower == upper where fixed, +-inf where free,
 // and a nominal value inside the box for guesses.
 struct StateBox {
   Eigen::VectorXd lower, upper, nominal;  // size state_size
+};
+
+// Error-driven mesh refinement of a task ([refine] in a task file; the
+// loop is meshrefine/refine_loop.h).
+struct RefineSpec {
+  double tol = 1e-3;            // on the max relative eta (dimensionless)
+  std::string strategy = "hp";  // uniform | h | hp
+  int max_passes = 8;           // solves, the first one included
+  int max_knots = 2000;         // largest mesh a pass may have
+  int max_degree = 9;           // Radau degree limit of the hp strategy
 };
 
 // Everything needed to solve one trajectory-optimization problem.
@@ -55,6 +69,8 @@ struct TaskSpec {
   // Relaxed strategy: the epsilon of each warm-started solve of the last
   // mesh (e.g. 1, 0.1, ..., 1e-8); penalty: the rho of each solve.
   std::vector<double> homotopy;
+  // Mesh refinement settings (`workbench refine`, meshrefine/refine_loop.h).
+  RefineSpec refine;
 };
 
 // Reads a task file (TOML). Throws InputError with file, line and key.
@@ -62,6 +78,9 @@ TaskSpec ParseTask(std::string_view text, const std::string& source_name);
 TaskSpec LoadTask(const std::string& name_or_path);
 // Shipped task names (workbench/tasks/*.toml).
 std::vector<std::string> ShippedTaskNames();
+// The refinement strategies a task file may name ([refine] strategy); the
+// mesh refinement library implements exactly these.
+std::vector<std::string> RefineStrategyNames();
 
 // Models defined in C++ rather than in a model file, by name
 // ("double_integrator"); nullptr when unknown.

@@ -57,6 +57,11 @@
 //
 //   [final]                          # the box on the last state, same keys
 //
+//   [bounds]                         # the state at every point (path
+//   lower = { p = -1.0 }             #   bounds, within the model's limits):
+//   upper = { p = "1/9", "v.p" = 2 } #   entries as in [initial] lower/upper;
+//                                    #   inf allowed; others the model's
+//
 //   [guess]
 //   method = "linear"                # linear | hold | file
 //   noise = 0.01                     # standard deviation, >= 0
@@ -64,6 +69,18 @@
 //   file = "trajectory.csv"          # required for method = "file"; relative
 //                                    #   to the task file's directory, then
 //                                    #   the working directory
+//   # method = "physics" (workbench/guess/physics_guess.h): simulate on a
+//   # compliant floor, then fit the first mesh's variables with Ceres
+//   controller = "passive"           # passive | pd (posture hold)
+//   kp = 400.0                       # N m/rad, >= 0 (pd)
+//   kd = 40.0                        # N m s/rad, >= 0 (pd)
+//   posture = "initial"              # "initial" or a pose name (pd target)
+//   ground = { stiffness = 1e5, damping = 1e3, friction = 1.0,
+//              friction_smoothing = 0.01 }  # N/m, N s/m, mu (default the
+//                                    #   model's), m/s
+//   fit = { sample = 1.0, velocity_time = 0.1, control = 0.01,
+//           force = 0.1, defect = 100.0, contact = 10.0,
+//           smoothness = 0.1, max_iterations = 40 }  # weights, >= 0
 //
 //   [ipopt]
 //   max_iter = 3000                  # >= 0
@@ -75,6 +92,13 @@
 //   options = { mu_strategy = "adaptive", bound_relax_factor = 0.0 }
 //                                    # any other Ipopt option by name:
 //                                    #   numbers, strings, booleans (yes/no)
+//
+//   [refine]                         # `workbench refine` (meshrefine/)
+//   tol = 1e-3                       # > 0, on the max relative eta
+//   strategy = "hp"                  # uniform | h | hp
+//   max_passes = 8                   # solves, the first included, >= 1
+//   max_knots = 2000                 # >= 2, largest mesh of a pass
+//   max_degree = 9                   # 1..9, Radau degree limit (hp)
 //
 //   [[perturbation]]                 # external forces, any number
 //   body = "upper_body"              # required, a body of the model
@@ -149,10 +173,10 @@ class TaskFileParser : public toml_reader::Reader {
     const toml::table root = ParseDocument();
     TaskSpec spec;
     spec.source = source();
-    CheckKeys(
-        root, "", 1,
-        {"name", "description", "model", "horizon", "mesh", "contact",
-         "objective", "initial", "final", "guess", "ipopt", "perturbation"});
+    CheckKeys(root, "", 1,
+              {"name", "description", "model", "horizon", "mesh", "contact",
+               "objective", "initial", "final", "bounds", "guess", "ipopt",
+               "refine", "perturbation"});
     spec.name = RequireString(root, "name", "", 1, "the task name");
     if (const toml::node* n = root.get("description")) {
       spec.description = String(*n, "description", "a description");
@@ -176,8 +200,10 @@ class TaskFileParser : public toml_reader::Reader {
     tr.initial_upper = spec.initial.upper;
     tr.final_lower = spec.final.lower;
     tr.final_upper = spec.final.upper;
+    ParseBounds(Section(root, "bounds"), spec, &tr);
     ParseGuess(Section(root, "guess"), &spec.guess);
     ParseIpopt(Section(root, "ipopt"), &spec.ipopt);
+    ParseRefine(Section(root, "refine"), &spec.refine);
     ParsePerturbations(root, &tr.perturbations);
     return spec;
   }
@@ -751,14 +777,98 @@ class TaskFileParser : public toml_reader::Reader {
     return box;
   }
 
+  // The physics-first guess's keys of [guess] (checked whatever the
+  // method, kept for method = "physics").
+  void ParsePhysicsGuess(const toml::table& table,
+                         PhysicsGuessOptions* physics) const {
+    if (const toml::node* n = table.get("controller")) {
+      physics->controller = static_cast<PhysicsGuessOptions::Controller>(
+          Choice(*n, "guess.controller", {"passive", "pd"}));
+    }
+    if (const toml::node* n = table.get("kp")) {
+      physics->kp = NonNegative(*n, "guess.kp", "N m/rad");
+    }
+    if (const toml::node* n = table.get("kd")) {
+      physics->kd = NonNegative(*n, "guess.kd", "N m s/rad");
+    }
+    if (const toml::node* n = table.get("posture")) {
+      physics->posture = String(*n, "guess.posture",
+                                "\"initial\" or a pose name of the model");
+      const MultibodyModel* mb = model_->multibody();
+      if (physics->posture != "initial" &&
+          (mb == nullptr || mb->FindPose(physics->posture) == nullptr)) {
+        std::vector<std::string> poses = {"initial"};
+        if (mb != nullptr) {
+          for (const auto& pose : mb->poses()) poses.push_back(pose.name);
+        }
+        Fail(LineOf(*n), "guess.posture",
+             "unknown posture '" + physics->posture +
+                 "', expected one of: " + JoinOrNone(poses));
+      }
+    }
+    if (const toml::node* n = table.get("ground")) {
+      const toml::table& ground = Table(*n, "guess.ground", "of floor options");
+      CheckKeys(ground, "guess.ground", LineOf(*n),
+                {"stiffness", "damping", "friction", "friction_smoothing"});
+      integrators::CompliantGroundOptions& g = physics->ground;
+      if (const toml::node* v = ground.get("stiffness")) {
+        g.stiffness = Positive(*v, "guess.ground.stiffness", "N/m");
+      }
+      if (const toml::node* v = ground.get("damping")) {
+        g.damping = NonNegative(*v, "guess.ground.damping", "N s/m");
+      }
+      if (const toml::node* v = ground.get("friction")) {
+        g.friction_coefficient =
+            NonNegative(*v, "guess.ground.friction", "Coulomb coefficient");
+      }
+      if (const toml::node* v = ground.get("friction_smoothing")) {
+        g.friction_smoothing =
+            Positive(*v, "guess.ground.friction_smoothing", "m/s");
+      }
+    }
+    if (const toml::node* n = table.get("fit")) {
+      const toml::table& fit = Table(*n, "guess.fit", "of fit weights");
+      CheckKeys(fit, "guess.fit", LineOf(*n),
+                {"sample", "velocity_time", "control", "force", "defect",
+                 "contact", "smoothness", "max_iterations"});
+      const std::vector<std::tuple<const char*, double*, const char*>> weights =
+          {{"sample", &physics->sample_weight, "per m or rad"},
+           {"velocity_time", &physics->velocity_time, "s"},
+           {"control", &physics->control_sample_weight, "per N m"},
+           {"force", &physics->force_sample_weight, "per body weight"},
+           {"defect", &physics->defect_weight, "per row unit"},
+           {"contact", &physics->contact_weight, "per row unit"},
+           {"smoothness", &physics->smoothness_weight, "per step"}};
+      for (const auto& [key, value, unit] : weights) {
+        if (const toml::node* v = fit.get(key)) {
+          *value = NonNegative(*v, std::string("guess.fit.") + key, unit);
+        }
+      }
+      if (const toml::node* v = fit.get("max_iterations")) {
+        physics->max_iterations = static_cast<int>(
+            Integer(*v, "guess.fit.max_iterations", 1, 100000,
+                    "Ceres iterations"));
+      }
+    }
+  }
+
   void ParseGuess(const toml::table* table, GuessSpec* guess) const {
     if (table == nullptr) return;
     const int line = LineOf(*table);
-    CheckKeys(*table, "guess", line, {"method", "noise", "seed", "file"});
+    CheckKeys(*table, "guess", line,
+              {"method", "noise", "seed", "file", "controller", "kp", "kd",
+               "posture", "ground", "fit"});
     if (const toml::node* n = table->get("method")) {
       guess->method = static_cast<GuessMethod>(
-          Choice(*n, "guess.method", {"linear", "hold", "file"}));
+          Choice(*n, "guess.method", {"linear", "hold", "file", "physics"}));
+      if (guess->method == GuessMethod::kPhysics &&
+          model_->multibody() == nullptr) {
+        Fail(LineOf(*n), "guess.method",
+             "expected a multibody model for \"physics\" (it simulates "
+             "contacts), got model '" + model_->name() + "'");
+      }
     }
+    ParsePhysicsGuess(*table, &guess->physics);
     if (const toml::node* n = table->get("noise")) {
       guess->noise = NonNegative(*n, "guess.noise", "standard deviation");
     }
@@ -881,6 +991,97 @@ class TaskFileParser : public toml_reader::Reader {
     for (const Entry& e : entries) ipopt->options.emplace_back(e.name, e.value);
   }
 
+  // [bounds]: path bounds on the state, starting from the model's limits.
+  // Each side must leave the model's range and the initial and final boxes
+  // a non-empty intersection.
+  void ParseBounds(const toml::table* table, const TaskSpec& spec,
+                   TranscriptionOptions* tr) const {
+    if (table == nullptr) return;
+    CheckKeys(*table, "bounds", LineOf(*table), {"lower", "upper"});
+    const int n = model_->state_size();
+    const Eigen::VectorXd model_lower = model_->StateLower();
+    const Eigen::VectorXd model_upper = model_->StateUpper();
+    Eigen::VectorXd lower = model_lower, upper = model_upper;
+    std::vector<Origin> origin(n, Origin{LineOf(*table), "bounds"});
+    for (const char* side : {"lower", "upper"}) {
+      const toml::node* node = table->get(side);
+      if (node == nullptr) continue;
+      const bool is_lower = side[0] == 'l';
+      const std::string path = std::string("bounds.") + side;
+      const toml::table& values =
+          Table(*node, path, "{ NAME = bound, \"v.NAME\" = bound, ... }");
+      ForEachStateEntry(
+          values, path,
+          [&](int i, const toml::node& value, const std::string& key,
+              int line) {
+            const double bound = Real(value, key, StateQuantity(i, true));
+            if (is_lower ? bound == kInfinity : bound == -kInfinity) {
+              Fail(line, key,
+                   std::string("expected a ") +
+                       (is_lower ? "lower bound below inf"
+                                 : "upper bound above -inf") +
+                       ", got " + FormatValue(bound));
+            }
+            (is_lower ? lower : upper)[i] = bound;
+            origin[i] = {line, key};
+          });
+    }
+    for (int i = 0; i < n; ++i) {
+      const std::string unit(StateQuantity(i, true).unit);
+      if (lower[i] > upper[i]) {
+        Fail(origin[i].line, origin[i].key,
+             "expected lower <= upper for '" + state_names_[i] +
+                 "', got lower " + FormatValue(lower[i]) + " > upper " +
+                 FormatValue(upper[i]) + " " + unit);
+      }
+      auto require_overlap = [&](const char* what, double other_lower,
+                                 double other_upper) {
+        if (std::max(lower[i], other_lower) > std::min(upper[i], other_upper)) {
+          Fail(origin[i].line, origin[i].key,
+               "expected bounds [" + FormatValue(lower[i]) + ", " +
+                   FormatValue(upper[i]) + "] " + unit + " of '" +
+                   state_names_[i] + "' overlapping " + what + " [" +
+                   FormatValue(other_lower) + ", " + FormatValue(other_upper) +
+                   "] " + unit);
+        }
+      };
+      require_overlap("the model's limits", model_lower[i], model_upper[i]);
+      require_overlap("the initial box", spec.initial.lower[i],
+                      spec.initial.upper[i]);
+      require_overlap("the final box", spec.final.lower[i],
+                      spec.final.upper[i]);
+    }
+    tr->state_lower = lower.cwiseMax(model_lower);
+    tr->state_upper = upper.cwiseMin(model_upper);
+  }
+
+  // [refine]: settings of `workbench refine`. The strategy names are those
+  // of meshrefine/refinement_strategy.h (a test holds the two lists equal).
+  void ParseRefine(const toml::table* table, RefineSpec* refine) const {
+    if (table == nullptr) return;
+    CheckKeys(*table, "refine", LineOf(*table),
+              {"tol", "strategy", "max_passes", "max_knots", "max_degree"});
+    if (const toml::node* n = table->get("tol")) {
+      refine->tol = Positive(*n, "refine.tol", "relative eta");
+    }
+    if (const toml::node* n = table->get("strategy")) {
+      const std::vector<std::string> names = RefineStrategyNames();
+      refine->strategy = names[Choice(*n, "refine.strategy", names)];
+    }
+    if (const toml::node* n = table->get("max_passes")) {
+      refine->max_passes =
+          static_cast<int>(Integer(*n, "refine.max_passes", 1, 1000, "solves"));
+    }
+    if (const toml::node* n = table->get("max_knots")) {
+      refine->max_knots = static_cast<int>(
+          Integer(*n, "refine.max_knots", 2, kMaxKnots, "knots"));
+    }
+    if (const toml::node* n = table->get("max_degree")) {
+      refine->max_degree = static_cast<int>(
+          Integer(*n, "refine.max_degree", 1, 9, "Radau degree"));
+    }
+  }
+
   void ParsePerturbations(const toml::table& root,
                           std::vector<Perturbation>* out) const {
     const toml::node* node = root.get("perturbation");
@@ -944,6 +1145,10 @@ TaskSpec LoadTask(const std::string& name_or_path) {
 
 std::vector<std::string> ShippedTaskNames() {
   return ShippedFileNames("tasks", ".toml");
+}
+
+std::vector<std::string> RefineStrategyNames() {
+  return {"uniform", "h", "hp"};
 }
 
 std::shared_ptr<const DynamicsModel> FindBuiltinModel(const std::string& name) {

@@ -1,0 +1,209 @@
+#include "integrators/replay.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "integrators/collocation_error.h"
+#include "integrators/multibody_ode.h"
+
+namespace workbench::integrators {
+
+CvodeOptions ReplayCvodeDefaults() {
+  CvodeOptions options;
+  options.method = CvodeOptions::kBdf;
+  options.rtol = 1e-10;
+  options.atol = 1e-10;
+  return options;
+}
+
+Eigen::VectorXd DivergenceThresholds(const DynamicsModel& model, double meters,
+                                     double radians) {
+  const int nx = model.state_size();
+  const int nq = model.position_size();
+  const std::vector<std::string> units = model.StateUnits();
+  Eigen::VectorXd thresholds =
+      Eigen::VectorXd::Constant(nx, std::numeric_limits<double>::infinity());
+  const int positions = nq > 0 ? nq : nx;
+  for (int i = 0; i < positions; ++i) {
+    if (units[i] == "m") thresholds[i] = meters;
+    if (units[i] == "rad") thresholds[i] = radians;
+  }
+  return thresholds;
+}
+
+ThresholdCrossing FirstCrossing(const std::vector<double>& times,
+                                const std::vector<Eigen::VectorXd>& drift,
+                                const Eigen::VectorXd& thresholds) {
+  ThresholdCrossing crossing;
+  for (size_t k = 0; k < times.size() && k < drift.size(); ++k) {
+    double worst = 1.0;
+    for (int i = 0; i < thresholds.size(); ++i) {
+      const double ratio = drift[k][i] / thresholds[i];
+      // A non-finite drift (the simulation blew up) counts as crossed.
+      if (ratio > worst || std::isnan(drift[k][i])) {
+        worst = std::isnan(drift[k][i]) ? kInfinity : ratio;
+        crossing.component = i;
+      }
+    }
+    if (crossing.crossed()) {
+      crossing.time = times[k];
+      return crossing;
+    }
+  }
+  return crossing;
+}
+
+namespace {
+
+void CheckFits(const DynamicsModel& model,
+               const CollocationTrajectory& trajectory,
+               const ReplayOptions& options) {
+  const TrajectoryPoint& p = trajectory.points().front();
+  if (p.x.size() != model.state_size() || p.u.size() != model.control_size() ||
+      p.lambda.size() != 2 * model.contact_count()) {
+    throw std::invalid_argument("replay: the trajectory does not fit model '" +
+                                model.name() + "'");
+  }
+  if (options.samples_per_segment < 1) {
+    throw std::invalid_argument("replay: samples_per_segment must be >= 1");
+  }
+  if (options.start_knot < 0 ||
+      options.start_knot >= trajectory.segment_count()) {
+    throw std::invalid_argument("replay: start_knot out of range");
+  }
+}
+
+// xdot = f(x, u(t), lambda(t)) on one segment, u and lambda from the
+// segment's interpolant.
+OdeSystem SegmentOde(const DynamicsModel& model,
+                     const CollocationTrajectory& trajectory, int segment,
+                     const std::vector<Perturbation>& perturbations) {
+  const DynamicsModel* m = &model;
+  const CollocationTrajectory* traj = &trajectory;
+  const std::vector<Perturbation>* pushes = &perturbations;
+  return MakeAutodiffOde(
+      model.state_size(),
+      [m, traj, pushes, segment](double t, const Eigen::VectorXd& x,
+                                 Eigen::VectorXd* xdot) {
+        const TrajectorySample s = traj->EvaluateOnSegment(segment, t);
+        PlanStateDerivative<double>(*m, *pushes, t, x, s.u, s.lambda, xdot);
+      },
+      [m, traj, pushes, segment](double t, const VectorX<OdeJet>& x,
+                                 VectorX<OdeJet>* xdot) {
+        const TrajectorySample s = traj->EvaluateOnSegment(segment, t);
+        const VectorX<OdeJet> u = s.u.cast<OdeJet>();
+        const VectorX<OdeJet> lambda = s.lambda.cast<OdeJet>();
+        PlanStateDerivative<OdeJet>(*m, *pushes, t, x, u, lambda, xdot);
+      });
+}
+
+std::vector<double> SegmentTimes(const CollocationTrajectory& trajectory,
+                                 int segment, int samples) {
+  const double t0 = trajectory.knot_times()[segment];
+  const double t1 = trajectory.knot_times()[segment + 1];
+  std::vector<double> times;
+  for (int k = 0; k <= samples; ++k) {
+    times.push_back(k == samples ? t1 : t0 + (t1 - t0) * k / samples);
+  }
+  return times;
+}
+
+Eigen::VectorXd PlannedState(const CollocationTrajectory& trajectory,
+                             int segment, double t) {
+  return trajectory.EvaluateOnSegment(segment, t).x;
+}
+
+}  // namespace
+
+ReplayResult ReplayPrescribedForces(const DynamicsModel& model,
+                                    const CollocationTrajectory& trajectory,
+                                    const ReplayOptions& options) {
+  CheckFits(model, trajectory, options);
+  const int nx = model.state_size();
+  const int segments = trajectory.segment_count();
+  ReplayResult result;
+  result.status = IntegrationResult::kSuccess;
+  result.max_drift = Eigen::VectorXd::Zero(nx);
+  result.max_drift_time = Eigen::VectorXd::Zero(nx);
+  result.segment_max_drift = Eigen::MatrixXd::Constant(
+      segments, nx, std::numeric_limits<double>::quiet_NaN());
+  const int start = options.start_knot;
+  Eigen::VectorXd x =
+      PlannedState(trajectory, start, trajectory.knot_times()[start]);
+  auto record = [&](int segment, double t, const Eigen::VectorXd& sim) {
+    const Eigen::VectorXd plan = PlannedState(trajectory, segment, t);
+    const Eigen::VectorXd drift = (sim - plan).cwiseAbs();
+    result.times.push_back(t);
+    result.simulated.push_back(sim);
+    result.planned.push_back(plan);
+    result.drift.push_back(drift);
+    for (int i = 0; i < nx; ++i) {
+      if (!(drift[i] <= result.max_drift[i])) {  // NaN propagates
+        result.max_drift[i] = drift[i];
+        result.max_drift_time[i] = t;
+      }
+    }
+  };
+  record(start, trajectory.knot_times()[start], x);
+  for (int s = start; s < segments; ++s) {
+    const size_t first = result.drift.size() - 1;  // the segment's start
+    const std::vector<double> times =
+        SegmentTimes(trajectory, s, options.samples_per_segment);
+    const IntegrationResult r =
+        Integrate(SegmentOde(model, trajectory, s, options.perturbations), x,
+                  times, options.cvode);
+    result.steps += r.steps;
+    for (size_t k = 1; k < r.states.size(); ++k) {
+      record(s, r.times[k], r.states[k]);
+    }
+    for (int i = 0; i < nx; ++i) {
+      double worst = 0.0;
+      for (size_t k = first; k < result.drift.size(); ++k) {
+        if (!(result.drift[k][i] <= worst)) worst = result.drift[k][i];
+      }
+      result.segment_max_drift(s, i) = worst;
+    }
+    if (!r.ok()) {
+      result.status = r.status;
+      result.message = r.message;
+      break;
+    }
+    x = r.states.back();
+  }
+  return result;
+}
+
+std::vector<SegmentDefect> ReplaySegments(
+    const DynamicsModel& model, const CollocationTrajectory& trajectory,
+    const ReplayOptions& options) {
+  CheckFits(model, trajectory, options);
+  const int nx = model.state_size();
+  std::vector<SegmentDefect> defects;
+  for (int s = 0; s < trajectory.segment_count(); ++s) {
+    const std::vector<double> times =
+        SegmentTimes(trajectory, s, options.samples_per_segment);
+    const IntegrationResult r = Integrate(
+        SegmentOde(model, trajectory, s, options.perturbations),
+        PlannedState(trajectory, s, times.front()), times, options.cvode);
+    SegmentDefect d;
+    d.segment = s;
+    d.t_start = times.front();
+    d.t_end = times.back();
+    d.status = r.status;
+    d.message = r.message;
+    d.max_drift = Eigen::VectorXd::Zero(nx);
+    d.end_drift =
+        Eigen::VectorXd::Constant(nx, std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < r.states.size(); ++k) {
+      const Eigen::VectorXd drift =
+          (r.states[k] - PlannedState(trajectory, s, r.times[k])).cwiseAbs();
+      d.max_drift = d.max_drift.cwiseMax(drift);
+      if (r.ok() && k + 1 == r.states.size()) d.end_drift = drift;
+    }
+    if (!r.ok()) d.max_drift.setConstant(std::nan(""));
+    defects.push_back(std::move(d));
+  }
+  return defects;
+}
+
+}  // namespace workbench::integrators

@@ -1,0 +1,114 @@
+#ifndef INTEGRATORS_REPLAY_H_
+#define INTEGRATORS_REPLAY_H_
+
+// Prescribed-force replay of a collocation plan: the model's real dynamics
+// driven by the plan's own controls and contact forces,
+//
+//   xdot_sim = f(x_sim, u(t), lambda(t)),   x_sim(t_0) = x(t_0),
+//
+// with u and lambda the scheme's interpolants (CollocationTrajectory), f the
+// state equation of the plan (PlanStateDerivative in collocation_error.h,
+// pushes included) and CVODE (cvode_integrator.h; dense Jacobian df/dx by
+// automatic differentiation, multibody_ode.h). The drift
+// d_i(t) = |x_sim,i(t) - x_i(t)| is the plan's global error against the real
+// dynamics: for a smooth problem it falls as h^p, p the scheme's state order
+// at the knots, capped by the order of its state interpolant between them.
+//
+// The per-segment version restarts from the plan at every knot,
+// x_sim(t_k) = x(t_k), and integrates one segment: the local defect of the
+// real dynamics, d(t) ~ |integral_{t_k}^t eps dt| <= eta_k (eps of eq.
+// 4.5.7), measured without eps's quadrature.
+//
+// u(t) and lambda(t) are smooth inside a segment but only continuous at the
+// knots, so CVODE is started afresh at every knot (never asked to step over
+// a kink). Drift is sampled at `samples_per_segment` + 1 uniform times per
+// segment: maxima are over those samples.
+
+#include <Eigen/Core>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "integrators/cvode_integrator.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/transcription/trajectory.h"
+#include "workbench/transcription/transcription_options.h"
+
+namespace workbench::integrators {
+
+// CVODE BDF with tolerances far below the drifts of interest (1e-6 and
+// more): rtol 1e-10, atol 1e-10 in each state's unit.
+CvodeOptions ReplayCvodeDefaults();
+
+struct ReplayOptions {
+  CvodeOptions cvode = ReplayCvodeDefaults();
+  int samples_per_segment = 10;             // >= 1
+  std::vector<Perturbation> perturbations;  // the task's pushes
+  // Whole-horizon replay only: start from the plan at this knot,
+  // x_sim(t_k) = x(t_k), 0 <= start_knot < segment count.
+  int start_knot = 0;
+};
+
+// First time some coordinate's drift exceeds its threshold.
+struct ThresholdCrossing {
+  double time = std::numeric_limits<double>::quiet_NaN();  // s; NaN = never
+  int component = -1;                                      // state row
+  bool crossed() const { return component >= 0; }
+};
+
+// Thresholds per state row for "the plan diverged": `meters` on position
+// rows in m, `radians` on position rows in rad, infinity elsewhere
+// (velocities are not thresholded). Defaults 1 cm and 1 degree.
+Eigen::VectorXd DivergenceThresholds(const DynamicsModel& model,
+                                     double meters = 0.01,
+                                     double radians = std::numbers::pi / 180.0);
+
+// The first sample k with drift[k][i] > thresholds[i] for some i; ties at
+// that sample go to the row exceeding its threshold most (relatively).
+ThresholdCrossing FirstCrossing(const std::vector<double>& times,
+                                const std::vector<Eigen::VectorXd>& drift,
+                                const Eigen::VectorXd& thresholds);
+
+struct ReplayResult {
+  IntegrationResult::Status status = IntegrationResult::kOther;
+  std::string message;  // empty on success, else CVODE's message
+  // Samples reached: times (s), simulated and planned states, and the drift
+  // |sim - plan| per state row (in the row's unit).
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> simulated, planned, drift;
+  Eigen::VectorXd max_drift;       // over the samples, per row
+  Eigen::VectorXd max_drift_time;  // s
+  // Max drift over the samples of each segment (segments x rows; NaN for
+  // segments not reached).
+  Eigen::MatrixXd segment_max_drift;
+  long steps = 0;
+  bool ok() const { return status == IntegrationResult::kSuccess; }
+};
+
+// The whole horizon from the plan's initial state (or from knot
+// options.start_knot; earlier segments' rows of segment_max_drift are NaN
+// and the samples start there). Failures (CVODE
+// statuses) end the replay and are reported, never thrown; throws
+// std::invalid_argument when the trajectory does not fit the model.
+ReplayResult ReplayPrescribedForces(const DynamicsModel& model,
+                                    const CollocationTrajectory& trajectory,
+                                    const ReplayOptions& options = {});
+
+struct SegmentDefect {
+  int segment = 0;
+  double t_start = 0.0, t_end = 0.0;  // s
+  Eigen::VectorXd max_drift;          // over the segment's samples, per row
+  Eigen::VectorXd end_drift;          // at t_end, per row
+  IntegrationResult::Status status = IntegrationResult::kOther;
+  std::string message;
+};
+
+// One CVODE integration per segment from x(t_k).
+std::vector<SegmentDefect> ReplaySegments(
+    const DynamicsModel& model, const CollocationTrajectory& trajectory,
+    const ReplayOptions& options = {});
+
+}  // namespace workbench::integrators
+
+#endif  // INTEGRATORS_REPLAY_H_

@@ -1,0 +1,394 @@
+#include "meshrefine/refine_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <system_error>
+#include <utility>
+
+#include "integrators/replay.h"
+#include "workbench/common/file_output.h"
+#include "workbench/common/input_error.h"
+
+namespace workbench::meshrefine {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+std::string Scientific(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
+  return buffer;
+}
+
+// The pass record of a solve, before any measurement.
+RefinePass RecordSolve(int pass, const std::string& strategy,
+                       const std::string& refinement,
+                       const std::vector<SegmentOrigin>& origins,
+                       const TaskSolution& solution) {
+  RefinePass record;
+  record.pass = pass;
+  record.strategy = strategy;
+  record.refinement = refinement;
+  if (solution.transcription != nullptr) {
+    record.mesh = MeshOf(*solution.transcription);
+    if (static_cast<int>(origins.size()) == record.mesh.segments()) {
+      record.mesh.origins = origins;
+    }
+  }
+  for (const SolveStage& stage : solution.stages) {
+    record.iterations += stage.result.iterations;
+  }
+  if (!solution.stages.empty()) {
+    const SolveStage& last = solution.stages.back();
+    record.status = last.result.status;
+    record.objective = last.result.objective;
+    record.variables = last.variables;
+    record.constraints = last.constraints;
+  }
+  record.converged = solution.converged && solution.trajectory.has_value();
+  return record;
+}
+
+// eta per segment and row, its maxima, and the replay drift.
+void Measure(const TaskSpec& task, const RefineOptions& options,
+             const CollocationTrajectory& trajectory, RefinePass* record) {
+  const DynamicsModel& model = *task.model;
+  integrators::CollocationErrorOptions error_options = options.errors;
+  error_options.perturbations = task.transcription.perturbations;
+  const std::vector<integrators::SegmentError> errors =
+      integrators::ComputeCollocationErrors(model, trajectory, error_options);
+  const int nx = model.state_size();
+  record->max_eta = Eigen::VectorXd::Zero(nx);
+  record->max_relative_eta_per_row = Eigen::VectorXd::Zero(nx);
+  record->segment_error.clear();
+  bool finite = true;
+  for (const integrators::SegmentError& e : errors) {
+    finite = finite && e.relative_eta.allFinite() && e.eta.allFinite();
+    record->segment_error.push_back(nx > 0 ? e.relative_eta.maxCoeff() : 0.0);
+    record->max_eta = record->max_eta.cwiseMax(e.eta);
+    record->max_relative_eta_per_row =
+        record->max_relative_eta_per_row.cwiseMax(e.relative_eta);
+  }
+  record->max_relative_eta =
+      finite && nx > 0 ? record->max_relative_eta_per_row.maxCoeff() : kNaN;
+  if (!options.replay) {
+    record->replay_status = "off";
+    return;
+  }
+  integrators::ReplayOptions replay_options;
+  replay_options.perturbations = task.transcription.perturbations;
+  const integrators::ReplayResult replay =
+      integrators::ReplayPrescribedForces(model, trajectory, replay_options);
+  record->max_replay_drift = replay.max_drift;
+  record->replay_status = replay.ok() ? "ok" : replay.message;
+  if (record->replay_status.empty()) record->replay_status = "failed";
+}
+
+bool SameMesh(const TaskMesh& a, const TaskMesh& b) {
+  return a.scheme == b.scheme && a.fractions == b.fractions &&
+         a.degrees == b.degrees;
+}
+
+// Eta units of the model's rows, each once, in row order.
+std::vector<std::string> UnitGroups(const DynamicsModel& model) {
+  std::vector<std::string> groups;
+  for (const std::string& unit : integrators::EtaUnits(model)) {
+    if (std::find(groups.begin(), groups.end(), unit) == groups.end()) {
+      groups.push_back(unit);
+    }
+  }
+  return groups;
+}
+
+// "m/s" -> "m_per_s", "rad/s^2" -> "rad_per_s2".
+std::string UnitToken(const std::string& unit) {
+  std::string token;
+  for (char c : unit) {
+    if (c == '/') {
+      token += "_per_";
+    } else if (c == ' ') {
+      token += '_';
+    } else if (c != '^') {
+      token += c;
+    }
+  }
+  return token;
+}
+
+// Max of `values` over the rows whose unit is `unit`; NaN when empty.
+double MaxOverUnit(const Eigen::VectorXd& values,
+                   const std::vector<std::string>& units,
+                   const std::string& unit) {
+  double max = kNaN;
+  if (values.size() != static_cast<int>(units.size())) return kNaN;
+  for (int i = 0; i < values.size(); ++i) {
+    if (units[i] != unit) continue;
+    if (std::isnan(max) || values[i] > max || std::isnan(values[i])) {
+      max = values[i];
+    }
+  }
+  return max;
+}
+
+}  // namespace
+
+RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
+  RefineOptions options;
+  options.strategy = task.refine.strategy;
+  options.settings.tol = task.refine.tol;
+  options.settings.max_degree = task.refine.max_degree;
+  options.settings.min_degree =
+      std::min(task.transcription.degree, task.refine.max_degree);
+  options.max_passes = task.refine.max_passes;
+  options.max_knots = task.refine.max_knots;
+  return options;
+}
+
+bool RefineOptions::IsValid(std::string* why) const {
+  if (FindRefinementStrategy(strategy) == nullptr) {
+    if (why != nullptr) {
+      std::string names;
+      for (const std::string& n : RefinementStrategyNames()) {
+        names += (names.empty() ? "" : ", ") + n;
+      }
+      *why = "a strategy (" + names + "), got '" + strategy + "'";
+    }
+    return false;
+  }
+  if (!settings.IsValid(why)) return false;
+  auto fail = [&](const std::string& text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (max_passes < 1) return fail("at least 1 pass");
+  if (max_knots < 2) return fail("a knot budget >= 2");
+  if (!(max_wall_time >= 0.0) || !std::isfinite(max_wall_time)) {
+    return fail("a wall-time budget >= 0 s");
+  }
+  return true;
+}
+
+const char* RefineStopName(RefineStop stop) {
+  switch (stop) {
+    case RefineStop::kTolerance:
+      return "tolerance reached";
+    case RefineStop::kMaxPasses:
+      return "pass budget used up";
+    case RefineStop::kMaxKnots:
+      return "knot budget exceeded";
+    case RefineStop::kMaxWallTime:
+      return "wall-time budget used up";
+    case RefineStop::kSolverFailure:
+      return "solver failure";
+    case RefineStop::kNoProgress:
+      return "no refinement possible";
+    case RefineStop::kErrorFailure:
+      return "error not computable";
+  }
+  return "unknown";
+}
+
+std::string RefinePass::DegreeDistribution() const {
+  std::map<int, int> counts;
+  for (int d : mesh.mesh.degrees) ++counts[d];
+  std::string text;
+  for (const auto& [degree, count] : counts) {
+    if (!text.empty()) text += ' ';
+    text += std::to_string(degree) + ":" + std::to_string(count);
+  }
+  return text;
+}
+
+RefinableMesh MeshOf(const Transcription& transcription) {
+  RefinableMesh mesh;
+  mesh.mesh.scheme = transcription.scheme().name();
+  mesh.mesh.fractions = transcription.mesh();
+  mesh.mesh.degrees = transcription.degrees();
+  return mesh;
+}
+
+RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
+                        const RefineCallbacks& callbacks) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    ThrowInputError(task.source, 0, "refine", "expected " + why);
+  }
+  const auto strategy = FindRefinementStrategy(options.strategy);
+  const auto start = std::chrono::steady_clock::now();
+  std::function<TaskSolution(const TaskSpec&)> solve_initial =
+      callbacks.solve_initial;
+  if (!solve_initial) {
+    solve_initial = [&](const TaskSpec& t) {
+      return SolveTask(t, callbacks.on_stage);
+    };
+  }
+  auto solve_on_mesh = callbacks.solve_on_mesh;
+  if (!solve_on_mesh) {
+    solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& m,
+                        const std::optional<CollocationTrajectory>& warm,
+                        HomotopyPlan plan) {
+      return SolveTaskOnMesh(t, m, warm, plan, callbacks.on_stage);
+    };
+  }
+
+  RefineResult result;
+  TaskSolution solution = solve_initial(task);
+  std::string strategy_name = "initial";
+  std::string refinement = "the task's mesh";
+  std::vector<SegmentOrigin> origins;
+  for (int pass = 0;; ++pass) {
+    const auto measure_start = std::chrono::steady_clock::now();
+    RefinePass record =
+        RecordSolve(pass, strategy_name, refinement, origins, solution);
+    if (record.converged) Measure(task, options, *solution.trajectory, &record);
+    record.wall_time = solution.wall_time + SecondsSince(measure_start);
+    result.passes.push_back(record);
+    if (callbacks.on_pass) callbacks.on_pass(record, solution, result.passes);
+    const std::string where = "pass " + std::to_string(pass) + ": ";
+    if (!record.converged) {
+      result.stop = RefineStop::kSolverFailure;
+      result.stop_detail =
+          where + "Ipopt " + record.status + " after " +
+          std::to_string(record.iterations) + " iterations" +
+          (result.best_pass >= 0
+               ? "; the result is pass " + std::to_string(result.best_pass)
+               : "; no pass converged");
+      break;
+    }
+    result.best_pass = pass;
+    result.best = std::move(solution);
+    const double tol = options.settings.tol;
+    if (std::isnan(record.max_relative_eta)) {
+      result.stop = RefineStop::kErrorFailure;
+      result.stop_detail = where + "non-finite eta";
+      break;
+    }
+    if (record.max_relative_eta <= tol) {
+      result.stop = RefineStop::kTolerance;
+      result.stop_detail = where + "max relative eta " +
+                           Scientific(record.max_relative_eta) + " <= tol " +
+                           Scientific(tol);
+      break;
+    }
+    if (pass + 1 >= options.max_passes) {
+      result.stop = RefineStop::kMaxPasses;
+      result.stop_detail = where + "max relative eta " +
+                           Scientific(record.max_relative_eta) + " > tol " +
+                           Scientific(tol) + " after " +
+                           std::to_string(options.max_passes) + " passes";
+      break;
+    }
+    if (options.max_wall_time > 0.0 &&
+        SecondsSince(start) >= options.max_wall_time) {
+      result.stop = RefineStop::kMaxWallTime;
+      result.stop_detail = where + Scientific(SecondsSince(start)) +
+                           " s >= " + Scientific(options.max_wall_time) + " s";
+      break;
+    }
+    const RefinementPlan plan =
+        strategy->Refine(record.mesh, record.segment_error, options.settings);
+    if (plan.next.knots() > options.max_knots) {
+      result.stop = RefineStop::kMaxKnots;
+      result.stop_detail = where + "the next mesh has " +
+                           std::to_string(plan.next.knots()) + " knots > " +
+                           std::to_string(options.max_knots);
+      break;
+    }
+    if (SameMesh(plan.next.mesh, record.mesh.mesh)) {
+      result.stop = RefineStop::kNoProgress;
+      result.stop_detail = where + "the strategy left the mesh unchanged";
+      break;
+    }
+    strategy_name = options.strategy;
+    refinement = plan.Describe();
+    origins = plan.next.origins;
+    solution = solve_on_mesh(task, plan.next.mesh, result.best.trajectory,
+                             options.homotopy);
+  }
+  result.wall_time = SecondsSince(start);
+  return result;
+}
+
+std::string RefinementCsv(const DynamicsModel& model,
+                          const std::vector<RefinePass>& passes) {
+  const std::vector<std::string> units = integrators::EtaUnits(model);
+  const std::vector<std::string> groups = UnitGroups(model);
+  std::vector<std::string> header = {
+      "pass",    "strategy",   "scheme",
+      "knots",   "segments",   "variables",
+      "degrees", "refinement", "max_relative_eta [-]"};
+  for (const std::string& unit : groups) {
+    header.push_back("max_eta." + UnitToken(unit) + " [" + unit + "]");
+  }
+  for (const std::string& unit : groups) {
+    header.push_back("max_replay_drift." + UnitToken(unit) + " [" + unit + "]");
+  }
+  for (const char* name : {"replay_status", "iterations", "status", "converged",
+                           "wall_time [s]"}) {
+    header.push_back(name);
+  }
+  std::string text = CsvLine(header);
+  for (const RefinePass& p : passes) {
+    std::vector<std::string> row = {std::to_string(p.pass),
+                                    p.strategy,
+                                    p.mesh.mesh.scheme,
+                                    std::to_string(p.mesh.knots()),
+                                    std::to_string(p.mesh.segments()),
+                                    std::to_string(p.variables),
+                                    p.DegreeDistribution(),
+                                    p.refinement,
+                                    FormatCsvNumber(p.max_relative_eta)};
+    for (const std::string& unit : groups) {
+      row.push_back(FormatCsvNumber(MaxOverUnit(p.max_eta, units, unit)));
+    }
+    for (const std::string& unit : groups) {
+      row.push_back(
+          FormatCsvNumber(MaxOverUnit(p.max_replay_drift, units, unit)));
+    }
+    row.push_back(p.replay_status.empty() ? "-" : p.replay_status);
+    row.push_back(std::to_string(p.iterations));
+    row.push_back(p.status);
+    row.push_back(p.converged ? "true" : "false");
+    row.push_back(FormatCsvNumber(p.wall_time));
+    text += CsvLine(row);
+  }
+  return text;
+}
+
+void WriteRefinePass(const TaskSpec& task, const std::string& directory,
+                     const RefinePass& pass, const TaskSolution& solution,
+                     const std::vector<RefinePass>& passes) {
+  namespace fs = std::filesystem;
+  // The summary names the pass's own scheme (hp may have changed it).
+  TaskSpec solved = task;
+  if (solution.transcription != nullptr) {
+    solved.transcription.scheme = solution.transcription->scheme().name();
+  }
+  if (pass.converged) {
+    WriteSolution(solved, solution, directory);
+  } else {
+    WriteSolution(
+        solved, solution,
+        (fs::path(directory) / ("failed_pass_" + std::to_string(pass.pass)))
+            .string());
+  }
+  std::error_code error;
+  fs::create_directories(directory, error);
+  if (error) {
+    ThrowInputError(directory, 0, "--out",
+                    "cannot create the directory: " + error.message());
+  }
+  WriteFileAtomically(fs::path(directory) / "refinement.csv",
+                      RefinementCsv(*task.model, passes));
+}
+
+}  // namespace workbench::meshrefine

@@ -1,0 +1,148 @@
+#ifndef MESHREFINE_REFINE_LOOP_H_
+#define MESHREFINE_REFINE_LOOP_H_
+
+// The error-driven refinement loop (thesis §6.2.2.3; Betts 2010 §4.7.4):
+//
+//   pass 0: SolveTask (the task's knot stages and homotopy, as `solve`);
+//   pass n: measure e_k per segment (refinement_strategy.h) on the last
+//     converged pass; stop when max_k e_k <= tol; else the strategy's next
+//     mesh, solved by SolveTaskOnMesh warm-started from that pass's
+//     interpolant (primal; the homotopy goes straight to its last value and
+//     runs in full only when that fails, HomotopyPlan::kLastStepThenAll);
+//
+// until the tolerance is met or a budget ends it: passes (the first solve
+// counts as one), knots (a proposed mesh larger than max_knots is not
+// solved), wall time (checked before each solve).
+//
+// Failures: a pass whose solve does not converge is recorded (status,
+// iterations) and ends the loop; the result is the last converged pass,
+// whose solution is kept. The fallback before giving up is the full
+// homotopy from the same warm start (for tasks with one); a task without a
+// homotopy has no other fallback, since re-solving the same NLP from the
+// same point would repeat the failure.
+//
+// Every pass records its mesh (knots, segments, degree distribution), NLP
+// size, max relative eta, max eta per state row (in the row's unit), the
+// max drift of a prescribed-force CVODE replay (integrators/replay.h, per
+// row, in the row's unit), Ipopt iterations and status, and wall time.
+
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "integrators/collocation_error.h"
+#include "meshrefine/refinement_strategy.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+
+namespace workbench::meshrefine {
+
+struct RefineOptions {
+  std::string strategy = "hp";  // RefinementStrategyNames()
+  StrategySettings settings;    // tol, caps, merge
+  int max_passes = 8;           // >= 1, the first solve included
+  int max_knots = 2000;         // >= 2
+  double max_wall_time = 0.0;   // s, 0 = no limit
+  bool replay = true;           // measure the replay drift of each pass
+  HomotopyPlan homotopy = HomotopyPlan::kLastStepThenAll;
+  integrators::CollocationErrorOptions errors;  // perturbations: the task's
+
+  // The task's [refine] settings (tol, strategy, passes, knots, max
+  // degree), N_min = the task's Radau degree.
+  static RefineOptions FromTask(const TaskSpec& task);
+  bool IsValid(std::string* why) const;
+};
+
+enum class RefineStop {
+  kTolerance,      // max relative eta <= tol
+  kMaxPasses,      // pass budget used up
+  kMaxKnots,       // the next mesh would exceed max_knots
+  kMaxWallTime,    // time budget used up
+  kSolverFailure,  // a pass did not converge (its fallback included)
+  kNoProgress,     // the strategy returned the same mesh
+  kErrorFailure,   // eta could not be evaluated (non-finite)
+};
+const char* RefineStopName(RefineStop stop);
+
+struct RefinePass {
+  int pass = 0;
+  std::string strategy;    // "initial" for pass 0
+  std::string refinement;  // how this mesh came from the last one
+  RefinableMesh mesh;
+  int variables = 0, constraints = 0;
+  // Measured on converged passes only (NaN / empty otherwise).
+  double max_relative_eta = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> segment_error;  // e_k per segment
+  Eigen::VectorXd max_eta;            // per state row, the row's unit
+  Eigen::VectorXd max_relative_eta_per_row;
+  Eigen::VectorXd max_replay_drift;  // per state row; empty if not run
+  std::string replay_status;         // "ok", CVODE's message, or "off"
+  int iterations = 0;                // Ipopt, every stage of the pass
+  std::string status;                // Ipopt status of the pass's last stage
+  bool converged = false;
+  double objective = 0.0;  // of the last stage, in the task's units
+  double wall_time = 0.0;  // s: solve, error and replay
+
+  // "3:10 4:2": degree:count over the segments, by degree.
+  std::string DegreeDistribution() const;
+};
+
+struct RefineResult {
+  std::vector<RefinePass> passes;
+  // The last converged pass (index into passes, -1 when none) and its
+  // solution.
+  int best_pass = -1;
+  TaskSolution best;
+  RefineStop stop = RefineStop::kSolverFailure;
+  std::string stop_detail;  // one line: why the loop ended
+  bool reached_tolerance() const { return stop == RefineStop::kTolerance; }
+  double wall_time = 0.0;  // s
+};
+
+// Hooks of the loop. The solvers default to SolveTask and SolveTaskOnMesh
+// (tests replace them to provoke failures). `on_pass` runs after every
+// pass with the pass, its solution and every pass so far (result files).
+struct RefineCallbacks {
+  std::function<TaskSolution(const TaskSpec&)> solve_initial;
+  std::function<TaskSolution(const TaskSpec&, const TaskMesh&,
+                             const std::optional<CollocationTrajectory>&,
+                             HomotopyPlan)>
+      solve_on_mesh;
+  std::function<void(const RefinePass&, const TaskSolution&,
+                     const std::vector<RefinePass>&)>
+      on_pass;
+  std::function<void(const SolveStage&)> on_stage;
+};
+
+// Runs the loop. Never throws for solver failures; throws InputError for
+// invalid options or a mesh the transcription rejects.
+RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
+                        const RefineCallbacks& callbacks = {});
+
+// The mesh, degrees and scheme of a solved transcription.
+RefinableMesh MeshOf(const Transcription& transcription);
+
+// refinement.csv, one row per pass: pass, strategy, scheme, knots,
+// segments, variables, degrees, refinement, max_relative_eta [-], then per
+// eta unit U of the model's state rows (in row order) max_eta.U [U] and
+// max_replay_drift.U [U] (max over the rows of that unit; "/" in U is
+// written "_per_" in the name), replay_status, iterations, status,
+// converged, wall_time [s].
+std::string RefinementCsv(const DynamicsModel& model,
+                          const std::vector<RefinePass>& passes);
+
+// The output of `workbench refine` after each pass, into `directory`:
+// refinement.csv (atomically, every pass); for a converged pass its result
+// (WriteSolution: trajectory.csv, dense.csv, summary.json), replacing the
+// previous pass's; for a failed pass its last iterate in
+// failed_pass_<n>/, the previous result left in place.
+void WriteRefinePass(const TaskSpec& task, const std::string& directory,
+                     const RefinePass& pass, const TaskSolution& solution,
+                     const std::vector<RefinePass>& passes);
+
+}  // namespace workbench::meshrefine
+
+#endif  // MESHREFINE_REFINE_LOOP_H_

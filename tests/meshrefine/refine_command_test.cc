@@ -1,0 +1,108 @@
+// `workbench refine TASK ...`: the result folder and refinement.csv it
+// writes, its exit codes (0 tolerance reached, 3 not reached or a solver
+// failure, 2 bad input with nothing written), the [refine] keys of a task
+// file as defaults of the flags.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/command_runner.h"
+
+namespace workbench {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadTextFile;
+using testing::RunResult;
+
+std::vector<std::string> Lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+class RefineCommandTest : public testing::WorkbenchCommandTest {};
+
+TEST_F(RefineCommandTest, BlockMoveReachesTheTolerance) {
+  const fs::path out = dir_ / "out";
+  const RunResult run =
+      Workbench({"refine", "block_move", "--scheme", "trapezoidal", "--tol",
+                 "1e-6", "--strategy", "hp", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  for (const char* file :
+       {"trajectory.csv", "dense.csv", "summary.json", "refinement.csv"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const std::vector<std::string> rows = Lines(out / "refinement.csv");
+  ASSERT_EQ(rows.size(), 3u);  // header, the trapezoidal and the HS pass
+  EXPECT_EQ(rows[1].rfind("0,initial,trapezoidal,11,10,44,1:10,", 0), 0u)
+      << rows[1];
+  EXPECT_EQ(rows[2].rfind("1,hp,hermite_simpson,11,10,84,1:10,", 0), 0u)
+      << rows[2];
+  EXPECT_NE(ReadTextFile(out / "summary.json").find("hermite_simpson"),
+            std::string::npos);
+  EXPECT_NE(run.out.find("tolerance reached"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" m (relative"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" m/s (relative"), std::string::npos) << run.out;
+}
+
+TEST_F(RefineCommandTest, UnreachedToleranceExitsThree) {
+  const fs::path out = dir_ / "out";
+  const RunResult run =
+      Workbench({"refine", "block_move", "--scheme", "trapezoidal", "--tol",
+                 "1e-14", "--strategy", "uniform", "--max-passes", "2",
+                 "--no-replay", "--out", out.string()});
+  EXPECT_EQ(run.exit_code, 3) << run.out << run.err;
+  EXPECT_NE(run.out.find("pass budget used up"), std::string::npos) << run.out;
+  const std::vector<std::string> rows = Lines(out / "refinement.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NE(rows[2].find(",off,"), std::string::npos) << rows[2];
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST_F(RefineCommandTest, TaskFileRefineSectionSetsTheDefaults) {
+  const fs::path task = dir_ / "move.toml";
+  std::ofstream(task)
+      << "name = \"move\"\nmodel = \"double_integrator\"\n"
+         "[horizon]\nduration = 1.0\n[mesh]\nknots = 6\n"
+         "[initial]\nq = { p = 0.0 }\nv = { p = 0.0 }\n"
+         "[final]\nq = { p = 1.0 }\nv = { p = 0.0 }\n"
+         "[refine]\ntol = 1e-9\nstrategy = \"uniform\"\nmax_passes = 2\n";
+  const fs::path out = dir_ / "out";
+  const RunResult run = Workbench(
+      {"refine", task.string(), "--no-replay", "--out", out.string()});
+  EXPECT_EQ(run.exit_code, 3) << run.out << run.err;
+  const std::vector<std::string> rows = Lines(out / "refinement.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].rfind("1,uniform,trapezoidal,11,10,", 0), 0u) << rows[2];
+}
+
+TEST_F(RefineCommandTest, BadInputWritesNothing) {
+  const fs::path out = dir_ / "out";
+  const std::vector<std::vector<std::string>> cases = {
+      {"--strategy", "bisect"}, {"--tol", "nan"},       {"--tol", "-1"},
+      {"--max-passes", "0"},    {"--max-degree", "12"}, {"--knots", "1"},
+      {"--scheme", "euler"},    {"--degree", "0"}};
+  for (const std::vector<std::string>& flags : cases) {
+    std::vector<std::string> args = {"refine", "block_move"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    args.insert(args.end(), {"--out", out.string()});
+    const RunResult run = Workbench(args);
+    EXPECT_EQ(run.exit_code, 2)
+        << flags[0] << " " << flags[1] << ": " << run.out << run.err;
+    EXPECT_EQ(run.err.rfind("error: ", 0), 0u) << run.err;
+    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
+    EXPECT_NE(run.err.find("expected"), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out)) << flags[0];
+  }
+  const RunResult missing = Workbench({"refine", "no_such_task"});
+  EXPECT_EQ(missing.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace workbench

@@ -1,0 +1,281 @@
+// The refinement loop (meshrefine/refine_loop.h) on problems with known
+// answers:
+//   - Bryson-Denham (workbench/tasks/bryson_denham.toml): J* = 4/(9 l) = 4
+//     for l = 1/9 and u(t) = -2/(3 l) (1 - t/(3 l)) on [0, 3 l], 0 on the
+//     boundary arc, mirrored after it (Bryson and Ho, Applied Optimal
+//     Control, 1975, §3.11). u has kinks at t = 1/3 s and 2/3 s: uniform
+//     doubling never puts a knot there, while a split into 3 (h, hp) does.
+//   - the block move: u = 6 - 12 t, integral u^2 = 12 (Hermite-Simpson is
+//     exact, the trapezoid is not).
+// For each, refinement reaches the tolerance and hp does so with fewer NLP
+// variables than uniform doubling; the counts below were measured with
+// this code (`workbench refine bryson_denham --scheme trapezoidal --tol
+// 1e-6 --strategy uniform|hp`, and so on) and are asserted as such.
+
+#include "meshrefine/refine_loop.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "workbench/common/file_output.h"
+#include "workbench/common/input_error.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+
+namespace workbench::meshrefine {
+namespace {
+
+constexpr double kBoundary = 1.0 / 9.0;  // l, m
+
+// Bryson-Denham's optimal control (m/s^2) at t (s), T = 1 s.
+double BrysonDenhamControl(double t) {
+  const double arc = 3.0 * kBoundary;  // s, length of each unconstrained arc
+  if (t < arc) return -2.0 / arc * (1.0 - t / arc);
+  if (t > 1.0 - arc) return -2.0 / arc * (1.0 - (1.0 - t) / arc);
+  return 0.0;
+}
+
+RefineResult Refine(const TaskSpec& task, const std::string& strategy,
+                    double tol, int max_passes = 12) {
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = strategy;
+  options.settings.tol = tol;
+  options.max_passes = max_passes;
+  options.replay = false;
+  return RefineTask(task, options);
+}
+
+const RefinePass& Final(const RefineResult& r) {
+  return r.passes.at(r.best_pass);
+}
+
+std::string History(const RefineResult& r) {
+  std::ostringstream text;
+  for (const RefinePass& p : r.passes) {
+    text << p.pass << ": " << p.mesh.mesh.scheme << " " << p.mesh.knots()
+         << " knots, " << p.variables << " variables, eta "
+         << p.max_relative_eta << "; ";
+  }
+  return text.str();
+}
+
+TaskSpec BrysonDenham(const std::string& scheme, int degree = 3) {
+  TaskSpec task = LoadTask("bryson_denham");
+  task.transcription.scheme = scheme;
+  task.transcription.degree = degree;
+  return task;
+}
+
+// |J - 4| <= objective_tol (m^2/s^3) and |u - u*| <= control_tol (m/s^2)
+// at the collocated points (a Radau segment leaves u at its first knot
+// free). eta bounds the dynamics residual, not the objective: the
+// trapezoid's quadrature of u^2 keeps an O(h^2) error in J (12.461 for the
+// block move at 11 knots, README) when its eta is already below 1e-6.
+void ExpectBrysonDenhamOptimum(const RefineResult& r, double objective_tol,
+                               double control_tol) {
+  ASSERT_GE(r.best_pass, 0);
+  const RefinePass& pass = Final(r);
+  // J* = 4 m^2/s^3; the bound is imposed at the points only, so the path
+  // may cross it slightly between them and J falls short by that much.
+  EXPECT_NEAR(pass.objective, 4.0, objective_tol) << History(r);
+  const CollocationTrajectory& trajectory = *r.best.trajectory;
+  double worst_u = 0.0;
+  for (const TrajectoryPoint& p : trajectory.points()) {
+    EXPECT_LE(p.x[0], kBoundary + 1e-9) << "t = " << p.time;
+    if (p.collocated) {
+      worst_u =
+          std::max(worst_u, std::abs(p.u[0] - BrysonDenhamControl(p.time)));
+    }
+  }
+  EXPECT_LE(worst_u, control_tol) << "m/s^2, of |u*| <= 6";
+  ::testing::Test::RecordProperty(
+      pass.mesh.mesh.scheme + "_objective_error",
+      FormatCsvNumber(std::abs(pass.objective - 4.0)));
+  ::testing::Test::RecordProperty(pass.mesh.mesh.scheme + "_control_error",
+                                  FormatCsvNumber(worst_u));
+}
+
+TEST(RefineLoopTest, BrysonDenhamFromTheTrapezoid) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  const RefineResult uniform = Refine(task, "uniform", 1e-6);
+  const RefineResult hp = Refine(task, "hp", 1e-6);
+  ASSERT_TRUE(uniform.reached_tolerance()) << History(uniform);
+  ASSERT_TRUE(hp.reached_tolerance()) << History(hp);
+  ExpectBrysonDenhamOptimum(uniform, 5e-3, 0.1);  // trapezoid, 129 knots
+  ExpectBrysonDenhamOptimum(hp, 2e-5, 0.05);      // Hermite-Simpson, 21
+  // Uniform: 9 -> 17 -> 33 -> 65 -> 129 knots, 4 variables per knot (p, v,
+  // u, a). hp: trapezoidal 9 -> Hermite-Simpson 9 -> 21 knots (split by 3:
+  // knots at 1/3 and 2/3 s), 8 variables per segment plus 4.
+  EXPECT_EQ(Final(uniform).mesh.knots(), 129) << History(uniform);
+  EXPECT_EQ(Final(uniform).variables, 516);
+  EXPECT_EQ(Final(hp).mesh.mesh.scheme, "hermite_simpson") << History(hp);
+  EXPECT_EQ(Final(hp).variables, 164) << History(hp);
+  EXPECT_LT(Final(hp).variables, Final(uniform).variables);
+  EXPECT_LE(Final(hp).max_relative_eta, 1e-6);
+  // Non-uniform: the 6 segments split by 3 are a third as long as the rest.
+  const std::vector<double>& f = Final(hp).mesh.mesh.fractions;
+  double shortest = 1.0, longest = 0.0;
+  for (size_t k = 1; k < f.size(); ++k) {
+    shortest = std::min(shortest, f[k] - f[k - 1]);
+    longest = std::max(longest, f[k] - f[k - 1]);
+  }
+  EXPECT_NEAR(longest / shortest, 3.0, 1e-9);
+  RecordProperty("uniform_variables", Final(uniform).variables);
+  RecordProperty("hp_variables", Final(hp).variables);
+}
+
+TEST(RefineLoopTest, BrysonDenhamWithMixedRadauDegrees) {
+  const TaskSpec task = BrysonDenham("radau", 3);
+  const RefineResult uniform = Refine(task, "uniform", 1e-6);
+  const RefineResult hp = Refine(task, "hp", 1e-6);
+  ASSERT_TRUE(uniform.reached_tolerance()) << History(uniform);
+  ASSERT_TRUE(hp.reached_tolerance()) << History(hp);
+  // The kinks stay inside segments of degree 7 and 8: J is off by 2.2e-4.
+  ExpectBrysonDenhamOptimum(hp, 3e-4, 0.05);
+  // Uniform: 9 -> 17 -> 33 -> 65 knots of degree 3 (eta falls 8-fold per
+  // halving). hp: the ph rule raises the two segments around the kinks to
+  // degrees 7 and 8 and keeps the others at 3.
+  EXPECT_EQ(Final(uniform).mesh.knots(), 65) << History(uniform);
+  EXPECT_EQ(Final(uniform).variables, 771);
+  EXPECT_EQ(Final(hp).variables, 135) << History(hp);
+  EXPECT_EQ(Final(hp).DegreeDistribution(), "3:6 7:1 8:1") << History(hp);
+  EXPECT_LT(Final(hp).variables, Final(uniform).variables);
+  RecordProperty("uniform_variables", Final(uniform).variables);
+  RecordProperty("hp_variables", Final(hp).variables);
+}
+
+TEST(RefineLoopTest, BlockMoveFromTheTrapezoid) {
+  TaskSpec task = LoadTask("block_move");
+  task.transcription.scheme = "trapezoidal";
+  const RefineResult uniform = Refine(task, "uniform", 1e-6);
+  const RefineResult hp = Refine(task, "hp", 1e-6);
+  ASSERT_TRUE(uniform.reached_tolerance()) << History(uniform);
+  ASSERT_TRUE(hp.reached_tolerance()) << History(hp);
+  // Uniform: 11 -> 21 -> 41 -> 81 knots (the trapezoid's eta falls 8-fold
+  // per halving). hp: one order raise, Hermite-Simpson being exact here.
+  EXPECT_EQ(Final(uniform).variables, 324) << History(uniform);
+  EXPECT_EQ(Final(hp).variables, 84) << History(hp);
+  EXPECT_EQ(hp.passes.size(), 2u);
+  EXPECT_NEAR(Final(hp).objective, 12.0, 1e-8);
+  // The trapezoid's J error falls as h^2: 0.461 at 10 segments (README),
+  // 0.461 / 64 = 7.2e-3 at 80.
+  EXPECT_NEAR(Final(uniform).objective, 12.0, 8e-3);
+}
+
+// A pass whose solve fails (here: Ipopt stopped after one iteration) ends
+// the loop; the previous pass stays the result, in memory and on disk.
+TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "uniform";
+  options.settings.tol = 1e-12;  // unreachable: the loop must go on
+  options.replay = true;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("refine_loop_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RefineCallbacks callbacks;
+  int mesh_solves = 0;
+  callbacks.solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& mesh,
+                                const std::optional<CollocationTrajectory>& w,
+                                HomotopyPlan plan) {
+    TaskSpec limited = t;
+    if (++mesh_solves == 2) limited.ipopt.max_iterations = 1;
+    return SolveTaskOnMesh(limited, mesh, w, plan);
+  };
+  callbacks.on_pass = [&](const RefinePass& pass, const TaskSolution& solution,
+                          const std::vector<RefinePass>& passes) {
+    WriteRefinePass(task, dir.string(), pass, solution, passes);
+  };
+  const RefineResult r = RefineTask(task, options, callbacks);
+  ASSERT_EQ(r.passes.size(), 3u) << History(r);
+  EXPECT_EQ(r.stop, RefineStop::kSolverFailure);
+  EXPECT_EQ(r.best_pass, 1);
+  EXPECT_FALSE(r.passes[2].converged);
+  EXPECT_EQ(r.passes[2].status, "Maximum_Iterations_Exceeded");
+  EXPECT_TRUE(std::isnan(r.passes[2].max_relative_eta));
+  EXPECT_EQ(r.best.stages.back().knots, 17);
+  EXPECT_NE(r.stop_detail.find("the result is pass 1"), std::string::npos)
+      << r.stop_detail;
+  // On disk: pass 1's result, the failed iterate beside it, three rows.
+  std::ifstream summary(dir / "summary.json");
+  std::stringstream text;
+  text << summary.rdbuf();
+  EXPECT_NE(text.str().find("\"converged\": true"), std::string::npos);
+  EXPECT_NE(text.str().find("\"knots\": 17"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "failed_pass_2" / "summary.json"));
+  std::ifstream csv(dir / "refinement.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].rfind("pass,strategy,scheme,knots,segments,variables,"
+                           "degrees,refinement,max_relative_eta [-],"
+                           "max_eta.m [m],max_eta.m_per_s [m/s],"
+                           "max_replay_drift.m [m],"
+                           "max_replay_drift.m_per_s [m/s],replay_status,",
+                           0),
+            0u)
+      << lines[0];
+  EXPECT_NE(lines[3].find("Maximum_Iterations_Exceeded,false"),
+            std::string::npos)
+      << lines[3];
+  EXPECT_NE(lines[2].find(",ok,"), std::string::npos) << lines[2];
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RefineLoopTest, BudgetsEndTheLoop) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  RefineResult r = Refine(task, "uniform", 1e-6, /*max_passes=*/2);
+  EXPECT_EQ(r.stop, RefineStop::kMaxPasses);
+  EXPECT_EQ(r.passes.size(), 2u);
+  EXPECT_EQ(r.best_pass, 1);
+
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "uniform";
+  options.settings.tol = 1e-6;
+  options.max_knots = 20;  // 9 -> 17 fits, 33 does not
+  options.replay = false;
+  r = RefineTask(task, options);
+  EXPECT_EQ(r.stop, RefineStop::kMaxKnots);
+  EXPECT_EQ(r.passes.size(), 2u);
+  EXPECT_NE(r.stop_detail.find("33 knots > 20"), std::string::npos)
+      << r.stop_detail;
+
+  options.strategy = "bisect";
+  EXPECT_THROW(RefineTask(task, options), InputError);
+}
+
+TEST(RefineLoopTest, PassRecordsMeasureEveryRow) {
+  const TaskSpec task = LoadTask("pendulum_swing_up");
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.settings.tol = 1e-4;
+  const RefineResult r = RefineTask(task, options);
+  ASSERT_TRUE(r.reached_tolerance()) << History(r);
+  for (const RefinePass& p : r.passes) {
+    ASSERT_EQ(p.max_eta.size(), 2);
+    ASSERT_EQ(p.max_replay_drift.size(), 2);
+    EXPECT_EQ(p.replay_status, "ok");
+    EXPECT_EQ(static_cast<int>(p.segment_error.size()), p.mesh.segments());
+    EXPECT_DOUBLE_EQ(
+        p.max_relative_eta,
+        *std::max_element(p.segment_error.begin(), p.segment_error.end()));
+    EXPECT_GT(p.iterations, 0);
+  }
+  EXPECT_EQ(r.passes[0].strategy, "initial");
+  EXPECT_EQ(r.passes[0].DegreeDistribution(), "1:39");
+  const std::string csv = RefinementCsv(*task.model, r.passes);
+  EXPECT_NE(csv.find("max_eta.rad [rad],max_eta.rad_per_s [rad/s]"),
+            std::string::npos)
+      << csv;
+}
+
+}  // namespace
+}  // namespace workbench::meshrefine

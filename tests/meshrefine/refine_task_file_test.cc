@@ -1,0 +1,125 @@
+// Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
+// max_knots, max_degree) and the path bounds [bounds] lower / upper that the
+// Bryson-Denham task needs (p <= 1/9 m at every point). Bad values stop with
+// one line naming the file, line and key.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "workbench/common/input_error.h"
+#include "workbench/task/task.h"
+
+namespace workbench {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A block-move task (double integrator, p from 0 to 1 m) plus `extra`.
+std::string BlockMove(const std::string& extra) {
+  return "name = \"t\"\nmodel = \"double_integrator\"\n"
+         "[horizon]\nduration = 1.0\n"
+         "[initial]\nq = { p = 0.0 }\nv = { p = 0.0 }\n"
+         "[final]\nq = { p = 1.0 }\nv = { p = 0.0 }\n" +
+         extra;
+}
+
+TEST(RefineTaskFileTest, DefaultsWithoutARefineSection) {
+  const TaskSpec task = ParseTask(BlockMove(""), "t.toml");
+  EXPECT_DOUBLE_EQ(task.refine.tol, 1e-3);
+  EXPECT_EQ(task.refine.strategy, "hp");
+  EXPECT_EQ(task.refine.max_passes, 8);
+  EXPECT_EQ(task.refine.max_knots, 2000);
+  EXPECT_EQ(task.refine.max_degree, 9);
+  EXPECT_EQ(task.transcription.state_lower.size(), 0);  // the model's
+}
+
+TEST(RefineTaskFileTest, RefineKeys) {
+  const TaskSpec task =
+      ParseTask(BlockMove("[refine]\ntol = 1e-5\nstrategy = \"uniform\"\n"
+                          "max_passes = 3\nmax_knots = 300\nmax_degree = 6\n"),
+                "t.toml");
+  EXPECT_DOUBLE_EQ(task.refine.tol, 1e-5);
+  EXPECT_EQ(task.refine.strategy, "uniform");
+  EXPECT_EQ(task.refine.max_passes, 3);
+  EXPECT_EQ(task.refine.max_knots, 300);
+  EXPECT_EQ(task.refine.max_degree, 6);
+}
+
+TEST(RefineTaskFileTest, PathBounds) {
+  // Out and back (the final p = 0 m lies within p <= 1/9 m).
+  const TaskSpec task = ParseTask(
+      "name = \"t\"\nmodel = \"double_integrator\"\n"
+      "[horizon]\nduration = 1.0\n"
+      "[initial]\nq = { p = 0.0 }\nv = { p = 1.0 }\n"
+      "[final]\nq = { p = 0.0 }\nv = { p = -1.0 }\n"
+      "[bounds]\nupper = { p = \"1/9\" }\nlower = { \"v.p\" = -2 }\n",
+      "t.toml");
+  ASSERT_EQ(task.transcription.state_upper.size(), 2);
+  EXPECT_DOUBLE_EQ(task.transcription.state_upper[0], 1.0 / 9.0);  // m
+  EXPECT_EQ(task.transcription.state_upper[1], kInf);
+  EXPECT_EQ(task.transcription.state_lower[0], -kInf);
+  EXPECT_DOUBLE_EQ(task.transcription.state_lower[1], -2.0);  // m/s
+  // The shipped Bryson-Denham task uses the same key.
+  const TaskSpec bryson = LoadTask("bryson_denham");
+  EXPECT_DOUBLE_EQ(bryson.transcription.state_upper[0], 1.0 / 9.0);
+  EXPECT_DOUBLE_EQ(bryson.transcription.objective.control_weight, 0.5);
+  EXPECT_DOUBLE_EQ(bryson.refine.tol, 1e-6);
+}
+
+struct BadCase {
+  std::string name, extra;
+  int line;
+  std::string key, detail;
+};
+
+class BadRefineKeyTest : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadRefineKeyTest, ThrowsOneLineInputError) {
+  const BadCase& c = GetParam();
+  try {
+    ParseTask(BlockMove(c.extra), "bad.toml");
+    FAIL() << "no InputError for:\n" << c.extra;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("bad.toml:" + std::to_string(c.line) + ": ", 0), 0u)
+        << message;
+    const size_t key = message.find("key '" + c.key + "': ");
+    EXPECT_NE(key, std::string::npos) << message;
+    EXPECT_NE(message.find("expected", key), std::string::npos) << message;
+    EXPECT_NE(message.find(c.detail), std::string::npos) << message;
+  }
+}
+
+// Line numbers: the block-move text has 10 lines; `extra` starts at 11.
+INSTANTIATE_TEST_SUITE_P(
+    TaskFile, BadRefineKeyTest,
+    ::testing::Values(
+        BadCase{"UnknownStrategy", "[refine]\nstrategy = \"bisect\"\n", 12,
+                "refine.strategy", "uniform, h, hp"},
+        BadCase{"ZeroTolerance", "[refine]\ntol = 0.0\n", 12, "refine.tol",
+                "positive"},
+        BadCase{"DegreeTooHigh", "[refine]\nmax_degree = 10\n", 12,
+                "refine.max_degree", "1..9"},
+        BadCase{"NoPasses", "[refine]\nmax_passes = 0\n", 12,
+                "refine.max_passes", "1..1000"},
+        BadCase{"UnknownRefineKey", "[refine]\nmerge = true\n", 12,
+                "refine.merge", "max_degree"},
+        BadCase{"BoundsCrossed",
+                "[bounds]\nlower = { p = 2.0 }\nupper = { p = 1.5 }\n", 13,
+                "bounds.upper.p", "lower <= upper"},
+        BadCase{"BoundsExcludeTheStart", "[bounds]\nlower = { p = 0.5 }\n", 12,
+                "bounds.lower.p", "the initial box"},
+        BadCase{"BoundsUnknownEntry", "[bounds]\nupper = { x = 1.0 }\n", 12,
+                "bounds.upper.x", "unknown state entry"},
+        BadCase{"BoundsNotANumber", "[bounds]\nupper = { p = \"high\" }\n", 12,
+                "bounds.upper.p", "expected"}),
+    [](const ::testing::TestParamInfo<BadCase>& param) {
+      return param.param.name;
+    });
+
+}  // namespace
+}  // namespace workbench

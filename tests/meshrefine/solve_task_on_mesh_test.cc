@@ -1,0 +1,207 @@
+// SolveTaskOnMesh (workbench/task/solve.h): a task solved on a given
+// non-uniform, mixed-degree mesh, warm-started from another mesh's
+// trajectory, with the homotopy shortened to its last step.
+//
+// References: the block move's closed-form optimum (integral u^2 = 12,
+// u = 6 - 12 t, which Hermite-Simpson and Radau of degree >= 2 represent
+// exactly on any mesh) and, for the homotopy, the full homotopy solved on
+// the same mesh (an independent sequence of solves).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "workbench/common/input_error.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/model/model_spec.h"
+#include "workbench/model/multibody_model.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+
+namespace workbench {
+namespace {
+
+TEST(SolveTaskOnMeshTest, MixedDegreeRadauMeshReachesTheBlockMoveOptimum) {
+  const TaskSpec task = LoadTask("block_move");
+  TaskMesh mesh;
+  mesh.scheme = "radau";
+  mesh.fractions = {0.0, 0.1, 0.15, 0.5, 0.9, 1.0};
+  mesh.degrees = {2, 5, 3, 9, 2};
+  const TaskSolution solution =
+      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(solution.converged);
+  ASSERT_EQ(solution.stages.size(), 1u);
+  EXPECT_NEAR(solution.stages.back().result.objective, 12.0, 1e-8);
+  EXPECT_EQ(solution.transcription->mesh(), mesh.fractions);
+  EXPECT_EQ(solution.transcription->degrees(), mesh.degrees);
+  EXPECT_EQ(solution.transcription->scheme().name(), "radau");
+  EXPECT_EQ(solution.stages.back().knots, 6);
+  ASSERT_TRUE(solution.trajectory.has_value());
+  for (const TrajectoryPoint& p : solution.trajectory->points()) {
+    if (p.collocated) {
+      EXPECT_NEAR(p.u[0], 6.0 - 12.0 * p.time, 1e-6) << "t = " << p.time;
+    }
+  }
+}
+
+TEST(SolveTaskOnMeshTest, WarmStartAcrossSchemes) {
+  // A trapezoidal solution warm-starts Hermite-Simpson on another,
+  // non-uniform mesh: the previous pass's interpolant is a valid start
+  // whatever the scheme.
+  TaskSpec task = LoadTask("block_move");
+  task.transcription.scheme = "trapezoidal";
+  task.knots = {11};
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  TaskMesh mesh;
+  mesh.scheme = "hermite_simpson";
+  mesh.fractions = {0.0, 0.3, 0.45, 1.0};
+  mesh.degrees = {1, 1, 1};
+  const TaskSolution fine =
+      SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(fine.converged);
+  EXPECT_NEAR(fine.stages.back().result.objective, 12.0, 1e-8);
+  EXPECT_EQ(fine.transcription->scheme().name(), "hermite_simpson");
+  // The cold start from the linear guess on the same mesh, for contrast.
+  const TaskSolution cold =
+      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(cold.converged);
+  EXPECT_NEAR(cold.stages.back().result.objective,
+              fine.stages.back().result.objective, 1e-8);
+}
+
+TEST(SolveTaskOnMeshTest, RejectsABadMesh) {
+  const TaskSpec task = LoadTask("block_move");
+  TaskMesh mesh;
+  mesh.fractions = {0.0, 0.6, 0.4, 1.0};
+  mesh.degrees = {1, 1, 1};
+  EXPECT_THROW(SolveTaskOnMesh(task, mesh, std::nullopt), InputError);
+}
+
+// A 2 kg block sliding on the floor with mu = 0.5 from 2 m/s, as in
+// tests/transcription/sliding_block_test.cc, with the relaxed homotopy.
+TaskSpec SlidingBlockTask() {
+  ModelSpec spec;
+  spec.name = "block";
+  spec.source = "<test>";
+  spec.gravity = 9.81;
+  spec.friction = 0.5;
+  BodySpec block;
+  block.name = "block";
+  block.parent = "world";
+  block.mass = 2.0;
+  block.inertia = 0.1;
+  block.joint.type = JointType::kFloating;
+  for (const char* name : {"x", "y", "theta"}) {
+    CoordinateSpec c;
+    c.name = name;
+    block.joint.coordinates.push_back(c);
+  }
+  spec.bodies = {block};
+  spec.contacts = {ContactPointSpec{"bottom", "block", {0.0, 0.0}, 0}};
+  TaskSpec task;
+  task.name = "sliding_block";
+  task.model = std::make_shared<const MultibodyDynamics>(
+      std::make_shared<const MultibodyModel>(spec));
+  TranscriptionOptions& options = task.transcription;
+  options.scheme = "trapezoidal";
+  options.form = DynamicsForm::kImplicit;
+  options.contact.strategy = ComplementarityStrategy::kRelaxed;
+  options.duration = 0.6;  // s, past the stop at v0 / (mu g) = 0.408 s
+  options.objective.force_weight = 1e-2;
+  options.objective.control_weight = 0.0;
+  task.knots = {16};
+  task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
+  Eigen::VectorXd x0(6);
+  x0 << 0, 0, 0, 2.0, 0, 0;
+  options.initial_lower = options.initial_upper = x0;
+  task.initial = {x0, x0, x0};
+  task.final = {Eigen::VectorXd::Constant(6, -kInfinity),
+                Eigen::VectorXd::Constant(6, kInfinity), x0};
+  task.guess.method = GuessMethod::kHold;
+  task.ipopt.tolerance = 1e-9;
+  return task;
+}
+
+// The decision documented at HomotopyPlan: a warm start from a solution
+// converged at the last epsilon goes straight to that epsilon on the new
+// mesh. It must reach what the full homotopy reaches on the same mesh, in
+// one solve and fewer iterations.
+TEST(SolveTaskOnMeshTest, WarmStartSkipsTheHomotopy) {
+  const TaskSpec task = SlidingBlockTask();
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  TaskMesh mesh;
+  mesh.scheme = "trapezoidal";
+  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
+  mesh.degrees.assign(30, 1);
+
+  const TaskSolution shortcut = SolveTaskOnMesh(task, mesh, coarse.trajectory,
+                                                HomotopyPlan::kLastStepThenAll);
+  ASSERT_TRUE(shortcut.converged);
+  ASSERT_EQ(shortcut.stages.size(), 1u);  // no fallback was needed
+  EXPECT_DOUBLE_EQ(shortcut.stages[0].homotopy, 1e-8);
+  EXPECT_LE(shortcut.stages[0].complementarity.max_scaled, 1e-6);
+
+  const TaskSolution full =
+      SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(full.converged);
+  ASSERT_EQ(full.stages.size(), task.homotopy.size());
+  int full_iterations = 0;
+  for (const SolveStage& s : full.stages)
+    full_iterations += s.result.iterations;
+  EXPECT_LT(shortcut.stages[0].result.iterations, full_iterations);
+  const double objective = full.stages.back().result.objective;
+  EXPECT_NEAR(shortcut.stages[0].result.objective, objective,
+              1e-6 * std::abs(objective) + 1e-9);
+  // The same motion: knot positions agree (m).
+  const auto& a = shortcut.trajectory->points();
+  const auto& b = full.trajectory->points();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i].x[0], b[i].x[0], 1e-5) << "point " << i;
+  }
+  RecordProperty("shortcut_iterations", shortcut.stages[0].result.iterations);
+  RecordProperty("full_homotopy_iterations", full_iterations);
+
+  // Without a warm start the whole homotopy runs whatever the plan says.
+  const TaskSolution cold =
+      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kLastStep);
+  ASSERT_TRUE(cold.converged);
+  EXPECT_EQ(cold.stages.size(), task.homotopy.size());
+}
+
+// The fallback of kLastStepThenAll: with Ipopt limited to 42 iterations
+// per solve, the shortcut (45 iterations when unlimited) fails, and the
+// whole homotopy from the same warm start (27 to 40 iterations per step)
+// converges. Both attempts are in `stages`; `converged` is the fallback's.
+TEST(SolveTaskOnMeshTest, FailedShortcutFallsBackToTheWholeHomotopy) {
+  TaskSpec task = SlidingBlockTask();
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  TaskMesh mesh;
+  mesh.scheme = "trapezoidal";
+  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
+  mesh.degrees.assign(30, 1);
+  task.ipopt.max_iterations = 42;
+  const TaskSolution solution = SolveTaskOnMesh(task, mesh, coarse.trajectory,
+                                                HomotopyPlan::kLastStepThenAll);
+  ASSERT_EQ(solution.stages.size(), 1 + task.homotopy.size());
+  EXPECT_FALSE(solution.stages[0].result.converged);
+  EXPECT_DOUBLE_EQ(solution.stages[0].homotopy, 1e-8);
+  EXPECT_DOUBLE_EQ(solution.stages[1].homotopy, 1e-1);
+  EXPECT_TRUE(solution.converged) << solution.stages.back().result.status;
+  EXPECT_LE(solution.stages.back().complementarity.max_scaled, 1e-6);
+  // kLastStep alone reports the failure.
+  const TaskSolution alone =
+      SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kLastStep);
+  EXPECT_FALSE(alone.converged);
+  EXPECT_EQ(alone.stages.size(), 1u);
+}
+
+}  // namespace
+}  // namespace workbench

@@ -1,0 +1,213 @@
+// workbench refine TASK: error-driven mesh refinement of a task
+// (meshrefine/refine_loop.h). Solves, measures the dynamics error per
+// segment, refines the mesh by the chosen strategy and solves again until
+// the max relative eta is below the tolerance or a budget runs out; writes
+// the last converged pass's result and refinement.csv after every pass.
+
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "integrators/collocation_error.h"
+#include "meshrefine/refine_loop.h"
+#include "workbench/cli/cli_options.h"
+#include "workbench/cli/commands.h"
+#include "workbench/collocation/collocation_scheme.h"
+#include "workbench/common/file_output.h"
+#include "workbench/common/input_error.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+
+namespace workbench::cli {
+namespace {
+
+namespace po = boost::program_options;
+using meshrefine::RefineOptions;
+using meshrefine::RefinePass;
+using meshrefine::RefineResult;
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+// "4,49" -> {4, 49}; each count >= 2.
+std::vector<int> ParseKnotList(const std::string& program,
+                               const std::string& text) {
+  std::vector<int> knots;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || value < 2) {
+      ThrowInputError(
+          program, 0, "--knots",
+          "expected comma-separated knot counts >= 2, got '" + text + "'");
+    }
+    knots.push_back(value);
+  }
+  if (knots.empty()) {
+    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
+  }
+  return knots;
+}
+
+void PrintPass(const RefinePass& p) {
+  std::printf(
+      "pass %d (%s): %s, %d knots, degrees %s, %d variables; %s, %d "
+      "iterations",
+      p.pass, p.strategy.c_str(), p.mesh.mesh.scheme.c_str(), p.mesh.knots(),
+      p.DegreeDistribution().c_str(), p.variables, p.status.c_str(),
+      p.iterations);
+  if (p.converged) {
+    std::printf("; max relative eta %.3g", p.max_relative_eta);
+  }
+  std::printf("; %.2f s\n", p.wall_time);
+  if (p.pass > 0)
+    std::printf("  mesh from the last: %s\n", p.refinement.c_str());
+  std::fflush(stdout);
+}
+
+// Max eta per state row of the result, with units.
+void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
+  const std::vector<std::string> names = model.StateNames();
+  const std::vector<std::string> units = integrators::EtaUnits(model);
+  std::printf("max eta per coordinate (pass %d):\n", p.pass);
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::printf("  %-24s %.3e %s (relative %.3e)\n", names[i].c_str(),
+                p.max_eta[i], units[i].c_str(), p.max_relative_eta_per_row[i]);
+  }
+  if (p.max_replay_drift.size() == static_cast<int>(names.size())) {
+    std::printf("max replay drift (prescribed forces, CVODE): ");
+    for (size_t i = 0; i < names.size(); ++i) {
+      std::printf("%s%s %.3e %s", i == 0 ? "" : ", ", names[i].c_str(),
+                  p.max_replay_drift[i], model.StateUnits()[i].c_str());
+    }
+    std::printf(" (%s)\n", p.replay_status.c_str());
+  }
+}
+
+}  // namespace
+
+int RunRefine(const std::string& program,
+              const std::vector<std::string>& args) {
+  po::options_description options("options");
+  std::string strategy, scheme, knots, out;
+  double tol = 0.0, max_time = 0.0;
+  int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
+  options.add_options()("help,h", "show this help")(
+      "tol", po::value(&tol),
+      "tolerance on the max relative eta (default: the task's [refine] tol, "
+      "else 1e-3)")("strategy", po::value(&strategy),
+                    ("refinement strategy: " +
+                     JoinNames(meshrefine::RefinementStrategyNames()))
+                        .c_str())("max-passes", po::value(&max_passes),
+                                  "solves, the first one included")(
+      "max-knots", po::value(&max_knots), "largest mesh a pass may have")(
+      "max-degree", po::value(&max_degree), "Radau degree limit (hp), 1..9")(
+      "max-time", po::value(&max_time), "wall-time budget in s (0 = none)")(
+      "merge", "merge neighbouring segments far below the tolerance")(
+      "no-replay", "skip the CVODE replay drift of each pass")(
+      "scheme", po::value(&scheme), "initial collocation scheme")(
+      "degree", po::value(&degree), "initial Radau degree 1..9")(
+      "knots", po::value(&knots), "knot counts of the first solve, e.g. 4,49")(
+      "out", po::value(&out),
+      "result directory (default results/<task>_refined)");
+  std::string task_name;
+  const po::variables_map vm = ParseCommandLine(program, args, options, "task",
+                                                po::value(&task_name), "");
+  if (vm.count("help")) {
+    PrintHelp("usage: " + program +
+                  " TASK [--tol T] [--strategy S] [--max-passes N] [options]\n"
+                  "Refines the mesh of a task file (or shipped task name) "
+                  "until the max relative eta is <= T; writes the last "
+                  "converged pass's trajectory.csv, dense.csv, summary.json "
+                  "and refinement.csv (one row per pass).\n",
+              options);
+    return kExitOk;
+  }
+  if (task_name.empty()) {
+    ThrowInputError(program, 0, "TASK", "expected a task file or name");
+  }
+  TaskSpec task = LoadTask(task_name);
+  if (vm.count("scheme")) {
+    if (FindScheme(scheme) == nullptr) {
+      ThrowInputError(program, 0, "--scheme",
+                      "unknown scheme '" + scheme +
+                          "', expected one of: " + JoinNames(SchemeNames()));
+    }
+    task.transcription.scheme = scheme;
+  }
+  if (vm.count("degree")) {
+    if (degree < 1 || degree > 9) {
+      ThrowInputError(
+          program, 0, "--degree",
+          "expected a Radau degree in 1..9, got " + std::to_string(degree));
+    }
+    task.transcription.degree = degree;
+  }
+  if (vm.count("knots")) task.knots = ParseKnotList(program, knots);
+  if (vm.count("tol")) {
+    if (!std::isfinite(tol) || !(tol > 0.0)) {
+      ThrowInputError(program, 0, "--tol",
+                      "expected a finite tolerance > 0 (relative eta), got " +
+                          FormatCsvNumber(tol));
+    }
+    task.refine.tol = tol;
+  }
+  if (vm.count("strategy")) task.refine.strategy = strategy;
+  if (vm.count("max-passes")) task.refine.max_passes = max_passes;
+  if (vm.count("max-knots")) task.refine.max_knots = max_knots;
+  if (vm.count("max-degree")) task.refine.max_degree = max_degree;
+  RefineOptions refine = RefineOptions::FromTask(task);
+  if (vm.count("max-time")) refine.max_wall_time = max_time;
+  refine.settings.merge = vm.count("merge") > 0;
+  refine.replay = vm.count("no-replay") == 0;
+  std::string why;
+  if (!refine.IsValid(&why)) {
+    const char* key = meshrefine::FindRefinementStrategy(refine.strategy)
+                          ? "refine"
+                          : "--strategy";
+    ThrowInputError(program, 0, key, "expected " + why);
+  }
+  if (out.empty()) out = "results/" + task.name + "_refined";
+  // Validate the first transcription before the (long) solves: a bad mesh
+  // fails here with exit code 2 and nothing written.
+  {
+    TranscriptionOptions check = task.transcription;
+    check.knots = task.knots.front();
+    Transcription probe(task.model, check);
+  }
+
+  std::printf(
+      "%s: refining to max relative eta <= %.3g with strategy %s, "
+      "at most %d passes and %d knots\n",
+      task.name.c_str(), refine.settings.tol, refine.strategy.c_str(),
+      refine.max_passes, refine.max_knots);
+  meshrefine::RefineCallbacks callbacks;
+  callbacks.on_pass = [&](const RefinePass& pass, const TaskSolution& solution,
+                          const std::vector<RefinePass>& passes) {
+    PrintPass(pass);
+    meshrefine::WriteRefinePass(task, out, pass, solution, passes);
+  };
+  const RefineResult result = meshrefine::RefineTask(task, refine, callbacks);
+  std::printf("%s: %s (%s) in %.2f s; results in %s\n", task.name.c_str(),
+              meshrefine::RefineStopName(result.stop),
+              result.stop_detail.c_str(), result.wall_time, out.c_str());
+  if (result.best_pass >= 0) {
+    PrintFinalErrors(*task.model, result.passes[result.best_pass]);
+  }
+  return result.reached_tolerance() ? kExitOk : kExitSolverFailure;
+}
+
+}  // namespace workbench::cli

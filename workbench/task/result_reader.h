@@ -1,0 +1,51 @@
+#ifndef WORKBENCH_TASK_RESULT_READER_H_
+#define WORKBENCH_TASK_RESULT_READER_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "workbench/task/task.h"
+#include "workbench/transcription/trajectory.h"
+
+namespace workbench {
+
+// A result folder written by `workbench solve` (WriteSolution in solve.h),
+// read back: the task (from the file summary.json names in "task_file"),
+// its model, and the collocation trajectory of trajectory.csv with the
+// scheme summary.json names in "scheme".
+//
+// trajectory.csv holds every point once, in time order (a knot shared by
+// two segments appears as the start of the later one). Each segment's
+// points are its rows plus the next segment's first row; its degree is the
+// one whose scheme points (CollocationScheme::Points) match that count, and
+// the rows' times must sit at the scheme's tau within 1e-9 of the segment
+// length. The state derivative of a point is (v, a) from the v and a
+// columns (mechanical models) or the xdot columns (first-order models), as
+// written; u and lambda from their columns (lambda of every contact point,
+// zero for disabled ones).
+struct SolveResult {
+  std::string directory;
+  TaskSpec task;  // model and perturbations as the task file gives them
+  std::string scheme;
+  std::string status;  // Ipopt status of the last stage
+  bool converged = false;
+  std::optional<CollocationTrajectory> trajectory;  // set on success
+  // What the reader had to assume, one sentence each (e.g. the task file
+  // moved and the model was loaded by name instead).
+  std::vector<std::string> notes;
+};
+
+// Reads DIR/summary.json and DIR/trajectory.csv. `task_file`, if not empty,
+// replaces summary.json's "task_file". When the task file named there no
+// longer exists, the model named in summary.json ("model") is loaded by name
+// and a note says so (the task's perturbations are then unknown). Throws
+// InputError (one line naming the file, line or key and what was expected)
+// for a missing directory or file, malformed JSON or CSV, a non-finite
+// number, an unknown scheme or model, or rows that do not fit the scheme.
+SolveResult ReadSolveResult(const std::string& directory,
+                            const std::string& task_file = "");
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_TASK_RESULT_READER_H_
