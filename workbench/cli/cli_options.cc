@@ -1,6 +1,7 @@
 #include "workbench/cli/cli_options.h"
 
 #include <iostream>
+#include <sstream>
 
 #include "workbench/common/input_error.h"
 
@@ -36,6 +37,32 @@ po::variables_map ParseCommandLine(const std::string& program,
 void PrintHelp(const std::string& text,
                const po::options_description& visible) {
   std::cout << text << visible;
+}
+
+std::vector<int> ParseKnots(const std::string& program,
+                            const std::string& text) {
+  std::vector<int> knots;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || value < 2) {
+      ThrowInputError(
+          program, 0, "--knots",
+          "expected comma-separated knot counts >= 2, got '" + text + "'");
+    }
+    knots.push_back(value);
+  }
+  if (knots.empty()) {
+    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
+  }
+  return knots;
 }
 
 }  // namespace workbench::cli

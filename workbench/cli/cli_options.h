@@ -24,6 +24,11 @@ boost::program_options::variables_map ParseCommandLine(
 void PrintHelp(const std::string& text,
                const boost::program_options::options_description& visible);
 
+// "4,49" -> {4, 49}: a --knots value, each count >= 2. Throws InputError
+// naming `program` and --knots otherwise.
+std::vector<int> ParseKnots(const std::string& program,
+                            const std::string& text);
+
 }  // namespace workbench::cli
 
 #endif  // WORKBENCH_CLI_CLI_OPTIONS_H_

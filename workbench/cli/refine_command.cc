@@ -35,33 +35,6 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return text;
 }
 
-// "4,49" -> {4, 49}; each count >= 2.
-std::vector<int> ParseKnotList(const std::string& program,
-                               const std::string& text) {
-  std::vector<int> knots;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || value < 2) {
-      ThrowInputError(
-          program, 0, "--knots",
-          "expected comma-separated knot counts >= 2, got '" + text + "'");
-    }
-    knots.push_back(value);
-  }
-  if (knots.empty()) {
-    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
-  }
-  return knots;
-}
-
 void PrintPass(const RefinePass& p) {
   std::printf(
       "pass %d (%s): %s, %d knots, degrees %s, %d variables; %s, %d "
@@ -156,7 +129,7 @@ int RunRefine(const std::string& program,
     }
     task.transcription.degree = degree;
   }
-  if (vm.count("knots")) task.knots = ParseKnotList(program, knots);
+  if (vm.count("knots")) task.knots = ParseKnots(program, knots);
   if (vm.count("tol")) {
     if (!std::isfinite(tol) || !(tol > 0.0)) {
       ThrowInputError(program, 0, "--tol",

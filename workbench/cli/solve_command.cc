@@ -19,32 +19,6 @@ namespace {
 
 namespace po = boost::program_options;
 
-std::vector<int> ParseKnots(const std::string& program,
-                            const std::string& text) {
-  std::vector<int> knots;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || value < 2) {
-      ThrowInputError(
-          program, 0, "--knots",
-          "expected comma-separated knot counts >= 2, got '" + text + "'");
-    }
-    knots.push_back(value);
-  }
-  if (knots.empty()) {
-    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
-  }
-  return knots;
-}
-
 }  // namespace
 
 int RunSolve(const std::string& program, const std::vector<std::string>& args) {
