@@ -8,9 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"
@@ -69,20 +74,21 @@ void PrintTo(const Case& c, std::ostream* out) {
 
 class SlidingBlockTest : public ::testing::TestWithParam<Case> {};
 
-TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
+// The block sliding from v0 for 0.6 s on 31 knots, at rest on the floor.
+TaskSpec SlidingBlockTask(const Case& c) {
   auto multibody = BlockModel();
   TaskSpec task;
   task.name = "sliding_block";
   task.model = std::make_shared<const MultibodyDynamics>(multibody);
   TranscriptionOptions& options = task.transcription;
-  options.scheme = GetParam().scheme;
-  options.form = GetParam().form;
-  options.contact.strategy = GetParam().strategy;
+  options.scheme = c.scheme;
+  options.form = c.form;
+  options.contact.strategy = c.strategy;
   options.duration = 0.6;  // s, past t_stop = 0.408 s
   task.knots = {31};
-  if (GetParam().strategy == ComplementarityStrategy::kRelaxed) {
+  if (c.strategy == ComplementarityStrategy::kRelaxed) {
     task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
-  } else if (GetParam().strategy == ComplementarityStrategy::kPenalty) {
+  } else if (c.strategy == ComplementarityStrategy::kPenalty) {
     task.homotopy = {1.0, 10.0, 100.0, 1000.0};
   }
   // The forces follow from physics; a small force cost picks the smooth
@@ -98,6 +104,11 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
                 Eigen::VectorXd::Constant(6, kInfinity), x0};
   task.guess.method = GuessMethod::kHold;
   task.ipopt.tolerance = 1e-9;
+  return task;
+}
+
+TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
+  const TaskSpec task = SlidingBlockTask(GetParam());
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged)
       << solution.stages.back().result.status << " after "
@@ -140,6 +151,52 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
   EXPECT_LE(worst_x, first_order ? 3e-2 : 5e-3);
   EXPECT_LE(transcription.Complementarity(z).max_scaled, 1e-6);
   RecordProperty("max_position_error_m", std::to_string(worst_x));
+}
+
+// A homotopy step that cannot be met (products <= -1e-3 with nonnegative
+// factors) fails after two converged steps: the result folder keeps the
+// last converged step as trajectory.csv and the failed iterate beside it.
+TEST(SlidingBlockResultTest, FailedHomotopyStepKeepsTheLastConvergedStep) {
+  TaskSpec task = SlidingBlockTask({"trapezoidal", DynamicsForm::kImplicit,
+                                    ComplementarityStrategy::kRelaxed});
+  task.homotopy = {1e-1, 1e-2, -1e-3};
+  task.ipopt.max_iterations = 200;
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_EQ(solution.stages.size(), 3u);
+  EXPECT_TRUE(solution.stages[1].result.converged);
+  EXPECT_FALSE(solution.stages[2].result.converged);
+  EXPECT_FALSE(solution.converged);
+  ASSERT_EQ(solution.converged_stage, 1);
+  ASSERT_TRUE(solution.converged_trajectory.has_value());
+  const std::string dir = ::testing::TempDir() + "/sliding_block_failed_step";
+  std::filesystem::remove_all(dir);
+  WriteSolution(task, solution, dir);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/last_iterate/trajectory.csv"));
+  std::ifstream summary_file(dir + "/summary.json");
+  std::stringstream summary;
+  summary << summary_file.rdbuf();
+  EXPECT_NE(summary.str().find("\"result_stage\": 1"), std::string::npos);
+  // trajectory.csv is the converged step's: its last row's v.x is the
+  // converged trajectory's final velocity, not the failed iterate's.
+  std::ifstream points(dir + "/trajectory.csv");
+  std::string header, line, last;
+  std::getline(points, header);
+  while (std::getline(points, line)) last = line;
+  auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::stringstream ss(text);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> names = split(header);
+  const auto column = std::find(names.begin(), names.end(), "v.x [m/s]");
+  ASSERT_NE(column, names.end());
+  const double written = std::stod(split(last)[column - names.begin()]);
+  const double converged = solution.converged_trajectory->points().back().x[3];
+  const double failed = solution.trajectory->points().back().x[3];
+  EXPECT_NEAR(written, converged, 1e-12);
+  EXPECT_GT(std::abs(converged - failed), 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(

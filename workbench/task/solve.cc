@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "workbench/common/file_output.h"
-#include "workbench/guess/physics_guess.h"
 #include "workbench/common/input_error.h"
+#include "workbench/guess/physics_guess.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench {
@@ -270,6 +270,10 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       solution->z = last.x;
     }
     solution->stages.push_back(stage);
+    if (last.converged && solution->trajectory.has_value()) {
+      solution->converged_stage = static_cast<int>(solution->stages.size()) - 1;
+      solution->converged_trajectory = solution->trajectory;
+    }
     if (on_stage) on_stage(stage);
     solution->transcription = transcription;
     same_layout = transcription;
@@ -445,6 +449,48 @@ const char* StrategyName(ComplementarityStrategy s) {
 
 }  // namespace
 
+namespace {
+
+// trajectory.csv and dense.csv of one trajectory in `directory`.
+void WriteTrajectoryFiles(const DynamicsModel& model,
+                          const CollocationTrajectory& traj,
+                          const std::filesystem::path& directory,
+                          int samples_per_segment) {
+  std::string points = CsvLine(Header(model, true));
+  for (int s = 0; s < traj.segment_count(); ++s) {
+    const std::vector<int>& ids = traj.segment_points()[s];
+    for (size_t i = 0; i < ids.size(); ++i) {
+      // Shared knots appear once: as the start of their segment, and the
+      // final knot at the end of the last segment.
+      if (i + 1 == ids.size() && s + 1 < traj.segment_count()) continue;
+      const TrajectoryPoint& p = traj.points()[ids[i]];
+      std::vector<std::string> row;
+      AppendRow(model, p.time, p.x, p.xdot, p.u, p.lambda, &p.gamma, &row);
+      row.insert(row.begin() + 1, std::to_string(s));
+      row.insert(row.begin() + 1, p.is_knot ? "knot" : "collocation");
+      points += CsvLine(row);
+    }
+  }
+  WriteFileAtomically(directory / "trajectory.csv", points);
+  std::string dense = CsvLine(Header(model, false));
+  for (int s = 0; s < traj.segment_count(); ++s) {
+    const double t0 = traj.knot_times()[s];
+    const double t1 = traj.knot_times()[s + 1];
+    const int count = samples_per_segment + (s + 1 == traj.segment_count());
+    for (int k = 0; k < count; ++k) {
+      const double t = t0 + (t1 - t0) * k / samples_per_segment;
+      const TrajectorySample sample = traj.EvaluateOnSegment(s, t);
+      std::vector<std::string> row;
+      AppendRow(model, t, sample.x, sample.xdot, sample.u, sample.lambda,
+                nullptr, &row);
+      dense += CsvLine(row);
+    }
+  }
+  WriteFileAtomically(directory / "dense.csv", dense);
+}
+
+}  // namespace
+
 void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                    const std::string& directory, int samples_per_segment) {
   namespace fs = std::filesystem;
@@ -455,39 +501,28 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                     "cannot create the directory: " + error.message());
   }
   const DynamicsModel& model = *task.model;
-  if (solution.trajectory.has_value()) {
-    const CollocationTrajectory& traj = *solution.trajectory;
-    std::string points = CsvLine(Header(model, true));
-    for (int s = 0; s < traj.segment_count(); ++s) {
-      const std::vector<int>& ids = traj.segment_points()[s];
-      for (size_t i = 0; i < ids.size(); ++i) {
-        // Shared knots appear once: as the start of their segment, and the
-        // final knot at the end of the last segment.
-        if (i + 1 == ids.size() && s + 1 < traj.segment_count()) continue;
-        const TrajectoryPoint& p = traj.points()[ids[i]];
-        std::vector<std::string> row;
-        AppendRow(model, p.time, p.x, p.xdot, p.u, p.lambda, &p.gamma, &row);
-        row.insert(row.begin() + 1, std::to_string(s));
-        row.insert(row.begin() + 1, p.is_knot ? "knot" : "collocation");
-        points += CsvLine(row);
+  const int last_stage = static_cast<int>(solution.stages.size()) - 1;
+  const bool earlier_result = !solution.converged &&
+                              solution.converged_trajectory.has_value() &&
+                              solution.converged_stage < last_stage;
+  if (earlier_result) {
+    // The usable result is the last converged stage; the failed stage's
+    // iterate is kept beside it.
+    WriteTrajectoryFiles(model, *solution.converged_trajectory, directory,
+                         samples_per_segment);
+    if (solution.trajectory.has_value()) {
+      const fs::path failed = fs::path(directory) / "last_iterate";
+      fs::create_directories(failed, error);
+      if (error) {
+        ThrowInputError(failed.string(), 0, "--out",
+                        "cannot create the directory: " + error.message());
       }
+      WriteTrajectoryFiles(model, *solution.trajectory, failed,
+                           samples_per_segment);
     }
-    WriteFileAtomically(fs::path(directory) / "trajectory.csv", points);
-    std::string dense = CsvLine(Header(model, false));
-    for (int s = 0; s < traj.segment_count(); ++s) {
-      const double t0 = traj.knot_times()[s];
-      const double t1 = traj.knot_times()[s + 1];
-      const int count = samples_per_segment + (s + 1 == traj.segment_count());
-      for (int k = 0; k < count; ++k) {
-        const double t = t0 + (t1 - t0) * k / samples_per_segment;
-        const TrajectorySample sample = traj.EvaluateOnSegment(s, t);
-        std::vector<std::string> row;
-        AppendRow(model, t, sample.x, sample.xdot, sample.u, sample.lambda,
-                  nullptr, &row);
-        dense += CsvLine(row);
-      }
-    }
-    WriteFileAtomically(fs::path(directory) / "dense.csv", dense);
+  } else if (solution.trajectory.has_value()) {
+    WriteTrajectoryFiles(model, *solution.trajectory, directory,
+                         samples_per_segment);
   }
   nlohmann::json summary;
   summary["task"] = task.name;
@@ -500,6 +535,10 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["hessian"] = task.ipopt.exact_hessian ? "exact" : "limited-memory";
   summary["converged"] = solution.converged;
   summary["wall_time_s"] = solution.wall_time;
+  // Index into "stages" of the stage trajectory.csv holds (-1: none).
+  summary["result_stage"] = earlier_result || solution.converged
+                                ? solution.converged_stage
+                                : last_stage;
   int iterations = 0;
   double function_time = 0.0, linear_time = 0.0;
   nlohmann::json stages = nlohmann::json::array();

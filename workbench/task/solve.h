@@ -36,6 +36,10 @@ struct TaskSolution {
   std::optional<CollocationTrajectory> trajectory;
   bool converged = false;  // every stage optimal or acceptable
   double wall_time = 0.0;  // s, all stages
+  // The last stage that converged (index into `stages`, -1 if none) and its
+  // trajectory: what a failed homotopy step leaves usable.
+  int converged_stage = -1;
+  std::optional<CollocationTrajectory> converged_trajectory;
   // The physics-first guess's report (guess method "physics").
   std::optional<PhysicsGuessReport> physics_guess;
 };
@@ -92,7 +96,10 @@ TaskSolution SolveTaskOnMesh(
 
 // Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv
 // (the scheme's interpolant at `samples_per_segment` per segment) and
-// DIR/summary.json, each atomically. Creates DIR.
+// DIR/summary.json, each atomically. Creates DIR. When the last stage failed
+// after an earlier one converged, trajectory.csv and dense.csv hold that
+// converged stage (summary.json: "result_stage") and the failed stage's last
+// iterate goes to DIR/last_iterate/.
 void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                    const std::string& directory, int samples_per_segment = 10);
 
