@@ -76,3 +76,8 @@ workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc)
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)
 workbench_add_test(transcription_derivatives_test transcription/transcription_derivatives_test.cc)
+
+# Studies and error-threshold regression tests
+workbench_add_test(study_test studies/study_test.cc LIBS workbench_studies workbench_plots)
+add_dependencies(study_test workbench)
+workbench_add_test(error_threshold_test regression/error_threshold_test.cc LIBS workbench_integrators)

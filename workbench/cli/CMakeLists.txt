@@ -8,7 +8,8 @@ add_executable(workbench
   analyze_command.cc
   plot_command.cc
   refine_command.cc
+  study_command.cc
 )
 target_link_libraries(workbench PRIVATE workbench_task workbench_integrators
-  workbench_plots workbench_meshrefine
+  workbench_plots workbench_meshrefine workbench_studies
   Boost::program_options workbench_warnings)

@@ -19,6 +19,9 @@ int RunAnalyze(const std::string& program,
 int RunPlot(const std::string& program, const std::vector<std::string>& args);
 int RunRefine(const std::string& program,
               const std::vector<std::string>& args);
+int RunStudy(const std::string& program, const std::vector<std::string>& args);
+int RunStudyMerge(const std::string& program,
+                  const std::vector<std::string>& args);
 
 }  // namespace workbench::cli
 

@@ -38,6 +38,13 @@ const std::vector<Subcommand>& Subcommands() {
       {{"refine"},
        "refine a task's mesh until its collocation error meets a tolerance",
        workbench::cli::RunRefine},
+      // Before "study": the first entry whose words match wins.
+      {{"study", "merge"},
+       "join the study.csv tables of study shards",
+       workbench::cli::RunStudyMerge},
+      {{"study"},
+       "run a study file's grid of solves and tabulate their errors",
+       workbench::cli::RunStudy},
   };
   return subcommands;
 }
