@@ -4,11 +4,11 @@
 // differences at random points: the constraint Jacobian, the objective
 // gradient, and the Hessian of the Lagrangian.
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
@@ -36,7 +36,8 @@ void PrintTo(const Case& c, std::ostream* out) {
        << (c.slip ? " slip" : " stick") << (c.free_time ? " free-T" : "");
 }
 
-Eigen::MatrixXd Dense(const std::vector<int>& rows, const std::vector<int>& cols,
+Eigen::MatrixXd Dense(const std::vector<int>& rows,
+                      const std::vector<int>& cols,
                       const std::vector<double>& values, int m, int n,
                       bool symmetric) {
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, n);
@@ -66,8 +67,8 @@ TEST_P(TranscriptionDerivativesTest, MatchFiniteDifferences) {
   options.objective.control_weight = 0.5;
   options.objective.force_weight = 0.25;
   options.objective.control_rate_weight = 0.1;
-  options.perturbations = {Perturbation{multibody->bodies()[0].name,
-                                        {0.01, 0.02}, {-30.0, 5.0}, 0.0, 0.3}};
+  options.perturbations = {Perturbation{
+      multibody->bodies()[0].name, {0.01, 0.02}, {-30.0, 5.0}, 0.0, 0.3}};
   const Transcription transcription(model, options);
   const SparseNlp& nlp = transcription.nlp();
   const int n = nlp.num_variables();

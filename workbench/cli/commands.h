@@ -17,8 +17,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args);
 int RunAnalyze(const std::string& program,
                const std::vector<std::string>& args);
 int RunPlot(const std::string& program, const std::vector<std::string>& args);
-int RunRefine(const std::string& program,
-              const std::vector<std::string>& args);
+int RunRefine(const std::string& program, const std::vector<std::string>& args);
 int RunStudy(const std::string& program, const std::vector<std::string>& args);
 int RunStudyMerge(const std::string& program,
                   const std::vector<std::string>& args);

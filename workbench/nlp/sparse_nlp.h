@@ -97,9 +97,9 @@ class SparseNlp {
     int input_a, input_b, value_index;  // local inputs, H(a, b)
   };
   struct BlockStructure {
-    std::vector<int> nonlinear;  // local inputs, nonlinear first...
-    std::vector<int> linear;     // ...then the rest
-    std::vector<int> ordered;    // nonlinear, then linear
+    std::vector<int> nonlinear;             // local inputs, nonlinear first...
+    std::vector<int> linear;                // ...then the rest
+    std::vector<int> ordered;               // nonlinear, then linear
     std::vector<double> constant_jacobian;  // per entry, affine blocks only
     std::vector<JacobianEntry> jacobian;
     std::vector<HessianEntry> hessian;

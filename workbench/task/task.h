@@ -17,9 +17,9 @@ namespace workbench {
 
 // How the first solve of a task is initialized (thesis §4.5, §6.2.2.1).
 enum class GuessMethod {
-  kLinear,  // linear interpolation from the initial to the final state
-  kHold,    // the initial state held over the horizon
-  kFile,    // a trajectory CSV written by `workbench solve`
+  kLinear,   // linear interpolation from the initial to the final state
+  kHold,     // the initial state held over the horizon
+  kFile,     // a trajectory CSV written by `workbench solve`
   kPhysics,  // simulated on a compliant floor, then fitted to the mesh
              // (workbench/guess/physics_guess.h)
 };
@@ -30,7 +30,7 @@ struct GuessSpec {
   // (N m) and contact forces (units of the model's weight), seeded.
   double noise = 0.0;
   unsigned seed = 1;
-  std::string file;  // kFile: path of a trajectory.csv
+  std::string file;             // kFile: path of a trajectory.csv
   PhysicsGuessOptions physics;  // kPhysics
 };
 

@@ -845,9 +845,8 @@ class TaskFileParser : public toml_reader::Reader {
         }
       }
       if (const toml::node* v = fit.get("max_iterations")) {
-        physics->max_iterations = static_cast<int>(
-            Integer(*v, "guess.fit.max_iterations", 1, 100000,
-                    "Ceres iterations"));
+        physics->max_iterations = static_cast<int>(Integer(
+            *v, "guess.fit.max_iterations", 1, 100000, "Ceres iterations"));
       }
     }
   }
@@ -865,7 +864,8 @@ class TaskFileParser : public toml_reader::Reader {
           model_->multibody() == nullptr) {
         Fail(LineOf(*n), "guess.method",
              "expected a multibody model for \"physics\" (it simulates "
-             "contacts), got model '" + model_->name() + "'");
+             "contacts), got model '" +
+                 model_->name() + "'");
       }
     }
     ParsePhysicsGuess(*table, &guess->physics);
