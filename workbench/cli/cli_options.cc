@@ -3,7 +3,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {
 
@@ -63,6 +65,38 @@ std::vector<int> ParseKnots(const std::string& program,
     ThrowInputError(program, 0, "--knots", "expected at least one knot count");
   }
   return knots;
+}
+
+void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,
+                      const std::string& scheme, int degree,
+                      const std::string& knots, TaskSpec* task) {
+  if (vm.count("scheme")) {
+    if (FindScheme(scheme) == nullptr) {
+      std::string names;
+      for (const std::string& n : SchemeNames()) {
+        names += (names.empty() ? "" : ", ") + n;
+      }
+      ThrowInputError(
+          program, 0, "--scheme",
+          "unknown scheme '" + scheme + "', expected one of: " + names);
+    }
+    task->transcription.scheme = scheme;
+  }
+  if (vm.count("degree")) {
+    if (degree < 1 || degree > 9) {
+      ThrowInputError(
+          program, 0, "--degree",
+          "expected a Radau degree in 1..9, got " + std::to_string(degree));
+    }
+    task->transcription.degree = degree;
+  }
+  if (vm.count("knots")) task->knots = ParseKnots(program, knots);
+}
+
+void CheckFirstTranscription(const TaskSpec& task) {
+  TranscriptionOptions check = task.transcription;
+  check.knots = task.knots.front();
+  const Transcription probe(task.model, check);
 }
 
 }  // namespace workbench::cli

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "workbench/task/task.h"
+
 namespace workbench::cli {
 
 // Parses the arguments of a subcommand: the `visible` options (those --help
@@ -28,6 +30,18 @@ void PrintHelp(const std::string& text,
 // naming `program` and --knots otherwise.
 std::vector<int> ParseKnots(const std::string& program,
                             const std::string& text);
+
+// The mesh options solve and refine share: --scheme (a registry name),
+// --degree (Radau, 1..9) and --knots override the task where given in `vm`.
+// Throws InputError naming `program` and the option.
+void ApplyMeshOptions(const std::string& program,
+                      const boost::program_options::variables_map& vm,
+                      const std::string& scheme, int degree,
+                      const std::string& knots, TaskSpec* task);
+
+// Builds the task's first transcription, so that a bad mesh or box fails
+// with InputError (exit 2, nothing written) before any long solve.
+void CheckFirstTranscription(const TaskSpec& task);
 
 }  // namespace workbench::cli
 

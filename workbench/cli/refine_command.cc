@@ -113,23 +113,7 @@ int RunRefine(const std::string& program,
     ThrowInputError(program, 0, "TASK", "expected a task file or name");
   }
   TaskSpec task = LoadTask(task_name);
-  if (vm.count("scheme")) {
-    if (FindScheme(scheme) == nullptr) {
-      ThrowInputError(program, 0, "--scheme",
-                      "unknown scheme '" + scheme +
-                          "', expected one of: " + JoinNames(SchemeNames()));
-    }
-    task.transcription.scheme = scheme;
-  }
-  if (vm.count("degree")) {
-    if (degree < 1 || degree > 9) {
-      ThrowInputError(
-          program, 0, "--degree",
-          "expected a Radau degree in 1..9, got " + std::to_string(degree));
-    }
-    task.transcription.degree = degree;
-  }
-  if (vm.count("knots")) task.knots = ParseKnots(program, knots);
+  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
   if (vm.count("tol")) {
     if (!std::isfinite(tol) || !(tol > 0.0)) {
       ThrowInputError(program, 0, "--tol",
@@ -154,13 +138,7 @@ int RunRefine(const std::string& program,
     ThrowInputError(program, 0, key, "expected " + why);
   }
   if (out.empty()) out = "results/" + task.name + "_refined";
-  // Validate the first transcription before the (long) solves: a bad mesh
-  // fails here with exit code 2 and nothing written.
-  {
-    TranscriptionOptions check = task.transcription;
-    check.knots = task.knots.front();
-    Transcription probe(task.model, check);
-  }
+  CheckFirstTranscription(task);
 
   std::printf(
       "%s: refining to max relative eta <= %.3g with strategy %s, "

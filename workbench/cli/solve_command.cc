@@ -51,20 +51,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     ThrowInputError(program, 0, "TASK", "expected a task file or name");
   }
   TaskSpec task = LoadTask(task_name);
-  if (vm.count("scheme")) {
-    if (FindScheme(scheme) == nullptr) {
-      std::string names;
-      for (const std::string& n : SchemeNames()) {
-        names += (names.empty() ? "" : ", ") + n;
-      }
-      ThrowInputError(
-          program, 0, "--scheme",
-          "unknown scheme '" + scheme + "', expected one of: " + names);
-    }
-    task.transcription.scheme = scheme;
-  }
-  if (vm.count("degree")) task.transcription.degree = degree;
-  if (vm.count("knots")) task.knots = ParseKnots(program, knots);
+  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
   if (vm.count("strategy")) {
     if (strategy == "strict") {
       task.transcription.contact.strategy = ComplementarityStrategy::kStrict;
@@ -101,13 +88,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     task.ipopt.exact_hessian = hessian == "exact";
   }
   if (out.empty()) out = "results/" + task.name;
-  // Validate the transcription before the (long) solve: a bad mesh or box
-  // fails here with exit code 2 and nothing written.
-  {
-    TranscriptionOptions check = task.transcription;
-    check.knots = task.knots.front();
-    Transcription probe(task.model, check);
-  }
+  CheckFirstTranscription(task);
 
   auto report = [](const SolveStage& st) {
     std::printf(
