@@ -32,7 +32,9 @@ workbench_add_test(sparse_nlp_test nlp/sparse_nlp_test.cc)
 # Model file
 workbench_add_test(model_file_test model/model_file_test.cc)
 workbench_add_test(cli_errors_test cli/cli_errors_test.cc)
+workbench_add_test(solve_command_test cli/solve_command_test.cc)
 add_dependencies(cli_errors_test workbench)
+add_dependencies(solve_command_test workbench)
 
 # Collocation
 workbench_add_test(collocation_scheme_test collocation/collocation_scheme_test.cc)

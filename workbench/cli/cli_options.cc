@@ -1,5 +1,7 @@
 #include "workbench/cli/cli_options.h"
 
+#include <cmath>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -41,30 +43,55 @@ void PrintHelp(const std::string& text,
   std::cout << text << visible;
 }
 
-std::vector<int> ParseKnots(const std::string& program,
-                            const std::string& text) {
-  std::vector<int> knots;
+namespace {
+
+// Splits a comma-separated option value into finite numbers, each accepted
+// by `accept`; throws InputError naming `option` and `expected` otherwise.
+std::vector<double> ParseNumberList(const std::string& program,
+                                    const std::string& option,
+                                    const std::string& text,
+                                    const std::function<bool(double)>& accept,
+                                    const std::string& expected) {
+  std::vector<double> values;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     size_t used = 0;
-    int value = 0;
+    double value = 0.0;
     try {
-      value = std::stoi(item, &used);
+      value = std::stod(item, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || value < 2) {
-      ThrowInputError(
-          program, 0, "--knots",
-          "expected comma-separated knot counts >= 2, got '" + text + "'");
+    if (used == 0 || used != item.size() || !std::isfinite(value) ||
+        !accept(value)) {
+      ThrowInputError(program, 0, option,
+                      "expected " + expected + ", got '" + text + "'");
     }
-    knots.push_back(value);
+    values.push_back(value);
   }
-  if (knots.empty()) {
-    ThrowInputError(program, 0, "--knots", "expected at least one knot count");
+  if (values.empty()) {
+    ThrowInputError(program, 0, option, "expected at least one value");
   }
-  return knots;
+  return values;
+}
+
+}  // namespace
+
+std::vector<int> ParseKnots(const std::string& program,
+                            const std::string& text) {
+  const std::vector<double> values = ParseNumberList(
+      program, "--knots", text,
+      [](double v) { return v >= 2.0 && v <= 1e6 && v == std::floor(v); },
+      "comma-separated knot counts >= 2");
+  return std::vector<int>(values.begin(), values.end());
+}
+
+std::vector<double> ParseHomotopy(const std::string& program,
+                                  const std::string& text) {
+  return ParseNumberList(
+      program, "--homotopy", text, [](double v) { return v > 0.0; },
+      "comma-separated positive numbers");
 }
 
 void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,

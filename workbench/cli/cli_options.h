@@ -31,6 +31,11 @@ void PrintHelp(const std::string& text,
 std::vector<int> ParseKnots(const std::string& program,
                             const std::string& text);
 
+// "0.01,1e-4" -> {0.01, 1e-4}: a --homotopy value, each finite and > 0.
+// Throws InputError naming `program` and --homotopy otherwise.
+std::vector<double> ParseHomotopy(const std::string& program,
+                                  const std::string& text);
+
 // The mesh options solve and refine share: --scheme (a registry name),
 // --degree (Radau, 1..9) and --knots override the task where given in `vm`.
 // Throws InputError naming `program` and the option.

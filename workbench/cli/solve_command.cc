@@ -2,7 +2,9 @@
 // the trajectory (points and dense interpolant) and a summary.
 
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,19 +13,43 @@
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/task/result_reader.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
+#include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {
 namespace {
 
 namespace po = boost::program_options;
 
+// The warm start of --warm-start DIR: the result's trajectory, checked
+// against the task's model (same state, control and contact sizes).
+CollocationTrajectory ReadWarmStart(const std::string& program,
+                                    const std::string& directory,
+                                    const TaskSpec& task) {
+  const SolveResult result = ReadSolveResult(directory);
+  const CollocationTrajectory& warm = *result.trajectory;
+  const DynamicsModel& model = *task.model;
+  const TrajectoryPoint& first = warm.points().front();
+  const int contacts =
+      model.multibody() ? model.multibody()->contact_count() : 0;
+  if (result.task.model->name() != model.name() ||
+      first.x.size() != model.state_size() ||
+      first.u.size() != model.control_size() ||
+      first.lambda.size() != 2 * contacts) {
+    ThrowInputError(program, 0, "--warm-start",
+                    "expected a result of model '" + model.name() + "', got '" +
+                        result.task.model->name() + "' in " + directory);
+  }
+  return warm;
+}
+
 }  // namespace
 
 int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   po::options_description options("options");
-  std::string scheme, knots, strategy, form, hessian, out;
+  std::string scheme, knots, strategy, form, hessian, out, warm_start, homotopy;
   int degree = 0;
   options.add_options()("help,h", "show this help")(
       "scheme", po::value(&scheme),
@@ -35,6 +61,11 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "complementarity: strict | relaxed | penalty")(
       "form", po::value(&form), "dynamics: explicit | implicit")(
       "hessian", po::value(&hessian), "exact | limited-memory")(
+      "homotopy", po::value(&homotopy),
+      "complementarity homotopy values (overrides the task), e.g. 1e-4")(
+      "warm-start", po::value(&warm_start),
+      "result directory to start from (its interpolant on the task's last "
+      "mesh); runs only the last homotopy value, all of them if that fails")(
       "out", po::value(&out), "result directory (default results/<task>)");
   std::string task_name;
   const po::variables_map vm = ParseCommandLine(program, args, options, "task",
@@ -87,8 +118,13 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     }
     task.ipopt.exact_hessian = hessian == "exact";
   }
+  if (vm.count("homotopy")) task.homotopy = ParseHomotopy(program, homotopy);
   if (out.empty()) out = "results/" + task.name;
   CheckFirstTranscription(task);
+  std::optional<CollocationTrajectory> warm;
+  if (vm.count("warm-start")) {
+    warm = ReadWarmStart(program, warm_start, task);
+  }
 
   auto report = [](const SolveStage& st) {
     std::printf(
@@ -103,7 +139,21 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
         st.complementarity.friction, st.result.wall_time);
     std::fflush(stdout);
   };
-  const TaskSolution solution = SolveTask(task, report);
+  TaskSolution solution;
+  if (warm.has_value()) {
+    // The task's last knot count, on its mesh (uniform unless it sets one).
+    TranscriptionOptions last = task.transcription;
+    last.knots = task.knots.back();
+    const Transcription transcription(task.model, last);
+    TaskMesh mesh;
+    mesh.scheme = transcription.scheme().name();
+    mesh.fractions = transcription.mesh();
+    mesh.degrees = transcription.degrees();
+    solution = SolveTaskOnMesh(task, mesh, warm, HomotopyPlan::kLastStepThenAll,
+                               report);
+  } else {
+    solution = SolveTask(task, report);
+  }
   WriteSolution(task, solution, out);
   std::printf("%s: %s in %.2f s; results in %s\n", task.name.c_str(),
               solution.converged ? "converged" : "FAILED", solution.wall_time,
