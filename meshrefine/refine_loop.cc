@@ -368,16 +368,12 @@ void WriteRefinePass(const TaskSpec& task, const std::string& directory,
                      const RefinePass& pass, const TaskSolution& solution,
                      const std::vector<RefinePass>& passes) {
   namespace fs = std::filesystem;
-  // The summary names the pass's own scheme (hp may have changed it).
-  TaskSpec solved = task;
-  if (solution.transcription != nullptr) {
-    solved.transcription.scheme = solution.transcription->scheme().name();
-  }
+  // WriteSolution names the pass's own scheme (hp may have changed it).
   if (pass.converged) {
-    WriteSolution(solved, solution, directory);
+    WriteSolution(task, solution, directory);
   } else {
     WriteSolution(
-        solved, solution,
+        task, solution,
         (fs::path(directory) / ("failed_pass_" + std::to_string(pass.pass)))
             .string());
   }

@@ -55,7 +55,11 @@ PlotReport PlotDirectory(const fs::path& directory, const PlotOptions& options,
     figures = ResultFigures(result, options.figures, &notes);
   } else if (fs::is_regular_file(directory / "study.csv", error)) {
     const CsvTable table = CsvTable::Read(directory / "study.csv");
-    figures = StudyTableFigures(table, directory.filename().string());
+    // DIR/selected (a study's chosen columns) is titled by the study DIR.
+    const fs::path named = directory.filename() == "selected"
+                               ? directory.parent_path()
+                               : directory;
+    figures = StudyTableFigures(table, named.filename().string());
     if (figures.empty()) {
       notes.push_back(
           "study.csv has no numeric columns besides scheme, "

@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "plots/csv_table.h"
 #include "workbench/collocation/collocation_scheme.h"
@@ -739,12 +740,41 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
   return summary;
 }
 
+namespace {
+
+// A study table is a refinement study's when a case was refined.
+bool HasRefinedCases(const plots::CsvTable& table) {
+  if (!table.Has("refine")) return false;
+  for (const std::string& r : table.Text("refine")) {
+    if (r != "none") return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 fs::path FigureTableDirectory(const StudySpec& spec, const fs::path& out) {
   if (spec.figure_columns.empty()) return out;
   const plots::CsvTable table = plots::CsvTable::Read(out / "study.csv");
+  // What the figures group and filter by (plots/study_figures.h): the grid
+  // columns that name series and split figures per task, converged, and
+  // the NLP size on the x axis of a refinement study's figures.
   std::vector<std::string> wanted = {"scheme", "degree", "knots"};
-  wanted.insert(wanted.end(), spec.figure_columns.begin(),
-                spec.figure_columns.end());
+  for (const char* name : {"task", "strategy", "refine"}) {
+    if (table.Has(name)) wanted.push_back(name);
+  }
+  for (const std::string& name : table.NamesWithPrefix("override.")) {
+    wanted.push_back(name);
+  }
+  if (table.Has("converged")) wanted.push_back("converged");
+  if (HasRefinedCases(table) && table.Has("variables")) {
+    wanted.push_back("variables");
+  }
+  for (const std::string& name : spec.figure_columns) {
+    if (std::find(wanted.begin(), wanted.end(), name) == wanted.end()) {
+      wanted.push_back(name);
+    }
+  }
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> columns;
   for (const std::string& name : wanted) {
@@ -766,10 +796,67 @@ fs::path FigureTableDirectory(const StudySpec& spec, const fs::path& out) {
   return directory;
 }
 
+namespace {
+
+// Every entry under `root` by relative path: true for a directory, false
+// for anything else.
+std::map<fs::path, bool> TreeListing(const fs::path& root) {
+  std::map<fs::path, bool> listing;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(root)) {
+    listing[fs::relative(e.path(), root)] = e.is_directory();
+  }
+  return listing;
+}
+
+// True when both folders hold the same paths and byte-equal files.
+bool SameTree(const fs::path& a, const fs::path& b) {
+  const std::map<fs::path, bool> listing = TreeListing(a);
+  if (listing != TreeListing(b)) return false;
+  for (const auto& [relative, is_directory] : listing) {
+    if (is_directory) continue;
+    if (fs::file_size(a / relative) != fs::file_size(b / relative) ||
+        ReadText(a / relative) != ReadText(b / relative)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool SameFolder(const fs::path& a, const fs::path& b) {
+  std::error_code error;
+  return fs::equivalent(a, b, error) && !error;
+}
+
+// Copies `source` to `target` through <target>.tmp.<pid>, renamed when
+// complete, so a killed copy never leaves a partial folder under its name.
+void CopyFolderAtomically(const fs::path& source, const fs::path& target) {
+  const fs::path tmp =
+      target.parent_path() /
+      (target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  try {
+    fs::remove_all(tmp);
+    fs::copy(source, tmp, fs::copy_options::recursive);
+    fs::rename(tmp, target);
+  } catch (const fs::filesystem_error& e) {
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    throw std::runtime_error(source.string() + ": copying to " +
+                             target.string() + " failed (" + e.what() + ")");
+  }
+}
+
+}  // namespace
+
 int MergeStudies(const std::vector<fs::path>& directories,
                  const fs::path& out) {
+  struct MergedRow {
+    long index = 0;
+    std::string line;
+    std::string id;
+    const fs::path* directory = nullptr;
+  };
   std::string header;
-  std::vector<std::pair<long, std::string>> rows;
+  std::vector<MergedRow> rows;
   std::set<std::string> ids;
   for (const fs::path& dir : directories) {
     const fs::path file = dir / "study.csv";
@@ -793,13 +880,52 @@ int MergeStudies(const std::vector<fs::path>& directories,
             file.string(), static_cast<int>(r) + 2, "case",
             "each case in one folder only, '" + case_ids[r] + "' twice");
       }
-      rows.emplace_back(static_cast<long>(index[r]), lines[r + 1]);
+      rows.push_back(
+          {static_cast<long>(index[r]), lines[r + 1], case_ids[r], &dir});
     }
   }
-  std::sort(rows.begin(), rows.end());
+  // Every case folder is checked before anything is written: a source that
+  // is missing, or a different folder of the same id already in OUT, stops
+  // the merge with nothing changed.
+  std::vector<const MergedRow*> to_copy;
+  for (const MergedRow& row : rows) {
+    const fs::path source = *row.directory / "cases" / row.id;
+    if (!fs::is_directory(source)) {
+      ThrowInputError(source.string(), 0, "",
+                      "expected the case folder of row '" + row.id + "' of " +
+                          (*row.directory / "study.csv").string());
+    }
+    if (SameFolder(*row.directory, out)) continue;  // already in OUT
+    const fs::path target = out / "cases" / row.id;
+    if (fs::exists(target)) {
+      if (SameTree(source, target)) continue;  // from an earlier merge
+      ThrowInputError(target.string(), 0, "",
+                      "expected no case folder there, or one identical to " +
+                          source.string());
+    }
+    to_copy.push_back(&row);
+  }
+  fs::create_directories(out / "cases");
+  // Leftovers of a killed merge of these cases: never trusted, copied anew.
+  std::set<std::string> copied_ids;
+  for (const MergedRow* row : to_copy) copied_ids.insert(row->id);
+  for (const fs::directory_entry& e : fs::directory_iterator(out / "cases")) {
+    const std::string name = e.path().filename().string();
+    const size_t tmp = name.find(".tmp.");
+    if (tmp != std::string::npos && copied_ids.count(name.substr(0, tmp))) {
+      fs::remove_all(e.path());
+    }
+  }
+  for (const MergedRow* row : to_copy) {
+    CopyFolderAtomically(*row->directory / "cases" / row->id,
+                         out / "cases" / row->id);
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const MergedRow& a, const MergedRow& b) {
+              return std::tie(a.index, a.line) < std::tie(b.index, b.line);
+            });
   std::string text = header + "\n";
-  for (const auto& [index, line] : rows) text += line + "\n";
-  fs::create_directories(out);
+  for (const MergedRow& row : rows) text += row.line + "\n";
   WriteFileAtomically(out / "study.csv", text);
   return static_cast<int>(rows.size());
 }

@@ -76,8 +76,11 @@ std::vector<StudyCase> ShardCases(const std::vector<StudyCase>& cases,
 std::vector<std::string> StudyHeader(const StudySpec& spec);
 
 // The folder `workbench plot` should draw: OUT itself when every column is
-// wanted, else OUT/selected with a study.csv of the columns scheme, degree,
-// knots and spec.figure_columns (written atomically).
+// wanted, else OUT/selected with a study.csv (written atomically) of the
+// columns scheme, degree, knots, the columns the figures group and filter
+// by (task, strategy, refine, override.*, converged; variables when a case
+// was refined, the x axis of the error-versus-variables figures) and
+// spec.figure_columns.
 std::filesystem::path FigureTableDirectory(const StudySpec& spec,
                                            const std::filesystem::path& out);
 
@@ -104,7 +107,12 @@ struct RunSummary {
 RunSummary RunStudy(const StudySpec& spec, const RunOptions& options);
 
 // Joins the study.csv of several folders (same header, no case twice)
-// into OUT/study.csv, rows in grid order. Returns the row count.
+// into OUT/study.csv, rows in grid order, and copies each row's case folder
+// DIR/cases/<id> to OUT/cases/<id> (through <id>.tmp.<pid>, renamed when
+// complete). A folder OUT already holds is kept when OUT is that row's
+// input or the folder is identical (an earlier merge); otherwise, or when
+// a row's case folder is missing, throws InputError naming the folder,
+// before anything is written. Returns the row count.
 int MergeStudies(const std::vector<std::filesystem::path>& directories,
                  const std::filesystem::path& out);
 

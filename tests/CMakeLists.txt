@@ -64,6 +64,7 @@ workbench_add_test(kneeling_pose_test model/kneeling_pose_test.cc)
 
 # Plots
 workbench_add_test(plot_data_test plots/plot_data_test.cc LIBS workbench_plots)
+workbench_add_test(study_figures_test plots/study_figures_test.cc LIBS workbench_plots)
 workbench_add_test(plot_command_test plots/plot_command_test.cc)
 add_dependencies(plot_command_test workbench)
 

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -43,6 +44,25 @@ std::vector<std::vector<std::string>> TableWithoutTimes(const fs::path& file) {
     columns.push_back(column);
   }
   return columns;
+}
+
+// The names in DIR/cases (every entry, temporary ones included).
+std::set<std::string> CaseFolders(const fs::path& study) {
+  std::set<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(study / "cases")) {
+    names.insert(e.path().filename().string());
+  }
+  return names;
+}
+
+// The file names of a folder, recursively, relative to it.
+std::set<std::string> FileNames(const fs::path& folder) {
+  std::set<std::string> names;
+  for (const fs::directory_entry& e :
+       fs::recursive_directory_iterator(folder)) {
+    names.insert(fs::relative(e.path(), folder).string());
+  }
+  return names;
 }
 
 TEST(StudySpecTest, TinyStudyExpandsTheGridInOrder) {
@@ -88,7 +108,7 @@ TEST(StudySpecTest, ShippedStudiesLoad) {
       4u * 7u * 4u);
   EXPECT_EQ(LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/refinement.toml")
                 .cases.size(),
-            3u * 3u * 2u);
+            2u * 3u * 3u * 3u);  // tasks x schemes x knots x strategies
 }
 
 TEST(StudySpecTest, ShardsPartitionTheCases) {
@@ -143,6 +163,37 @@ TEST_F(StudyFileErrorTest, BadInputNamesFileLineAndKey) {
   EXPECT_NE(e.find("bad.toml:4: key 'figures'"), std::string::npos) << e;
 }
 
+using StudyFigureTableTest = testing::WorkbenchCommandTest;
+
+TEST_F(StudyFigureTableTest, RefinementTablesKeepTheVariablesAxis) {
+  // A hand-written refinement table (refine = hp): the selected table
+  // keeps variables, the x axis of the error-versus-variables figures,
+  // once, whether or not the study file lists it.
+  fs::create_directories(dir_ / "ref");
+  std::ofstream(dir_ / "ref" / "study.csv")
+      << "index,case,task,scheme,degree,knots,strategy,refine,status,"
+         "converged,max_eta.m [m],variables\n"
+         "0,a,pend,trapezoidal,0,6,task,hp,ok,true,1e-3,150\n"
+         "1,b,pend,trapezoidal,0,6,task,uniform,ok,false,nan,nan\n";
+  StudySpec spec;
+  for (const std::vector<std::string>& figures :
+       {std::vector<std::string>{"max_eta.m"},
+        std::vector<std::string>{"max_eta.m", "variables"}}) {
+    spec.figure_columns = figures;
+    const plots::CsvTable table = plots::CsvTable::Read(
+        FigureTableDirectory(spec, dir_ / "ref") / "study.csv");
+    std::vector<std::string> names;
+    for (const plots::ColumnName& c : table.columns()) names.push_back(c.name);
+    EXPECT_EQ(names, (std::vector<std::string>{
+                         "scheme", "degree", "knots", "task", "strategy",
+                         "refine", "converged", "variables", "max_eta.m"}));
+    EXPECT_EQ(table.Text("converged"),
+              (std::vector<std::string>{"true", "false"}));
+    EXPECT_EQ(table.Text("variables"),
+              (std::vector<std::string>{"150", "nan"}));
+  }
+}
+
 class StudyCommandTest : public testing::WorkbenchCommandTest {
  protected:
   testing::RunResult Study(const std::vector<std::string>& extra) {
@@ -193,16 +244,26 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
     EXPECT_TRUE(std::isnan(table.Numbers("max_eta.rad")[i]));  // no rad rows
   }
 
-  // The figure table keeps scheme, degree, knots and the chosen columns.
+  // The figure table keeps scheme, degree, knots, the columns the figures
+  // group and filter by (no refinement here: no variables) and the chosen
+  // columns.
   StudySpec spec = LoadStudy(kTiny);
   spec.figure_columns = {"max_eta.m", "solve_time"};
   const fs::path selected = FigureTableDirectory(spec, full);
   EXPECT_EQ(selected, full / "selected");
   const plots::CsvTable figure_table =
       plots::CsvTable::Read(selected / "study.csv");
-  ASSERT_EQ(figure_table.columns().size(), 5u);
+  std::vector<std::string> names;
+  for (const plots::ColumnName& c : figure_table.columns()) {
+    names.push_back(c.name);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "scheme", "degree", "knots", "task", "strategy",
+                       "refine", "override.guess.method", "converged",
+                       "max_eta.m", "solve_time"}));
   EXPECT_EQ(figure_table.Unit("max_eta.m"), "m");
   EXPECT_EQ(figure_table.Numbers("max_eta.m"), eta_m);
+  EXPECT_EQ(figure_table.Text("task"), task);
   spec.figure_columns.clear();
   EXPECT_EQ(FigureTableDirectory(spec, full), full);
 
@@ -217,11 +278,65 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(TableWithoutTimes(dir_ / "m" / "study.csv"),
             TableWithoutTimes(full / "study.csv"));
+  // The case folders arrive: the full run's ids, the same files, each
+  // shard's case.csv byte for byte, and the plans of the full run (the
+  // solves are deterministic).
+  const std::vector<std::string> ids = table.Text("case");
+  EXPECT_EQ(CaseFolders(dir_ / "m"),
+            (std::set<std::string>(ids.begin(), ids.end())));
+  EXPECT_EQ(CaseFolders(dir_ / "m"), CaseFolders(full));
+  for (const std::string& id : ids) {
+    const fs::path merged = dir_ / "m" / "cases" / id;
+    EXPECT_EQ(FileNames(merged), FileNames(full / "cases" / id)) << id;
+    const fs::path shard = fs::exists(dir_ / "s1" / "cases" / id)
+                               ? dir_ / "s1" / "cases" / id
+                               : dir_ / "s2" / "cases" / id;
+    EXPECT_EQ(ReadTextFile(merged / "case.csv"),
+              ReadTextFile(shard / "case.csv"))
+        << id;
+    EXPECT_EQ(ReadTextFile(merged / "trajectory.csv"),
+              ReadTextFile(full / "cases" / id / "trajectory.csv"))
+        << id;
+  }
+  // Merging again into the same folder keeps the identical folders; a
+  // folder that differs stops the merge, named, with nothing written.
+  r = Workbench({"study", "merge", (dir_ / "s1").string(),
+                 (dir_ / "s2").string(), "--out", (dir_ / "m").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string changed = dir_ / "m" / "cases" / ids[3];
+  std::ofstream(changed + "/case.csv", std::ios::app) << "edited\n";
+  fs::remove(dir_ / "m" / "study.csv");
+  r = Workbench({"study", "merge", (dir_ / "s1").string(),
+                 (dir_ / "s2").string(), "--out", (dir_ / "m").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(changed + ": expected no case folder there"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m" / "study.csv"));
+  // A study.csv without its case folders is refused, nothing written.
+  fs::create_directories(dir_ / "table_only");
+  fs::copy_file(dir_ / "s2" / "study.csv", dir_ / "table_only" / "study.csv");
+  r = Workbench({"study", "merge", (dir_ / "s1").string(),
+                 (dir_ / "table_only").string(), "--out",
+                 (dir_ / "m3").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir_ / "table_only" / "cases").string()),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m3"));
   // Merging a shard twice is rejected.
   r = Workbench({"study", "merge", (dir_ / "s1").string(),
                  (dir_ / "s1").string(), "--out", (dir_ / "m2").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("twice"), std::string::npos) << r.err;
+  // Merging into one of the shards completes it like the full run.
+  r = Workbench({"study", "merge", (dir_ / "s1").string(),
+                 (dir_ / "s2").string(), "--out", (dir_ / "s1").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(TableWithoutTimes(dir_ / "s1" / "study.csv"),
+            TableWithoutTimes(full / "study.csv"));
+  EXPECT_EQ(CaseFolders(dir_ / "s1"), CaseFolders(full));
 
   // Without --resume a folder with results is refused.
   r = Study({"--out", full.string()});

@@ -46,7 +46,8 @@ int RunStudy(const std::string& program, const std::vector<std::string>& args) {
     usage +=
         " merge DIR... --out DIR\n"
         "Runs every case of a study file (format: studies/tiny.toml) and "
-        "writes DIR/cases/<case>/ and DIR/study.csv.\n";
+        "writes DIR/cases/<case>/ and DIR/study.csv; merge joins the "
+        "study.csv and case folders of shards into DIR.\n";
     PrintHelp(usage, options);
     return kExitOk;
   }

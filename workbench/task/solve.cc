@@ -528,7 +528,10 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["task"] = task.name;
   summary["task_file"] = task.source;
   summary["model"] = task.model_name;
-  summary["scheme"] = task.transcription.scheme;
+  // The solved mesh's scheme (a refinement pass may differ from the task's).
+  summary["scheme"] = solution.transcription != nullptr
+                          ? solution.transcription->scheme().name()
+                          : task.transcription.scheme;
   summary["dynamics_form"] = FormName(task.transcription.form);
   summary["complementarity_strategy"] =
       StrategyName(task.transcription.contact.strategy);
