@@ -221,6 +221,23 @@ void WritePanel(const Panel& panel, int panel_index, const PanelBox& box,
     s << "set xtics " << Number(*panel.x_tic_step) << "\n";
   } else {
     s << "set xtics autofreq\n";
+    if (panel.log_x && x_range && x_range->first > 0.0) {
+      // gnuplot labels only powers of ten on log axes: an axis spanning
+      // less than a few decades also gets 2 and 5 times those.
+      const double lo = x_range->first, hi = x_range->second;
+      std::string extra;
+      if (hi / lo < 1e3) {
+        for (int e = static_cast<int>(std::floor(std::log10(lo)));
+             e <= static_cast<int>(std::ceil(std::log10(hi))); ++e) {
+          for (double m : {1.0, 2.0, 5.0}) {
+            const double v = m * std::pow(10.0, e);
+            if (v < lo || v > hi) continue;
+            extra += (extra.empty() ? "" : ", ") + Number(v);
+          }
+        }
+      }
+      if (!extra.empty()) s << "set xtics add (" << extra << ")\n";
+    }
   }
   if (panel.y_tics.empty()) {
     s << "set ytics autofreq\n";

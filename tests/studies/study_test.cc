@@ -105,10 +105,14 @@ TEST(StudySpecTest, ShippedStudiesLoad) {
   EXPECT_EQ(
       LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/scheme_comparison.toml")
           .cases.size(),
-      4u * 7u * 4u);
+      4u * 7u * 3u);
   EXPECT_EQ(LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/refinement.toml")
                 .cases.size(),
             2u * 3u * 3u * 3u);  // tasks x schemes x knots x strategies
+  EXPECT_EQ(
+      LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/guess_comparison.toml")
+          .cases.size(),
+      2u * 3u * 5u);  // tasks x guess methods x seeds
 }
 
 TEST(StudySpecTest, ShardsPartitionTheCases) {
