@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <map>
 #include <set>
 #include <tuple>
 #include <utility>
@@ -347,6 +349,59 @@ std::vector<KnotStudyRow> KnotStudyRows(const CsvTable& table,
   return rows;
 }
 
+namespace {
+
+// The literature column drawn beside a measured one: "thesis_Y [U]" for the
+// measured column whose name ends in Y and whose unit is U (solve_time and
+// thesis_time [s], objective and thesis_objective), as Table E.1 compares
+// them; nullptr when there is none. Units must match: thesis_max_eta
+// [m or rad] mixes rows and is drawn only on its own.
+const ColumnName* ReferenceFor(const CsvTable& table,
+                               const ColumnName& measured) {
+  const std::string prefix = "thesis_";
+  if (measured.name.rfind(prefix, 0) == 0) return nullptr;
+  for (const ColumnName& c : table.columns()) {
+    if (c.name.rfind(prefix, 0) != 0 || c.unit != measured.unit) continue;
+    const std::string tail = c.name.substr(prefix.size());
+    if (measured.name.size() >= tail.size() &&
+        measured.name.compare(measured.name.size() - tail.size(), tail.size(),
+                              tail) == 0) {
+      return &c;
+    }
+  }
+  return nullptr;
+}
+
+// Adds `reference` against the knot count (one point per distinct N) to
+// the first panel of `figure`.
+void AddReferenceSeries(const CsvTable& table, const ColumnName& reference,
+                        bool log_y, Figure* figure) {
+  Series series;
+  series.title = reference.name + " (literature)";
+  series.style = SeriesStyle::kLinesPoints;
+  series.color = "#000000";
+  series.dash = 2;
+  series.point_size = 0.9;
+  const std::vector<std::string> knots = table.Text("knots");
+  const std::vector<std::string> values = table.Text(reference.name);
+  std::map<double, double> by_knots;
+  for (size_t r = 0; r < knots.size(); ++r) {
+    const double n = std::strtod(knots[r].c_str(), nullptr);
+    const double v = std::strtod(values[r].c_str(), nullptr);
+    if (std::isfinite(n) && std::isfinite(v) && (!log_y || v > 0.0)) {
+      by_knots[n] = v;
+    }
+  }
+  if (by_knots.empty() || figure->panels.empty()) return;
+  for (const auto& [n, v] : by_knots) {
+    series.x.push_back(n);
+    series.y.push_back(v);
+  }
+  figure->panels.front().series.push_back(std::move(series));
+}
+
+}  // namespace
+
 std::vector<Figure> StudyTableFigures(const CsvTable& table,
                                       const std::string& study_name) {
   std::vector<Figure> figures;
@@ -401,12 +456,17 @@ std::vector<Figure> StudyTableFigures(const CsvTable& table,
         if (versus_variables) {
           figures.push_back(ErrorVersusVariablesFigure(
               members, c.name + "_vs_variables" + group.suffix, title, label));
-        } else if (c.unit == "s") {
+          continue;
+        }
+        if (c.unit == "s") {
           figures.push_back(SolveTimeVersusKnotsFigure(
               members, c.name + "_vs_knots" + group.suffix, title));
         } else {
           figures.push_back(ErrorVersusKnotsFigure(
               members, c.name + "_vs_knots" + group.suffix, title, label));
+        }
+        if (const ColumnName* reference = ReferenceFor(table, c)) {
+          AddReferenceSeries(table, *reference, c.unit != "s", &figures.back());
         }
       }
     }

@@ -212,5 +212,32 @@ TEST(StudyTableFiguresTest, UnconvergedCasesAreLeftOutOfEveryFigure) {
   }
 }
 
+// Table E.1's comparison: a literature column "thesis_Y [U]" is drawn on
+// the figure of the measured column ending in Y with the same unit, one
+// point per knot count; thesis_max_eta [m or rad] matches no single-unit
+// column and stays on its own figure.
+TEST(StudyTableFiguresTest, LiteratureColumnBesideTheMeasuredOne) {
+  const CsvTable table = CsvTable::Parse(
+      "index,task,scheme,degree,knots,strategy,refine,converged,"
+      "max_eta.m [m],solve_time [s],thesis_max_eta [m or rad],"
+      "thesis_time [s]\n"
+      "0,gait,trapezoidal,0,6,task,none,true,0.2,10,110,110\n"
+      "1,gait,trapezoidal,0,8,task,none,true,0.1,10,42,100\n",
+      "study.csv");
+  const std::vector<Figure> figures = StudyTableFigures(table, "e1");
+  const Panel& time = Named(figures, "solve_time_vs_knots").panels.at(0);
+  const Series* literature = nullptr;
+  for (const Series& s : time.series) {
+    if (s.title == "thesis_time (literature)") literature = &s;
+  }
+  ASSERT_NE(literature, nullptr);
+  EXPECT_EQ(literature->x, (std::vector<double>{6, 8}));
+  EXPECT_EQ(literature->y, (std::vector<double>{110, 100}));
+  for (const Series& s :
+       Named(figures, "max_eta.m_vs_knots").panels.at(0).series) {
+    EXPECT_EQ(s.title.find("literature"), std::string::npos) << s.title;
+  }
+}
+
 }  // namespace
 }  // namespace workbench::plots
