@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "meshrefine/refine_loop.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
@@ -145,12 +146,8 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     TranscriptionOptions last = task.transcription;
     last.knots = task.knots.back();
     const Transcription transcription(task.model, last);
-    TaskMesh mesh;
-    mesh.scheme = transcription.scheme().name();
-    mesh.fractions = transcription.mesh();
-    mesh.degrees = transcription.degrees();
-    solution = SolveTaskOnMesh(task, mesh, warm, HomotopyPlan::kLastStepThenAll,
-                               report);
+    solution = SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh,
+                               warm, HomotopyPlan::kLastStepThenAll, report);
   } else {
     solution = SolveTask(task, report);
   }
