@@ -74,6 +74,11 @@ upper = { y = 2.0 }
 lower = { x = 0.5 }                # m
 upper = { "v.x" = 3.0 }            # m/s
 
+[controls]                         # the box on the controls
+effort_scale = 1.5                 # times the model's effort limits
+lower = { knee_r = -60.0 }         # N m, after the scale
+upper = { hip_l = inf }
+
 [guess]
 method = "hold"                    # linear | hold | file
 noise = 0.01                       # standard deviation
@@ -189,6 +194,14 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_EQ(task.final.nominal, final_nominal);
   EXPECT_EQ(tr.final_lower, final_lower);
   EXPECT_EQ(tr.final_upper, final_upper);
+
+  // Controls hip_r, knee_r, ankle_r, hip_l, knee_l, ankle_l: Table 4.1's
+  // limits (100, 50, 100 N m) times 1.5, then the two entries.
+  Eigen::VectorXd u_upper(6), u_lower(6);
+  u_upper << 150.0, 75.0, 150.0, kInf, 75.0, 150.0;
+  u_lower << -150.0, -60.0, -150.0, -150.0, -75.0, -150.0;
+  EXPECT_EQ(tr.control_lower, u_lower);
+  EXPECT_EQ(tr.control_upper, u_upper);
 
   EXPECT_EQ(task.guess.method, GuessMethod::kHold);
   EXPECT_DOUBLE_EQ(task.guess.noise, 0.01);
@@ -383,6 +396,27 @@ upper = { y = 1.0 }
 
 // Relative paths: the model and the guess file from the task file's
 // directory first.
+// [controls] reaches the NLP: every point's control variables carry the
+// scaled effort limits (Table 4.1: hip 100, knee 50, ankle 100 N m).
+TEST(TaskFileTest, ControlBoxBoundsEveryControlVariable) {
+  const std::string text = std::string(kWalkerHeader) +
+                           "[mesh]\nknots = 3\n[controls]\neffort_scale = 2.0\n"
+                           "upper = { ankle_l = 120.0 }\n";
+  const TaskSpec task = ParseTask(text, "controls.toml");
+  TranscriptionOptions options = task.transcription;
+  options.knots = 3;
+  const Transcription tr(task.model, options);
+  Eigen::VectorXd lower(6), upper(6);
+  lower << -200.0, -100.0, -200.0, -200.0, -100.0, -200.0;
+  upper << 200.0, 100.0, 200.0, 200.0, 100.0, 120.0;
+  ASSERT_FALSE(tr.points().empty());
+  for (const auto& pt : tr.points()) {
+    ASSERT_GE(pt.u, 0);
+    EXPECT_EQ(tr.nlp().variable_lower().segment(pt.u, 6), lower);
+    EXPECT_EQ(tr.nlp().variable_upper().segment(pt.u, 6), upper);
+  }
+}
+
 TEST(TaskFileTest, PathsRelativeToTheTaskFile) {
   const fs::path dir = fs::temp_directory_path() /
                        ("task_file_test_" + std::to_string(::getpid()));
@@ -529,6 +563,19 @@ const std::vector<BadCase>& BadCases() {
       {"FixedPositionOutsideLimits",
        Walker("[final]\npose = \"standing\"\nq = { knee_r = 0.5 }\n"), 7,
        "final.q.knee_r", "limits"},
+      {"UnknownControl", Walker("[controls]\nupper = { knee = 60.0 }\n"), 6,
+       "controls.upper.knee", "hip_r"},
+      {"ControlLowerAboveUpper",
+       Walker(
+           "[controls]\nlower = { knee_r = 10.0 }\nupper = { knee_r = 5.0 }\n"),
+       7, "controls.upper.knee_r", "lower <= upper"},
+      {"ControlUpperMinusInfinity",
+       Walker("[controls]\nupper = { knee_r = -inf }\n"), 6,
+       "controls.upper.knee_r", "above -inf"},
+      {"EffortScaleNotPositive", Walker("[controls]\neffort_scale = 0.0\n"), 6,
+       "controls.effort_scale", "positive"},
+      {"ControlNaN", Walker("[controls]\nlower = { hip_l = nan }\n"), 6,
+       "controls.lower.hip_l"},
       {"UnknownGuessMethod", Pendulum("[guess]\nmethod = \"random\"\n"), 6,
        "guess.method", "linear"},
       {"FileGuessWithoutFile", Pendulum("[guess]\nmethod = \"file\"\n"), 5,

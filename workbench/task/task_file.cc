@@ -62,6 +62,12 @@
 //   upper = { p = "1/9", "v.p" = 2 } #   entries as in [initial] lower/upper;
 //                                    #   inf allowed; others the model's
 //
+//   [controls]                       # the box on every control u
+//   effort_scale = 2.0               # > 0, multiplies the model's effort
+//                                    #   limits (actuator sizing studies)
+//   lower = { hip_r = -150.0 }       # per actuated coordinate (N m or N),
+//   upper = { hip_r = 150.0 }        #   after the scale; inf allowed
+//
 //   [guess]
 //   method = "linear"                # linear | hold | file
 //   noise = 0.01                     # standard deviation, >= 0
@@ -175,8 +181,8 @@ class TaskFileParser : public toml_reader::Reader {
     spec.source = source();
     CheckKeys(root, "", 1,
               {"name", "description", "model", "horizon", "mesh", "contact",
-               "objective", "initial", "final", "bounds", "guess", "ipopt",
-               "refine", "perturbation"});
+               "objective", "initial", "final", "bounds", "controls", "guess",
+               "ipopt", "refine", "perturbation"});
     spec.name = RequireString(root, "name", "", 1, "the task name");
     if (const toml::node* n = root.get("description")) {
       spec.description = String(*n, "description", "a description");
@@ -201,6 +207,7 @@ class TaskFileParser : public toml_reader::Reader {
     tr.final_lower = spec.final.lower;
     tr.final_upper = spec.final.upper;
     ParseBounds(Section(root, "bounds"), spec, &tr);
+    ParseControls(Section(root, "controls"), &tr);
     ParseGuess(Section(root, "guess"), &spec.guess);
     ParseIpopt(Section(root, "ipopt"), &spec.ipopt);
     ParseRefine(Section(root, "refine"), &spec.refine);
@@ -991,6 +998,19 @@ class TaskFileParser : public toml_reader::Reader {
     for (const Entry& e : entries) ipopt->options.emplace_back(e.name, e.value);
   }
 
+  // One side of a box entry: a number, not the infinity of the other side.
+  double SideBound(const toml::node& value, const std::string& key, int line,
+                   const Quantity& quantity, bool is_lower) const {
+    const double bound = Real(value, key, quantity);
+    if (is_lower ? bound == kInfinity : bound == -kInfinity) {
+      Fail(line, key,
+           std::string("expected a ") +
+               (is_lower ? "lower bound below inf" : "upper bound above -inf") +
+               ", got " + FormatValue(bound));
+    }
+    return bound;
+  }
+
   // [bounds]: path bounds on the state, starting from the model's limits.
   // Each side must leave the model's range and the initial and final boxes
   // a non-empty intersection.
@@ -1010,21 +1030,14 @@ class TaskFileParser : public toml_reader::Reader {
       const std::string path = std::string("bounds.") + side;
       const toml::table& values =
           Table(*node, path, "{ NAME = bound, \"v.NAME\" = bound, ... }");
-      ForEachStateEntry(
-          values, path,
-          [&](int i, const toml::node& value, const std::string& key,
-              int line) {
-            const double bound = Real(value, key, StateQuantity(i, true));
-            if (is_lower ? bound == kInfinity : bound == -kInfinity) {
-              Fail(line, key,
-                   std::string("expected a ") +
-                       (is_lower ? "lower bound below inf"
-                                 : "upper bound above -inf") +
-                       ", got " + FormatValue(bound));
-            }
-            (is_lower ? lower : upper)[i] = bound;
-            origin[i] = {line, key};
-          });
+      ForEachStateEntry(values, path,
+                        [&](int i, const toml::node& value,
+                            const std::string& key, int line) {
+                          (is_lower ? lower : upper)[i] =
+                              SideBound(value, key, line,
+                                        StateQuantity(i, true), is_lower);
+                          origin[i] = {line, key};
+                        });
     }
     for (int i = 0; i < n; ++i) {
       const std::string unit(StateQuantity(i, true).unit);
@@ -1053,6 +1066,61 @@ class TaskFileParser : public toml_reader::Reader {
     }
     tr->state_lower = lower.cwiseMax(model_lower);
     tr->state_upper = upper.cwiseMin(model_upper);
+  }
+
+  // [controls]: the box on the controls, from the model's effort limits
+  // times effort_scale, then per-coordinate lower/upper.
+  void ParseControls(const toml::table* table, TranscriptionOptions* tr) const {
+    if (table == nullptr) return;
+    CheckKeys(*table, "controls", LineOf(*table),
+              {"effort_scale", "lower", "upper"});
+    const std::vector<std::string> names = model_->ControlNames();
+    const std::vector<std::string> units = model_->ControlUnits();
+    Eigen::VectorXd lower = model_->ControlLower();
+    Eigen::VectorXd upper = model_->ControlUpper();
+    std::vector<Origin> origin(names.size(),
+                               Origin{LineOf(*table), "controls"});
+    if (const toml::node* n = table->get("effort_scale")) {
+      const double scale =
+          Positive(*n, "controls.effort_scale", "times the effort limits");
+      lower *= scale;  // inf stays inf
+      upper *= scale;
+      for (Origin& o : origin) o = {LineOf(*n), "controls.effort_scale"};
+    }
+    for (const char* side : {"lower", "upper"}) {
+      const toml::node* node = table->get(side);
+      if (node == nullptr) continue;
+      const bool is_lower = side[0] == 'l';
+      const std::string path = std::string("controls.") + side;
+      const toml::table& values = Table(*node, path, "{ NAME = bound, ... }");
+      for (auto&& [name, value] : values) {
+        const std::string entry(name.str());
+        const std::string key = path + "." + entry;
+        const int line = KeyLine(name, value);
+        const auto it = std::find(names.begin(), names.end(), "u." + entry);
+        if (it == names.end()) {
+          std::vector<std::string> known;
+          for (const std::string& c : names) known.push_back(c.substr(2));
+          Fail(line, key,
+               "unknown control '" + entry + "' of model '" + model_->name() +
+                   "', expected one of: " + JoinOrNone(known));
+        }
+        const int i = static_cast<int>(it - names.begin());
+        (is_lower ? lower : upper)[i] =
+            SideBound(value, key, line, {units[i], false, true}, is_lower);
+        origin[i] = {line, key};
+      }
+    }
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (lower[i] > upper[i]) {
+        Fail(origin[i].line, origin[i].key,
+             "expected lower <= upper for '" + names[i] + "', got lower " +
+                 FormatValue(lower[i]) + " > upper " + FormatValue(upper[i]) +
+                 " " + units[i]);
+      }
+    }
+    tr->control_lower = lower;
+    tr->control_upper = upper;
   }
 
   // [refine]: settings of `workbench refine`. The strategy names are those
