@@ -113,6 +113,13 @@ TEST(StudySpecTest, ShippedStudiesLoad) {
       LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/guess_comparison.toml")
           .cases.size(),
       2u * 3u * 5u);  // tasks x guess methods x seeds
+  EXPECT_EQ(LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/thesis_accuracy.toml")
+                .cases.size(),
+            3u * 7u);  // tasks x schemes, 60 knots
+  const StudySpec gait =
+      LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/thesis_accuracy_gait.toml");
+  ASSERT_EQ(gait.cases.size(), 7u);
+  EXPECT_EQ(gait.cases[0].knots, 49);  // Table 4.2
 }
 
 TEST(StudySpecTest, ShardsPartitionTheCases) {
