@@ -120,6 +120,10 @@ TEST(StudySpecTest, ShippedStudiesLoad) {
       LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/thesis_accuracy_gait.toml");
   ASSERT_EQ(gait.cases.size(), 7u);
   EXPECT_EQ(gait.cases[0].knots, 49);  // Table 4.2
+  EXPECT_EQ(
+      LoadStudy(WORKBENCH_TEST_SOURCE_DIR "/studies/getting_up_torque.toml")
+          .cases.size(),
+      5u);  // torque scales
 }
 
 TEST(StudySpecTest, ShardsPartitionTheCases) {
