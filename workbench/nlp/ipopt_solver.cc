@@ -195,10 +195,11 @@ class NlpAdapter : public Ipopt::TNLP {
     if (ip_data != nullptr) {
       Ipopt::TimingStatistics& timing =
           const_cast<Ipopt::IpoptData*>(ip_data)->TimingStats();
+      // The augmented-system solves as a whole: Ipopt 3.11's MUMPS
+      // interface factorizes inside them, so its LinearSystemFactorization
+      // timer stays at zero.
       result_->linear_solver_time =
-          timing.LinearSystemSymbolicFactorization().TotalWallclockTime() +
-          timing.LinearSystemFactorization().TotalWallclockTime() +
-          timing.LinearSystemBackSolve().TotalWallclockTime();
+          timing.StdAugSystemSolverMultiSolve().TotalWallclockTime();
     }
   }
 

@@ -40,7 +40,8 @@ struct IpoptResult {
   double dual_infeasibility = 0.0;
   Eigen::VectorXd x, z_lower, z_upper, multipliers;
   // Wall-clock seconds: whole solve, in our callbacks (value + derivative
-  // evaluation), and in the linear solver (factorization + back-solves).
+  // evaluation), and in the linear solver (Ipopt's augmented-system
+  // solves: MUMPS's analysis, factorizations and back-solves).
   double wall_time = 0.0;
   double function_time = 0.0;
   double linear_solver_time = 0.0;
