@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Benchmark: the four thesis tasks with the workbench's default settings and
 with the thesis's setting (1st-order trapezoidal, explicit dynamics, strict
-complementarity, limited-memory quasi-Newton Hessian).
+complementarity, limited-memory quasi-Newton Hessian, Table 4.1's torque
+limits: the shipped getting-up task raises them 1.5 times).
 
 Prints, per task and setting: median wall time and median process CPU time
 over the runs (s; CPU time is the steadier figure on a shared machine),
@@ -24,7 +25,8 @@ import tempfile
 SETTINGS = {
     "default": [],
     "thesis": ["--scheme", "trapezoidal", "--form", "explicit",
-               "--strategy", "strict", "--hessian", "limited-memory"],
+               "--strategy", "strict", "--hessian", "limited-memory",
+               "--effort-scale", "1"],
 }
 
 THESIS_MINUTES = {"gait": 38, "perturbation": 14, "falling": 83,

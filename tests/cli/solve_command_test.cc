@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "tests/support/command_runner.h"
@@ -84,6 +87,55 @@ TEST_F(SolveCommandTest, HomotopyErrors) {
     ExpectInputError(Workbench({"solve", "pendulum_swing_up", "--homotopy", bad,
                                 "--out", out.string()}),
                      "--homotopy", out);
+  }
+}
+
+// --effort-scale replaces the control box by the model's effort limits
+// times the scale: the pendulum (limit 10 N m, unbounded optimum peaking at
+// 3.4 N m on 11 knots) at 0.32 keeps |u| <= 3.2 N m at a higher cost
+// (at 0.3 the 2 s swing-up is infeasible).
+TEST_F(SolveCommandTest, EffortScaleBoundsTheControls) {
+  const fs::path free = dir_ / "free", tight = dir_ / "tight";
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
+                       free.string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11",
+                       "--effort-scale", "0.32", "--out", tight.string()})
+                .exit_code,
+            0);
+  auto max_abs_control = [](const fs::path& result) {
+    std::istringstream csv(ReadTextFile(result / "trajectory.csv"));
+    std::string line, cell;
+    std::getline(csv, line);
+    std::istringstream header(line);
+    int column = -1;
+    for (int c = 0; std::getline(header, cell, ','); ++c) {
+      if (cell == "u.theta [N m]") column = c;
+    }
+    EXPECT_GE(column, 0);
+    double peak = 0.0;
+    while (std::getline(csv, line)) {
+      std::istringstream row(line);
+      for (int c = 0; std::getline(row, cell, ','); ++c) {
+        if (c == column) peak = std::max(peak, std::abs(std::stod(cell)));
+      }
+    }
+    return peak;
+  };
+  const double free_peak = max_abs_control(free);
+  EXPECT_GT(free_peak, 3.3);  // N m: the box at 3.2 N m binds
+  EXPECT_LE(max_abs_control(tight), 3.2 + 1e-6);
+  EXPECT_GT(Summary(tight)["objective"].get<double>(),
+            Summary(free)["objective"].get<double>());
+}
+
+TEST_F(SolveCommandTest, EffortScaleErrors) {
+  const fs::path out = dir_ / "out";
+  for (const char* bad : {"", "0", "-1", "x", "1,2", "inf"}) {
+    ExpectInputError(Workbench({"solve", "pendulum_swing_up", "--effort-scale",
+                                bad, "--out", out.string()}),
+                     "--effort-scale", out);
   }
 }
 

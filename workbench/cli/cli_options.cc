@@ -94,6 +94,17 @@ std::vector<double> ParseHomotopy(const std::string& program,
       "comma-separated positive numbers");
 }
 
+double ParseEffortScale(const std::string& program, const std::string& text) {
+  const std::vector<double> values = ParseNumberList(
+      program, "--effort-scale", text, [](double v) { return v > 0.0; },
+      "one positive number");
+  if (values.size() != 1) {
+    ThrowInputError(program, 0, "--effort-scale",
+                    "expected one positive number, got '" + text + "'");
+  }
+  return values[0];
+}
+
 void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,
                       const std::string& scheme, int degree,
                       const std::string& knots, TaskSpec* task) {

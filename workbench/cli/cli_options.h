@@ -36,6 +36,10 @@ std::vector<int> ParseKnots(const std::string& program,
 std::vector<double> ParseHomotopy(const std::string& program,
                                   const std::string& text);
 
+// "1.5" -> 1.5: an --effort-scale value, finite and > 0. Throws InputError
+// naming `program` and --effort-scale otherwise.
+double ParseEffortScale(const std::string& program, const std::string& text);
+
 // The mesh options solve and refine share: --scheme (a registry name),
 // --degree (Radau, 1..9) and --knots override the task where given in `vm`.
 // Throws InputError naming `program` and the option.

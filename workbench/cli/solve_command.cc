@@ -50,7 +50,8 @@ CollocationTrajectory ReadWarmStart(const std::string& program,
 
 int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   po::options_description options("options");
-  std::string scheme, knots, strategy, form, hessian, out, warm_start, homotopy;
+  std::string scheme, knots, strategy, form, hessian, out, warm_start, homotopy,
+      effort_scale;
   int degree = 0;
   options.add_options()("help,h", "show this help")(
       "scheme", po::value(&scheme),
@@ -64,6 +65,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "hessian", po::value(&hessian), "exact | limited-memory")(
       "homotopy", po::value(&homotopy),
       "complementarity homotopy values (overrides the task), e.g. 1e-4")(
+      "effort-scale", po::value(&effort_scale),
+      "control box = the model's effort limits times this (replaces the "
+      "task's [controls]), e.g. 1 for the model's own")(
       "warm-start", po::value(&warm_start),
       "result directory to start from (its interpolant on the task's last "
       "mesh); runs only the last homotopy value, all of them if that fails")(
@@ -120,6 +124,11 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     task.ipopt.exact_hessian = hessian == "exact";
   }
   if (vm.count("homotopy")) task.homotopy = ParseHomotopy(program, homotopy);
+  if (vm.count("effort-scale")) {
+    const double scale = ParseEffortScale(program, effort_scale);
+    task.transcription.control_lower = task.model->ControlLower() * scale;
+    task.transcription.control_upper = task.model->ControlUpper() * scale;
+  }
   if (out.empty()) out = "results/" + task.name;
   CheckFirstTranscription(task);
   std::optional<CollocationTrajectory> warm;
