@@ -3,7 +3,9 @@
 
 // The error-driven refinement loop (thesis §6.2.2.3; Betts 2010 §4.7.4):
 //
-//   pass 0: SolveTask (the task's knot stages and homotopy, as `solve`);
+//   pass 0: SolveTask (the task's knot stages and homotopy, as `solve`),
+//     or a caller's solve (RefineCallbacks::solve_initial; `workbench
+//     refine --warm-start DIR` solves the task's mesh from a result);
 //   pass n: measure e_k per segment (refinement_strategy.h) on the last
 //     converged pass; stop when max_k e_k <= tol; else the strategy's next
 //     mesh, solved by SolveTaskOnMesh warm-started from that pass's

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,6 +82,79 @@ TEST_F(RefineCommandTest, TaskFileRefineSectionSetsTheDefaults) {
   const std::vector<std::string> rows = Lines(out / "refinement.csv");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[2].rfind("1,uniform,trapezoidal,11,10,", 0), 0u) << rows[2];
+}
+
+// The column `name` of the data rows of a CSV whose first row names them.
+std::vector<std::string> Column(const std::vector<std::string>& rows,
+                                const std::string& name) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> header = split(rows.at(0));
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  std::vector<std::string> column;
+  for (size_t r = 1; r < rows.size() && it != header.end(); ++r) {
+    column.push_back(split(rows[r]).at(it - header.begin()));
+  }
+  return column;
+}
+
+// --warm-start DIR: pass 0 starts from a converged result on the same mesh
+// instead of the task's guess, so it needs fewer Ipopt iterations than the
+// cold pass 0 of the same refinement, and the passes after it see the same
+// mesh and error (the same optimum, to Ipopt's tolerance).
+TEST_F(RefineCommandTest, WarmStartFromAResultShortensPassZero) {
+  const fs::path solved = dir_ / "solved";
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
+                       solved.string()})
+                .exit_code,
+            0);
+  const std::vector<std::string> common = {
+      "refine",     "pendulum_swing_up", "--knots", "11",           "--tol",
+      "1e-3",       "--strategy",        "h",       "--max-passes", "2",
+      "--no-replay"};
+  std::vector<std::string> cold_args = common, warm_args = common;
+  cold_args.insert(cold_args.end(), {"--out", (dir_ / "cold").string()});
+  warm_args.insert(warm_args.end(), {"--warm-start", solved.string(), "--out",
+                                     (dir_ / "warm").string()});
+  const RunResult cold = Workbench(cold_args);
+  const RunResult warm = Workbench(warm_args);
+  ASSERT_NE(cold.exit_code, 2) << cold.err;
+  ASSERT_NE(warm.exit_code, 2) << warm.err;
+  const std::vector<std::string> cold_rows =
+      Lines(dir_ / "cold" / "refinement.csv");
+  const std::vector<std::string> warm_rows =
+      Lines(dir_ / "warm" / "refinement.csv");
+  ASSERT_EQ(cold_rows.size(), 3u);
+  ASSERT_EQ(warm_rows.size(), 3u);
+  const std::vector<std::string> cold_its = Column(cold_rows, "iterations");
+  const std::vector<std::string> warm_its = Column(warm_rows, "iterations");
+  EXPECT_LT(std::stoi(warm_its[0]), std::stoi(cold_its[0]));
+  EXPECT_EQ(Column(warm_rows, "knots"), Column(cold_rows, "knots"));
+  const std::vector<std::string> cold_eta =
+      Column(cold_rows, "max_relative_eta [-]");
+  const std::vector<std::string> warm_eta =
+      Column(warm_rows, "max_relative_eta [-]");
+  EXPECT_NEAR(std::stod(warm_eta[0]), std::stod(cold_eta[0]),
+              1e-3 * std::stod(cold_eta[0]));
+
+  // A result of another model is an input error naming the flag.
+  const fs::path block = dir_ / "block";
+  ASSERT_EQ(Workbench({"solve", "block_move", "--knots", "5", "--out",
+                       block.string()})
+                .exit_code,
+            0);
+  const fs::path out = dir_ / "bad";
+  const RunResult bad =
+      Workbench({"refine", "pendulum_swing_up", "--warm-start", block.string(),
+                 "--out", out.string()});
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("--warm-start"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(RefineCommandTest, BadInputWritesNothing) {

@@ -5,8 +5,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "meshrefine/refine_loop.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/task/result_reader.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {
@@ -135,6 +137,37 @@ void CheckFirstTranscription(const TaskSpec& task) {
   TranscriptionOptions check = task.transcription;
   check.knots = task.knots.front();
   const Transcription probe(task.model, check);
+}
+
+CollocationTrajectory ReadWarmStart(const std::string& program,
+                                    const std::string& flag,
+                                    const std::string& directory,
+                                    const TaskSpec& task) {
+  const SolveResult result = ReadSolveResult(directory);
+  const CollocationTrajectory& warm = *result.trajectory;
+  const DynamicsModel& model = *task.model;
+  const TrajectoryPoint& first = warm.points().front();
+  const int contacts =
+      model.multibody() ? model.multibody()->contact_count() : 0;
+  if (result.task.model->name() != model.name() ||
+      first.x.size() != model.state_size() ||
+      first.u.size() != model.control_size() ||
+      first.lambda.size() != 2 * contacts) {
+    ThrowInputError(program, 0, flag,
+                    "expected a result of model '" + model.name() + "', got '" +
+                        result.task.model->name() + "' in " + directory);
+  }
+  return warm;
+}
+
+TaskSolution SolveFromWarmStart(
+    const TaskSpec& task, const CollocationTrajectory& warm,
+    const std::function<void(const SolveStage&)>& on_stage) {
+  TranscriptionOptions last = task.transcription;
+  last.knots = task.knots.back();
+  const Transcription transcription(task.model, last);
+  return SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh, warm,
+                         HomotopyPlan::kLastStepThenAll, on_stage);
 }
 
 }  // namespace workbench::cli

@@ -2,10 +2,13 @@
 #define WORKBENCH_CLI_CLI_OPTIONS_H_
 
 #include <boost/program_options.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "workbench/task/solve.h"
 #include "workbench/task/task.h"
+#include "workbench/transcription/trajectory.h"
 
 namespace workbench::cli {
 
@@ -51,6 +54,21 @@ void ApplyMeshOptions(const std::string& program,
 // Builds the task's first transcription, so that a bad mesh or box fails
 // with InputError (exit 2, nothing written) before any long solve.
 void CheckFirstTranscription(const TaskSpec& task);
+
+// The trajectory of the result in `directory` (a `solve` or `refine`
+// output), checked against the task's model (same name, state, control and
+// contact sizes). Throws InputError naming `program` and `flag` otherwise.
+CollocationTrajectory ReadWarmStart(const std::string& program,
+                                    const std::string& flag,
+                                    const std::string& directory,
+                                    const TaskSpec& task);
+
+// Solves the task on its last knot count's mesh (uniform unless the task
+// sets one) warm-started from `warm` (HomotopyPlan::kLastStepThenAll: the
+// last homotopy value first, the whole homotopy if that fails).
+TaskSolution SolveFromWarmStart(
+    const TaskSpec& task, const CollocationTrajectory& warm,
+    const std::function<void(const SolveStage&)>& on_stage);
 
 }  // namespace workbench::cli
 

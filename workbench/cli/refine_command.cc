@@ -7,6 +7,7 @@
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -75,7 +76,7 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 int RunRefine(const std::string& program,
               const std::vector<std::string>& args) {
   po::options_description options("options");
-  std::string strategy, scheme, knots, out;
+  std::string strategy, scheme, knots, out, warm_start;
   double tol = 0.0, max_time = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
   options.add_options()("help,h", "show this help")(
@@ -94,14 +95,18 @@ int RunRefine(const std::string& program,
       "scheme", po::value(&scheme), "initial collocation scheme")(
       "degree", po::value(&degree), "initial Radau degree 1..9")(
       "knots", po::value(&knots), "knot counts of the first solve, e.g. 4,49")(
-      "out", po::value(&out),
-      "result directory (default results/<task>_refined)");
+      "warm-start", po::value(&warm_start),
+      "pass 0 from this result (a solve or refine output of the same "
+      "model): the task's last mesh warm-started from it, last homotopy "
+      "value first")("out", po::value(&out),
+                     "result directory (default results/<task>_refined)");
   std::string task_name;
   const po::variables_map vm = ParseCommandLine(program, args, options, "task",
                                                 po::value(&task_name), "");
   if (vm.count("help")) {
     PrintHelp("usage: " + program +
-                  " TASK [--tol T] [--strategy S] [--max-passes N] [options]\n"
+                  " TASK [--tol T] [--strategy S] [--max-passes N] "
+                  "[--warm-start DIR] [options]\n"
                   "Refines the mesh of a task file (or shipped task name) "
                   "until the max relative eta is <= T; writes the last "
                   "converged pass's trajectory.csv, dense.csv, summary.json "
@@ -139,6 +144,10 @@ int RunRefine(const std::string& program,
   }
   if (out.empty()) out = "results/" + task.name + "_refined";
   CheckFirstTranscription(task);
+  std::optional<CollocationTrajectory> warm;
+  if (vm.count("warm-start")) {
+    warm = ReadWarmStart(program, "--warm-start", warm_start, task);
+  }
 
   std::printf(
       "%s: refining to max relative eta <= %.3g with strategy %s, "
@@ -151,6 +160,11 @@ int RunRefine(const std::string& program,
     PrintPass(pass);
     meshrefine::WriteRefinePass(task, out, pass, solution, passes);
   };
+  if (warm.has_value()) {
+    callbacks.solve_initial = [&](const TaskSpec& t) {
+      return SolveFromWarmStart(t, *warm, nullptr);
+    };
+  }
   const RefineResult result = meshrefine::RefineTask(task, refine, callbacks);
   std::printf("%s: %s (%s) in %.2f s; results in %s\n", task.name.c_str(),
               meshrefine::RefineStopName(result.stop),

@@ -9,44 +9,16 @@
 #include <string>
 #include <vector>
 
-#include "meshrefine/refine_loop.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
-#include "workbench/task/result_reader.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
-#include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {
-namespace {
 
 namespace po = boost::program_options;
-
-// The warm start of --warm-start DIR: the result's trajectory, checked
-// against the task's model (same state, control and contact sizes).
-CollocationTrajectory ReadWarmStart(const std::string& program,
-                                    const std::string& directory,
-                                    const TaskSpec& task) {
-  const SolveResult result = ReadSolveResult(directory);
-  const CollocationTrajectory& warm = *result.trajectory;
-  const DynamicsModel& model = *task.model;
-  const TrajectoryPoint& first = warm.points().front();
-  const int contacts =
-      model.multibody() ? model.multibody()->contact_count() : 0;
-  if (result.task.model->name() != model.name() ||
-      first.x.size() != model.state_size() ||
-      first.u.size() != model.control_size() ||
-      first.lambda.size() != 2 * contacts) {
-    ThrowInputError(program, 0, "--warm-start",
-                    "expected a result of model '" + model.name() + "', got '" +
-                        result.task.model->name() + "' in " + directory);
-  }
-  return warm;
-}
-
-}  // namespace
 
 int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   po::options_description options("options");
@@ -133,7 +105,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   CheckFirstTranscription(task);
   std::optional<CollocationTrajectory> warm;
   if (vm.count("warm-start")) {
-    warm = ReadWarmStart(program, warm_start, task);
+    warm = ReadWarmStart(program, "--warm-start", warm_start, task);
   }
 
   auto report = [](const SolveStage& st) {
@@ -149,17 +121,9 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
         st.complementarity.friction, st.result.wall_time);
     std::fflush(stdout);
   };
-  TaskSolution solution;
-  if (warm.has_value()) {
-    // The task's last knot count, on its mesh (uniform unless it sets one).
-    TranscriptionOptions last = task.transcription;
-    last.knots = task.knots.back();
-    const Transcription transcription(task.model, last);
-    solution = SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh,
-                               warm, HomotopyPlan::kLastStepThenAll, report);
-  } else {
-    solution = SolveTask(task, report);
-  }
+  const TaskSolution solution = warm.has_value()
+                                    ? SolveFromWarmStart(task, *warm, report)
+                                    : SolveTask(task, report);
   WriteSolution(task, solution, out);
   std::printf("%s: %s in %.2f s; results in %s\n", task.name.c_str(),
               solution.converged ? "converged" : "FAILED", solution.wall_time,
