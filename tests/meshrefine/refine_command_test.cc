@@ -157,6 +157,88 @@ TEST_F(RefineCommandTest, WarmStartFromAResultShortensPassZero) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --from DIR: pass 0 is the given converged result itself, not solved
+// again: its row reports the iterations summary.json records for the solve
+// that produced it, and its error is that of the cold pass 0 (the same
+// deterministic solve of the same task).
+TEST_F(RefineCommandTest, FromAResultIsPassZero) {
+  const fs::path solved = dir_ / "solved";
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
+                       solved.string()})
+                .exit_code,
+            0);
+  const std::string summary = ReadTextFile(solved / "summary.json");
+  const std::vector<std::string> common = {
+      "refine",     "pendulum_swing_up", "--knots", "11",           "--tol",
+      "1e-3",       "--strategy",        "h",       "--max-passes", "2",
+      "--no-replay"};
+  std::vector<std::string> cold_args = common, from_args = common;
+  cold_args.insert(cold_args.end(), {"--out", (dir_ / "cold").string()});
+  from_args.insert(from_args.end(), {"--from", solved.string(), "--out",
+                                     (dir_ / "from").string()});
+  const RunResult cold = Workbench(cold_args);
+  const RunResult from = Workbench(from_args);
+  ASSERT_NE(cold.exit_code, 2) << cold.err;
+  ASSERT_NE(from.exit_code, 2) << from.err;
+  const std::vector<std::string> cold_rows =
+      Lines(dir_ / "cold" / "refinement.csv");
+  const std::vector<std::string> from_rows =
+      Lines(dir_ / "from" / "refinement.csv");
+  ASSERT_EQ(from_rows.size(), 3u);
+  ASSERT_EQ(cold_rows.size(), 3u);
+  const std::string iterations = Column(from_rows, "iterations")[0];
+  EXPECT_NE(summary.find("\"iterations\": " + iterations), std::string::npos)
+      << iterations << " not in " << summary;
+  EXPECT_EQ(Column(from_rows, "max_relative_eta [-]"),
+            Column(cold_rows, "max_relative_eta [-]"));
+  EXPECT_EQ(Column(from_rows, "knots"), Column(cold_rows, "knots"));
+}
+
+TEST_F(RefineCommandTest, FromErrors) {
+  const fs::path out = dir_ / "out";
+  auto expect_error = [&](const std::vector<std::string>& args,
+                          const std::string& text) {
+    const RunResult run = Workbench(args);
+    EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
+    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out));
+  };
+  // A result that did not converge (Ipopt stopped after 2 iterations).
+  const fs::path task = dir_ / "short.toml";
+  std::string text = ReadTextFile(fs::path(WORKBENCH_TEST_SOURCE_DIR) /
+                                  "workbench/tasks/pendulum_swing_up.toml");
+  text.replace(text.find("max_iter = 1000"), 15, "max_iter = 2");
+  std::ofstream(task) << text;
+  const fs::path stopped = dir_ / "stopped";
+  ASSERT_EQ(Workbench({"solve", task.string(), "--knots", "11", "--out",
+                       stopped.string()})
+                .exit_code,
+            3);
+  expect_error({"refine", "pendulum_swing_up", "--from", stopped.string(),
+                "--out", out.string()},
+               "expected a converged result");
+  // Another horizon: the block move lasts 1 s, a 2 s copy of it does not fit.
+  const fs::path block = dir_ / "block";
+  ASSERT_EQ(Workbench({"solve", "block_move", "--knots", "5", "--out",
+                       block.string()})
+                .exit_code,
+            0);
+  const fs::path longer = dir_ / "longer.toml";
+  std::string block_text = ReadTextFile(fs::path(WORKBENCH_TEST_SOURCE_DIR) /
+                                        "workbench/tasks/block_move.toml");
+  const size_t at = block_text.find("duration = ");
+  ASSERT_NE(at, std::string::npos);
+  block_text.replace(at, block_text.find('\n', at) - at, "duration = 7.5");
+  std::ofstream(longer) << block_text;
+  expect_error({"refine", longer.string(), "--from", block.string(), "--out",
+                out.string()},
+               "horizon");
+  expect_error({"refine", "block_move", "--from", block.string(),
+                "--warm-start", block.string(), "--out", out.string()},
+               "not both");
+}
+
 TEST_F(RefineCommandTest, BadInputWritesNothing) {
   const fs::path out = dir_ / "out";
   const std::vector<std::vector<std::string>> cases = {

@@ -1,8 +1,10 @@
 #include "workbench/cli/cli_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "meshrefine/refine_loop.h"
@@ -139,14 +141,17 @@ void CheckFirstTranscription(const TaskSpec& task) {
   const Transcription probe(task.model, check);
 }
 
-CollocationTrajectory ReadWarmStart(const std::string& program,
-                                    const std::string& flag,
-                                    const std::string& directory,
-                                    const TaskSpec& task) {
-  const SolveResult result = ReadSolveResult(directory);
-  const CollocationTrajectory& warm = *result.trajectory;
+namespace {
+
+// The result in `directory`, checked against the task's model (same name,
+// state, control and contact sizes).
+SolveResult ReadResultOfModel(const std::string& program,
+                              const std::string& flag,
+                              const std::string& directory,
+                              const TaskSpec& task) {
+  SolveResult result = ReadSolveResult(directory);
   const DynamicsModel& model = *task.model;
-  const TrajectoryPoint& first = warm.points().front();
+  const TrajectoryPoint& first = result.trajectory->points().front();
   const int contacts =
       model.multibody() ? model.multibody()->contact_count() : 0;
   if (result.task.model->name() != model.name() ||
@@ -157,7 +162,52 @@ CollocationTrajectory ReadWarmStart(const std::string& program,
                     "expected a result of model '" + model.name() + "', got '" +
                         result.task.model->name() + "' in " + directory);
   }
-  return warm;
+  return result;
+}
+
+}  // namespace
+
+CollocationTrajectory ReadWarmStart(const std::string& program,
+                                    const std::string& flag,
+                                    const std::string& directory,
+                                    const TaskSpec& task) {
+  return *ReadResultOfModel(program, flag, directory, task).trajectory;
+}
+
+TaskSolution ReadSolution(const std::string& program, const std::string& flag,
+                          const std::string& directory, const TaskSpec& task) {
+  const SolveResult result = ReadResultOfModel(program, flag, directory, task);
+  if (!result.converged || result.stages.empty()) {
+    ThrowInputError(program, 0, flag,
+                    "expected a converged result, got status '" +
+                        result.status + "' in " + directory);
+  }
+  const CollocationTrajectory& trajectory = *result.trajectory;
+  const std::vector<double>& times = trajectory.knot_times();
+  const double duration = times.back() - times.front();
+  const double expected = task.transcription.duration;
+  if (std::abs(duration - expected) > 1e-9 * std::max(1.0, expected)) {
+    std::ostringstream why;
+    why << "expected a result over the task's horizon of " << expected
+        << " s, got " << duration << " s in " << directory;
+    ThrowInputError(program, 0, flag, why.str());
+  }
+  TranscriptionOptions options = task.transcription;
+  options.scheme = result.scheme;
+  options.knots = static_cast<int>(times.size());
+  options.mesh.clear();
+  for (double t : times) options.mesh.push_back((t - times.front()) / duration);
+  options.degrees = trajectory.degrees();
+  TaskSolution solution;
+  solution.transcription =
+      std::make_shared<const Transcription>(task.model, options);
+  solution.trajectory = trajectory;
+  solution.converged = true;
+  solution.stages = result.stages;
+  solution.converged_stage = static_cast<int>(result.stages.size()) - 1;
+  solution.converged_trajectory = trajectory;
+  solution.wall_time = result.wall_time;
+  return solution;
 }
 
 TaskSolution SolveFromWarmStart(

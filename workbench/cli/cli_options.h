@@ -63,6 +63,15 @@ CollocationTrajectory ReadWarmStart(const std::string& program,
                                     const std::string& directory,
                                     const TaskSpec& task);
 
+// The converged result in `directory` as a solution of the task, not solved
+// again: its trajectory, the transcription of its own mesh and scheme, and
+// the stages summary.json records (so a refinement's pass 0 reports the
+// iterations and time of the solve that produced it). Throws InputError
+// naming `program` and `flag` for a result of another model or horizon, or
+// one that did not converge.
+TaskSolution ReadSolution(const std::string& program, const std::string& flag,
+                          const std::string& directory, const TaskSpec& task);
+
 // Solves the task on its last knot count's mesh (uniform unless the task
 // sets one) warm-started from `warm` (HomotopyPlan::kLastStepThenAll: the
 // last homotopy value first, the whole homotopy if that fails).

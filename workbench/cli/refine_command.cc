@@ -76,7 +76,7 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 int RunRefine(const std::string& program,
               const std::vector<std::string>& args) {
   po::options_description options("options");
-  std::string strategy, scheme, knots, out, warm_start;
+  std::string strategy, scheme, knots, out, warm_start, from;
   double tol = 0.0, max_time = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
   options.add_options()("help,h", "show this help")(
@@ -95,6 +95,9 @@ int RunRefine(const std::string& program,
       "scheme", po::value(&scheme), "initial collocation scheme")(
       "degree", po::value(&degree), "initial Radau degree 1..9")(
       "knots", po::value(&knots), "knot counts of the first solve, e.g. 4,49")(
+      "from", po::value(&from),
+      "pass 0 is this converged result (same model and horizon), measured "
+      "and refined without solving it again")(
       "warm-start", po::value(&warm_start),
       "pass 0 from this result (a solve or refine output of the same "
       "model): the task's last mesh warm-started from it, last homotopy "
@@ -106,7 +109,7 @@ int RunRefine(const std::string& program,
   if (vm.count("help")) {
     PrintHelp("usage: " + program +
                   " TASK [--tol T] [--strategy S] [--max-passes N] "
-                  "[--warm-start DIR] [options]\n"
+                  "[--from DIR | --warm-start DIR] [options]\n"
                   "Refines the mesh of a task file (or shipped task name) "
                   "until the max relative eta is <= T; writes the last "
                   "converged pass's trajectory.csv, dense.csv, summary.json "
@@ -144,10 +147,16 @@ int RunRefine(const std::string& program,
   }
   if (out.empty()) out = "results/" + task.name + "_refined";
   CheckFirstTranscription(task);
+  if (vm.count("from") && vm.count("warm-start")) {
+    ThrowInputError(program, 0, "--from",
+                    "expected either --from or --warm-start, not both");
+  }
   std::optional<CollocationTrajectory> warm;
   if (vm.count("warm-start")) {
     warm = ReadWarmStart(program, "--warm-start", warm_start, task);
   }
+  std::optional<TaskSolution> given;
+  if (vm.count("from")) given = ReadSolution(program, "--from", from, task);
 
   std::printf(
       "%s: refining to max relative eta <= %.3g with strategy %s, "
@@ -164,6 +173,8 @@ int RunRefine(const std::string& program,
     callbacks.solve_initial = [&](const TaskSpec& t) {
       return SolveFromWarmStart(t, *warm, nullptr);
     };
+  } else if (given.has_value()) {
+    callbacks.solve_initial = [&](const TaskSpec&) { return *given; };
   }
   const RefineResult result = meshrefine::RefineTask(task, refine, callbacks);
   std::printf("%s: %s (%s) in %.2f s; results in %s\n", task.name.c_str(),

@@ -65,6 +65,47 @@ const std::string& JsonString(const nlohmann::json& summary,
   return summary[key].get_ref<const std::string&>();
 }
 
+// summary.json's "stages" array (WriteSolution in solve.h), each entry an
+// object with the numbers and the status it writes.
+std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
+                                   const std::string& path) {
+  std::vector<SolveStage> stages;
+  if (!summary.contains("stages")) return stages;
+  if (!summary["stages"].is_array()) {
+    ThrowInputError(path, 0, "stages", "expected an array");
+  }
+  const nlohmann::json& array = summary["stages"];
+  for (size_t i = 0; i < array.size(); ++i) {
+    const nlohmann::json& j = array[i];
+    const std::string where = "stages[" + std::to_string(i) + "]";
+    auto number = [&](const char* key) {
+      if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+        ThrowInputError(path, 0, where + "." + key, "expected a number");
+      }
+      return j[key].get<double>();
+    };
+    SolveStage stage;
+    stage.knots = static_cast<int>(number("knots"));
+    stage.homotopy = number("homotopy");
+    if (!j.contains("status") || !j["status"].is_string()) {
+      ThrowInputError(path, 0, where + ".status", "expected a string");
+    }
+    stage.result.status = j["status"].get<std::string>();
+    stage.result.converged = j.value("converged", false);
+    stage.result.iterations = static_cast<int>(number("iterations"));
+    stage.result.objective = number("objective");
+    stage.result.constraint_violation = number("max_constraint_violation");
+    stage.result.wall_time = number("wall_time_s");
+    stage.complementarity.normal = number("complementarity_normal_m_N");
+    stage.complementarity.friction =
+        number("complementarity_friction_N_m_per_s");
+    stage.variables = static_cast<int>(number("variables"));
+    stage.constraints = static_cast<int>(number("constraints"));
+    stages.push_back(stage);
+  }
+  return stages;
+}
+
 // The rows of trajectory.csv as trajectory points with their segment.
 struct CsvPoint {
   int segment = 0;
@@ -283,6 +324,10 @@ SolveResult ReadSolveResult(const std::string& directory,
   }
   if (summary.contains("converged") && summary["converged"].is_boolean()) {
     result.converged = summary["converged"].get<bool>();
+  }
+  result.stages = ReadStages(summary, summary_path);
+  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
+    result.wall_time = summary["wall_time_s"].get<double>();
   }
   auto scheme = FindScheme(result.scheme);
   if (scheme == nullptr) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/trajectory.h"
 
@@ -31,6 +32,11 @@ struct SolveResult {
   std::string status;  // Ipopt status of the last stage
   bool converged = false;
   std::optional<CollocationTrajectory> trajectory;  // set on success
+  // summary.json's "stages" (knots, homotopy, Ipopt status, iterations,
+  // objective, max violation, complementarity, wall time, NLP size; the
+  // other IpoptResult fields are not written) and "wall_time_s" [s].
+  std::vector<SolveStage> stages;
+  double wall_time = 0.0;
   // What the reader had to assume, one sentence each (e.g. the task file
   // moved and the model was loaded by name instead).
   std::vector<std::string> notes;
