@@ -28,7 +28,40 @@ std::vector<std::string> Lines(const fs::path& path) {
   return lines;
 }
 
-class RefineCommandTest : public testing::WorkbenchCommandTest {};
+class RefineCommandTest : public testing::WorkbenchCommandTest {
+ protected:
+  // Solves the pendulum swing-up on 11 knots into dir_/solved.
+  fs::path SolvePendulum() {
+    const fs::path solved = dir_ / "solved";
+    EXPECT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
+                         solved.string()})
+                  .exit_code,
+              0);
+    return solved;
+  }
+  // The rows of refinement.csv of a two-pass h refinement of the pendulum
+  // swing-up from 11 knots with `flags` added, written to dir_/name.
+  std::vector<std::string> RefinePendulum(const std::string& name,
+                                          std::vector<std::string> flags) {
+    std::vector<std::string> args = {"refine",
+                                     "pendulum_swing_up",
+                                     "--knots",
+                                     "11",
+                                     "--tol",
+                                     "1e-3",
+                                     "--strategy",
+                                     "h",
+                                     "--max-passes",
+                                     "2",
+                                     "--no-replay",
+                                     "--out",
+                                     (dir_ / name).string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const RunResult run = Workbench(args);
+    EXPECT_NE(run.exit_code, 2) << run.err;
+    return Lines(dir_ / name / "refinement.csv");
+  }
+};
 
 TEST_F(RefineCommandTest, BlockMoveReachesTheTolerance) {
   const fs::path out = dir_ / "out";
@@ -108,27 +141,10 @@ std::vector<std::string> Column(const std::vector<std::string>& rows,
 // cold pass 0 of the same refinement, and the passes after it see the same
 // mesh and error (the same optimum, to Ipopt's tolerance).
 TEST_F(RefineCommandTest, WarmStartFromAResultShortensPassZero) {
-  const fs::path solved = dir_ / "solved";
-  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
-                       solved.string()})
-                .exit_code,
-            0);
-  const std::vector<std::string> common = {
-      "refine",     "pendulum_swing_up", "--knots", "11",           "--tol",
-      "1e-3",       "--strategy",        "h",       "--max-passes", "2",
-      "--no-replay"};
-  std::vector<std::string> cold_args = common, warm_args = common;
-  cold_args.insert(cold_args.end(), {"--out", (dir_ / "cold").string()});
-  warm_args.insert(warm_args.end(), {"--warm-start", solved.string(), "--out",
-                                     (dir_ / "warm").string()});
-  const RunResult cold = Workbench(cold_args);
-  const RunResult warm = Workbench(warm_args);
-  ASSERT_NE(cold.exit_code, 2) << cold.err;
-  ASSERT_NE(warm.exit_code, 2) << warm.err;
-  const std::vector<std::string> cold_rows =
-      Lines(dir_ / "cold" / "refinement.csv");
+  const fs::path solved = SolvePendulum();
+  const std::vector<std::string> cold_rows = RefinePendulum("cold", {});
   const std::vector<std::string> warm_rows =
-      Lines(dir_ / "warm" / "refinement.csv");
+      RefinePendulum("warm", {"--warm-start", solved.string()});
   ASSERT_EQ(cold_rows.size(), 3u);
   ASSERT_EQ(warm_rows.size(), 3u);
   const std::vector<std::string> cold_its = Column(cold_rows, "iterations");
@@ -162,28 +178,11 @@ TEST_F(RefineCommandTest, WarmStartFromAResultShortensPassZero) {
 // that produced it, and its error is that of the cold pass 0 (the same
 // deterministic solve of the same task).
 TEST_F(RefineCommandTest, FromAResultIsPassZero) {
-  const fs::path solved = dir_ / "solved";
-  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11", "--out",
-                       solved.string()})
-                .exit_code,
-            0);
+  const fs::path solved = SolvePendulum();
   const std::string summary = ReadTextFile(solved / "summary.json");
-  const std::vector<std::string> common = {
-      "refine",     "pendulum_swing_up", "--knots", "11",           "--tol",
-      "1e-3",       "--strategy",        "h",       "--max-passes", "2",
-      "--no-replay"};
-  std::vector<std::string> cold_args = common, from_args = common;
-  cold_args.insert(cold_args.end(), {"--out", (dir_ / "cold").string()});
-  from_args.insert(from_args.end(), {"--from", solved.string(), "--out",
-                                     (dir_ / "from").string()});
-  const RunResult cold = Workbench(cold_args);
-  const RunResult from = Workbench(from_args);
-  ASSERT_NE(cold.exit_code, 2) << cold.err;
-  ASSERT_NE(from.exit_code, 2) << from.err;
-  const std::vector<std::string> cold_rows =
-      Lines(dir_ / "cold" / "refinement.csv");
+  const std::vector<std::string> cold_rows = RefinePendulum("cold", {});
   const std::vector<std::string> from_rows =
-      Lines(dir_ / "from" / "refinement.csv");
+      RefinePendulum("from", {"--from", solved.string()});
   ASSERT_EQ(from_rows.size(), 3u);
   ASSERT_EQ(cold_rows.size(), 3u);
   const std::string iterations = Column(from_rows, "iterations")[0];
