@@ -39,6 +39,25 @@ class RefineCommandTest : public testing::WorkbenchCommandTest {
               0);
     return solved;
   }
+  // Solves the block move on 5 knots into dir_/block.
+  fs::path SolveBlockMove() {
+    const fs::path block = dir_ / "block";
+    EXPECT_EQ(Workbench({"solve", "block_move", "--knots", "5", "--out",
+                         block.string()})
+                  .exit_code,
+              0);
+    return block;
+  }
+  // `args` fail as an input error: exit 2, one stderr line containing
+  // `text`, and `unwritten` not created.
+  void ExpectInputError(const std::vector<std::string>& args,
+                        const std::string& text, const fs::path& unwritten) {
+    const RunResult run = Workbench(args);
+    EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
+    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(unwritten));
+  }
   // The rows of refinement.csv of a two-pass h refinement of the pendulum
   // swing-up from 11 knots with `flags` added, written to dir_/name.
   std::vector<std::string> RefinePendulum(const std::string& name,
@@ -159,18 +178,10 @@ TEST_F(RefineCommandTest, WarmStartFromAResultShortensPassZero) {
               1e-3 * std::stod(cold_eta[0]));
 
   // A result of another model is an input error naming the flag.
-  const fs::path block = dir_ / "block";
-  ASSERT_EQ(Workbench({"solve", "block_move", "--knots", "5", "--out",
-                       block.string()})
-                .exit_code,
-            0);
   const fs::path out = dir_ / "bad";
-  const RunResult bad =
-      Workbench({"refine", "pendulum_swing_up", "--warm-start", block.string(),
-                 "--out", out.string()});
-  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
-  EXPECT_NE(bad.err.find("--warm-start"), std::string::npos) << bad.err;
-  EXPECT_FALSE(fs::exists(out));
+  ExpectInputError({"refine", "pendulum_swing_up", "--warm-start",
+                    SolveBlockMove().string(), "--out", out.string()},
+                   "--warm-start", out);
 }
 
 // --from DIR: pass 0 is the given converged result itself, not solved
@@ -195,14 +206,6 @@ TEST_F(RefineCommandTest, FromAResultIsPassZero) {
 
 TEST_F(RefineCommandTest, FromErrors) {
   const fs::path out = dir_ / "out";
-  auto expect_error = [&](const std::vector<std::string>& args,
-                          const std::string& text) {
-    const RunResult run = Workbench(args);
-    EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
-    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
-    EXPECT_NE(run.err.find(text), std::string::npos) << run.err;
-    EXPECT_FALSE(fs::exists(out));
-  };
   // A result that did not converge (Ipopt stopped after 2 iterations).
   const fs::path task = dir_ / "short.toml";
   std::string text = ReadTextFile(fs::path(WORKBENCH_TEST_SOURCE_DIR) /
@@ -214,15 +217,12 @@ TEST_F(RefineCommandTest, FromErrors) {
                        stopped.string()})
                 .exit_code,
             3);
-  expect_error({"refine", "pendulum_swing_up", "--from", stopped.string(),
-                "--out", out.string()},
-               "expected a converged result");
-  // Another horizon: the block move lasts 1 s, a 2 s copy of it does not fit.
-  const fs::path block = dir_ / "block";
-  ASSERT_EQ(Workbench({"solve", "block_move", "--knots", "5", "--out",
-                       block.string()})
-                .exit_code,
-            0);
+  ExpectInputError({"refine", "pendulum_swing_up", "--from", stopped.string(),
+                    "--out", out.string()},
+                   "expected a converged result", out);
+  // Another horizon: the block move lasts 1 s, a 7.5 s copy of it does not
+  // fit.
+  const fs::path block = SolveBlockMove();
   const fs::path longer = dir_ / "longer.toml";
   std::string block_text = ReadTextFile(fs::path(WORKBENCH_TEST_SOURCE_DIR) /
                                         "workbench/tasks/block_move.toml");
@@ -230,12 +230,12 @@ TEST_F(RefineCommandTest, FromErrors) {
   ASSERT_NE(at, std::string::npos);
   block_text.replace(at, block_text.find('\n', at) - at, "duration = 7.5");
   std::ofstream(longer) << block_text;
-  expect_error({"refine", longer.string(), "--from", block.string(), "--out",
-                out.string()},
-               "horizon");
-  expect_error({"refine", "block_move", "--from", block.string(),
-                "--warm-start", block.string(), "--out", out.string()},
-               "not both");
+  ExpectInputError({"refine", longer.string(), "--from", block.string(),
+                    "--out", out.string()},
+                   "horizon", out);
+  ExpectInputError({"refine", "block_move", "--from", block.string(),
+                    "--warm-start", block.string(), "--out", out.string()},
+                   "not both", out);
 }
 
 TEST_F(RefineCommandTest, BadInputWritesNothing) {

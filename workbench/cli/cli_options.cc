@@ -192,15 +192,13 @@ TaskSolution ReadSolution(const std::string& program, const std::string& flag,
         << " s, got " << duration << " s in " << directory;
     ThrowInputError(program, 0, flag, why.str());
   }
-  TranscriptionOptions options = task.transcription;
-  options.scheme = result.scheme;
-  options.knots = static_cast<int>(times.size());
-  options.mesh.clear();
-  for (double t : times) options.mesh.push_back((t - times.front()) / duration);
-  options.degrees = trajectory.degrees();
+  TaskMesh mesh{result.scheme, {}, trajectory.degrees()};
+  for (double t : times) {
+    mesh.fractions.push_back((t - times.front()) / duration);
+  }
   TaskSolution solution;
-  solution.transcription =
-      std::make_shared<const Transcription>(task.model, options);
+  solution.transcription = std::make_shared<const Transcription>(
+      task.model, OptionsOnMesh(task, mesh));
   solution.trajectory = trajectory;
   solution.converged = true;
   solution.stages = result.stages;

@@ -325,17 +325,22 @@ TaskSolution SolveTask(const TaskSpec& task,
   return solution;
 }
 
+TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh) {
+  TranscriptionOptions options = task.transcription;
+  if (!mesh.scheme.empty()) options.scheme = mesh.scheme;
+  options.mesh = mesh.fractions;
+  options.degrees = mesh.degrees;
+  options.knots = static_cast<int>(mesh.fractions.size());
+  return options;
+}
+
 TaskSolution SolveTaskOnMesh(
     const TaskSpec& task, const TaskMesh& mesh,
     const std::optional<CollocationTrajectory>& warm_start, HomotopyPlan plan,
     const std::function<void(const SolveStage&)>& on_stage) {
   TaskSolution solution;
   const auto start = std::chrono::steady_clock::now();
-  TranscriptionOptions options = task.transcription;
-  if (!mesh.scheme.empty()) options.scheme = mesh.scheme;
-  options.mesh = mesh.fractions;
-  options.degrees = mesh.degrees;
-  options.knots = static_cast<int>(mesh.fractions.size());
+  const TranscriptionOptions options = OptionsOnMesh(task, mesh);
   std::vector<double> all_steps;
   if (HasHomotopy(task)) all_steps = task.homotopy;
   // Without a warm start the homotopy cannot be shortened.

@@ -65,6 +65,10 @@ struct TaskMesh {
   std::vector<int> degrees;
 };
 
+// The task's transcription options on `mesh`: its scheme (when set), knot
+// fractions, degrees and knot count.
+TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
+
 // Which steps of the task's complementarity homotopy a mesh solve runs.
 //   kAllSteps: every value of task.homotopy in order (what a cold start
 //     needs: the thesis tasks fail when solved at the last epsilon from a
