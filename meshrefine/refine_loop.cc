@@ -234,8 +234,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   auto solve_on_mesh = callbacks.solve_on_mesh;
   if (!solve_on_mesh) {
     solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& m,
-                        const std::optional<CollocationTrajectory>& warm,
-                        HomotopyPlan plan) {
+                        const MeshWarmStart& warm, HomotopyPlan plan) {
       return SolveTaskOnMesh(t, m, warm, plan, callbacks.on_stage);
     };
   }
@@ -311,8 +310,10 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     strategy_name = options.strategy;
     refinement = plan.Describe();
     origins = plan.next.origins;
-    solution = solve_on_mesh(task, plan.next.mesh, result.best.trajectory,
-                             options.homotopy);
+    const MeshWarmStart warm = options.transfer_multipliers
+                                   ? MeshWarmStart::FromSolution(result.best)
+                                   : MeshWarmStart(result.best.trajectory);
+    solution = solve_on_mesh(task, plan.next.mesh, warm, options.homotopy);
   }
   result.wall_time = SecondsSince(start);
   return result;

@@ -9,8 +9,11 @@
 //   pass n: measure e_k per segment (refinement_strategy.h) on the last
 //     converged pass; stop when max_k e_k <= tol; else the strategy's next
 //     mesh, solved by SolveTaskOnMesh warm-started from that pass's
-//     interpolant (primal; the homotopy goes straight to its last value and
-//     runs in full only when that fails, HomotopyPlan::kLastStepThenAll);
+//     interpolant and its multipliers carried to the new mesh
+//     (Transcription::TransferMultipliers; primal only when the pass has
+//     none, e.g. read from files, or with transfer_multipliers = false); the
+//     homotopy goes straight to its last value and runs in full, primal
+//     only, when that fails (HomotopyPlan::kLastStepThenAll);
 //
 // until the tolerance is met or a budget ends it: passes (the first solve
 // counts as one), knots (a proposed mesh larger than max_knots is not
@@ -50,6 +53,8 @@ struct RefineOptions {
   double max_wall_time = 0.0;   // s, 0 = no limit
   bool replay = true;           // measure the replay drift of each pass
   HomotopyPlan homotopy = HomotopyPlan::kLastStepThenAll;
+  // Start each refined pass primal-dual (false: primal only).
+  bool transfer_multipliers = true;
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max
@@ -110,8 +115,7 @@ struct RefineResult {
 struct RefineCallbacks {
   std::function<TaskSolution(const TaskSpec&)> solve_initial;
   std::function<TaskSolution(const TaskSpec&, const TaskMesh&,
-                             const std::optional<CollocationTrajectory>&,
-                             HomotopyPlan)>
+                             const MeshWarmStart&, HomotopyPlan)>
       solve_on_mesh;
   std::function<void(const RefinePass&, const TaskSolution&,
                      const std::vector<RefinePass>&)>

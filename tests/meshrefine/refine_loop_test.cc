@@ -185,8 +185,7 @@ TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
   RefineCallbacks callbacks;
   int mesh_solves = 0;
   callbacks.solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& mesh,
-                                const std::optional<CollocationTrajectory>& w,
-                                HomotopyPlan plan) {
+                                const MeshWarmStart& w, HomotopyPlan plan) {
     TaskSpec limited = t;
     if (++mesh_solves == 2) limited.ipopt.max_iterations = 1;
     return SolveTaskOnMesh(limited, mesh, w, plan);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/sliding_block.h"
 #include "workbench/common/input_error.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_spec.h"
@@ -32,7 +33,7 @@ TEST(SolveTaskOnMeshTest, MixedDegreeRadauMeshReachesTheBlockMoveOptimum) {
   mesh.fractions = {0.0, 0.1, 0.15, 0.5, 0.9, 1.0};
   mesh.degrees = {2, 5, 3, 9, 2};
   const TaskSolution solution =
-      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kAllSteps);
+      SolveTaskOnMesh(task, mesh, MeshWarmStart(), HomotopyPlan::kAllSteps);
   ASSERT_TRUE(solution.converged);
   ASSERT_EQ(solution.stages.size(), 1u);
   EXPECT_NEAR(solution.stages.back().result.objective, 12.0, 1e-8);
@@ -68,7 +69,7 @@ TEST(SolveTaskOnMeshTest, WarmStartAcrossSchemes) {
   EXPECT_EQ(fine.transcription->scheme().name(), "hermite_simpson");
   // The cold start from the linear guess on the same mesh, for contrast.
   const TaskSolution cold =
-      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kAllSteps);
+      SolveTaskOnMesh(task, mesh, MeshWarmStart(), HomotopyPlan::kAllSteps);
   ASSERT_TRUE(cold.converged);
   EXPECT_NEAR(cold.stages.back().result.objective,
               fine.stages.back().result.objective, 1e-8);
@@ -79,52 +80,12 @@ TEST(SolveTaskOnMeshTest, RejectsABadMesh) {
   TaskMesh mesh;
   mesh.fractions = {0.0, 0.6, 0.4, 1.0};
   mesh.degrees = {1, 1, 1};
-  EXPECT_THROW(SolveTaskOnMesh(task, mesh, std::nullopt), InputError);
+  EXPECT_THROW(SolveTaskOnMesh(task, mesh, MeshWarmStart()), InputError);
 }
 
-// A 2 kg block sliding on the floor with mu = 0.5 from 2 m/s, as in
-// tests/transcription/sliding_block_test.cc, with the relaxed homotopy.
+// The sliding block on 16 knots (tests/support/sliding_block.h).
 TaskSpec SlidingBlockTask() {
-  ModelSpec spec;
-  spec.name = "block";
-  spec.source = "<test>";
-  spec.gravity = 9.81;
-  spec.friction = 0.5;
-  BodySpec block;
-  block.name = "block";
-  block.parent = "world";
-  block.mass = 2.0;
-  block.inertia = 0.1;
-  block.joint.type = JointType::kFloating;
-  for (const char* name : {"x", "y", "theta"}) {
-    CoordinateSpec c;
-    c.name = name;
-    block.joint.coordinates.push_back(c);
-  }
-  spec.bodies = {block};
-  spec.contacts = {ContactPointSpec{"bottom", "block", {0.0, 0.0}, 0}};
-  TaskSpec task;
-  task.name = "sliding_block";
-  task.model = std::make_shared<const MultibodyDynamics>(
-      std::make_shared<const MultibodyModel>(spec));
-  TranscriptionOptions& options = task.transcription;
-  options.scheme = "trapezoidal";
-  options.form = DynamicsForm::kImplicit;
-  options.contact.strategy = ComplementarityStrategy::kRelaxed;
-  options.duration = 0.6;  // s, past the stop at v0 / (mu g) = 0.408 s
-  options.objective.force_weight = 1e-2;
-  options.objective.control_weight = 0.0;
-  task.knots = {16};
-  task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
-  Eigen::VectorXd x0(6);
-  x0 << 0, 0, 0, 2.0, 0, 0;
-  options.initial_lower = options.initial_upper = x0;
-  task.initial = {x0, x0, x0};
-  task.final = {Eigen::VectorXd::Constant(6, -kInfinity),
-                Eigen::VectorXd::Constant(6, kInfinity), x0};
-  task.guess.method = GuessMethod::kHold;
-  task.ipopt.tolerance = 1e-9;
-  return task;
+  return testing::SlidingBlockTask("trapezoidal", 16);
 }
 
 // The decision documented at HomotopyPlan: a warm start from a solution
@@ -170,7 +131,7 @@ TEST(SolveTaskOnMeshTest, WarmStartSkipsTheHomotopy) {
 
   // Without a warm start the whole homotopy runs whatever the plan says.
   const TaskSolution cold =
-      SolveTaskOnMesh(task, mesh, std::nullopt, HomotopyPlan::kLastStep);
+      SolveTaskOnMesh(task, mesh, MeshWarmStart(), HomotopyPlan::kLastStep);
   ASSERT_TRUE(cold.converged);
   EXPECT_EQ(cold.stages.size(), task.homotopy.size());
 }

@@ -6,6 +6,8 @@
 // contact/contact_constraints.h: the printed thesis eqs. 4.3.1j-k would let
 // friction push along the slip.
 
+#include "tests/support/sliding_block.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,33 +28,14 @@
 namespace workbench {
 namespace {
 
-constexpr double kMass = 2.0;      // kg
-constexpr double kMu = 0.5;        // friction coefficient
-constexpr double kGravity = 9.81;  // m/s^2
-constexpr double kV0 = 2.0;        // m/s
-
-std::shared_ptr<const MultibodyModel> BlockModel() {
-  ModelSpec spec;
-  spec.name = "block";
-  spec.source = "<test>";
-  spec.gravity = kGravity;
-  spec.friction = kMu;
-  BodySpec block;
-  block.name = "block";
-  block.parent = "world";
-  block.mass = kMass;
-  block.inertia = 0.1;
-  block.joint.type = JointType::kFloating;
-  for (const char* name : {"x", "y", "theta"}) {
-    CoordinateSpec c;
-    c.name = name;
-    block.joint.coordinates.push_back(c);
-  }
-  spec.bodies = {block};
-  // One contact point at the CoM: the floor exerts no moment.
-  spec.contacts = {ContactPointSpec{"bottom", "block", {0.0, 0.0}, 0}};
-  return std::make_shared<const MultibodyModel>(spec);
-}
+using testing::kBlockFriction;
+using testing::kBlockGravity;
+using testing::kBlockInitialSpeed;
+using testing::kBlockMass;
+constexpr double kMass = kBlockMass;        // kg
+constexpr double kMu = kBlockFriction;      // friction coefficient
+constexpr double kGravity = kBlockGravity;  // m/s^2
+constexpr double kV0 = kBlockInitialSpeed;  // m/s
 
 double ClosedFormX(double t) {
   const double stop = kV0 / (kMu * kGravity);
@@ -76,35 +59,7 @@ class SlidingBlockTest : public ::testing::TestWithParam<Case> {};
 
 // The block sliding from v0 for 0.6 s on 31 knots, at rest on the floor.
 TaskSpec SlidingBlockTask(const Case& c) {
-  auto multibody = BlockModel();
-  TaskSpec task;
-  task.name = "sliding_block";
-  task.model = std::make_shared<const MultibodyDynamics>(multibody);
-  TranscriptionOptions& options = task.transcription;
-  options.scheme = c.scheme;
-  options.form = c.form;
-  options.contact.strategy = c.strategy;
-  options.duration = 0.6;  // s, past t_stop = 0.408 s
-  task.knots = {31};
-  if (c.strategy == ComplementarityStrategy::kRelaxed) {
-    task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
-  } else if (c.strategy == ComplementarityStrategy::kPenalty) {
-    task.homotopy = {1.0, 10.0, 100.0, 1000.0};
-  }
-  // The forces follow from physics; a small force cost picks the smooth
-  // split among knot forces the trapezoid leaves free (its alternating
-  // null-space mode, the oscillations of thesis §6.2.3).
-  options.objective.force_weight = 1e-2;
-  options.objective.control_weight = 0.0;
-  Eigen::VectorXd x0(6);
-  x0 << 0, 0, 0, kV0, 0, 0;
-  options.initial_lower = options.initial_upper = x0;
-  task.initial = {x0, x0, x0};
-  task.final = {Eigen::VectorXd::Constant(6, -kInfinity),
-                Eigen::VectorXd::Constant(6, kInfinity), x0};
-  task.guess.method = GuessMethod::kHold;
-  task.ipopt.tolerance = 1e-9;
-  return task;
+  return testing::SlidingBlockTask(c.scheme, 31, c.form, c.strategy);
 }
 
 TEST_P(SlidingBlockTest, DeceleratesAtMuG) {

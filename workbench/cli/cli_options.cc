@@ -214,8 +214,9 @@ TaskSolution SolveFromWarmStart(
   TranscriptionOptions last = task.transcription;
   last.knots = task.knots.back();
   const Transcription transcription(task.model, last);
-  return SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh, warm,
-                         HomotopyPlan::kLastStepThenAll, on_stage);
+  return SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh,
+                         MeshWarmStart(warm), HomotopyPlan::kLastStepThenAll,
+                         on_stage);
 }
 
 }  // namespace workbench::cli

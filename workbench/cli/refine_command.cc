@@ -92,7 +92,11 @@ int RunRefine(const std::string& program,
       "max-time", po::value(&max_time), "wall-time budget in s (0 = none)")(
       "merge", "merge neighbouring segments far below the tolerance")(
       "no-replay", "skip the CVODE replay drift of each pass")(
-      "scheme", po::value(&scheme), "initial collocation scheme")(
+      "primal-warm-start",
+      "start each refined pass from the last pass's primal point only "
+      "(default: its multipliers too, carried to the new mesh; a --from "
+      "result has none)")("scheme", po::value(&scheme),
+                          "initial collocation scheme")(
       "degree", po::value(&degree), "initial Radau degree 1..9")(
       "knots", po::value(&knots), "knot counts of the first solve, e.g. 4,49")(
       "from", po::value(&from),
@@ -138,6 +142,7 @@ int RunRefine(const std::string& program,
   if (vm.count("max-time")) refine.max_wall_time = max_time;
   refine.settings.merge = vm.count("merge") > 0;
   refine.replay = vm.count("no-replay") == 0;
+  refine.transfer_multipliers = vm.count("primal-warm-start") == 0;
   std::string why;
   if (!refine.IsValid(&why)) {
     const char* key = meshrefine::FindRefinementStrategy(refine.strategy)

@@ -37,9 +37,27 @@ enum class DefectRows {
   kVelocity,  // v rows of a second-order scheme
 };
 
+// How a defect row's KKT multiplier scales with its segment, for carrying
+// multipliers to another mesh (Transcription::TransferMultipliers).
+enum class MultiplierScale {
+  // An integral-form row from one point to another (x_j - x_0 - h sum ...):
+  // the multiplier approximates the costate (trapezoid, backward Euler,
+  // Simpson).
+  kCostate,
+  // A collocation equation in differential form at point i (D x - h f):
+  // w_i times the costate, w_i the point's quadrature weight in tau (Radau:
+  // the costate estimate of Garg et al., Automatica 46, 2010).
+  kPointWeight,
+  // An interpolation condition at point i (the Hermite-Simpson midpoint):
+  // w_i h times a density, like the point's dynamics rows.
+  kPointQuadrature,
+};
+
 struct DefectEquation {
   DefectRows rows;
   PointCombination combination;  // = 0
+  MultiplierScale multiplier_scale = MultiplierScale::kCostate;
+  int multiplier_point = -1;  // i, for the point-wise scales
 };
 
 struct CollocationPoint {

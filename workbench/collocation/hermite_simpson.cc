@@ -57,7 +57,9 @@ class HermiteSimpsonScheme final : public CollocationScheme {
     if (compressed_) return {kSimpsonDefect};
     const DefectEquation midpoint{
         DefectRows::kState,
-        {{-0.5, 1.0, -0.5}, {-1.0 / 8.0, 0.0, 1.0 / 8.0}, {}}};
+        {{-0.5, 1.0, -0.5}, {-1.0 / 8.0, 0.0, 1.0 / 8.0}, {}},
+        MultiplierScale::kPointQuadrature,
+        1};
     return {midpoint, kSimpsonDefect};
   }
   PointCombination DerivedState(int point, int) const override {

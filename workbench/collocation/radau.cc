@@ -85,7 +85,8 @@ class RadauScheme final : public CollocationScheme {
       c.value = LagrangeBasisDerivative(taus, taus[j]);
       c.derivative.assign(degree + 1, 0.0);
       c.derivative[j] = -1.0;
-      defects.push_back({DefectRows::kState, c});
+      defects.push_back(
+          {DefectRows::kState, c, MultiplierScale::kPointWeight, j});
     }
     return defects;
   }

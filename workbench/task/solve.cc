@@ -201,6 +201,11 @@ Transcription::Sampler MakeGuess(const TaskSpec& task) {
 
 namespace {
 
+// Ipopt's initial barrier parameter for a primal-dual warm start (its
+// default 0.1 would pull the point back to the central path of a loose
+// barrier).
+constexpr const char* kWarmMuInit = "1e-4";
+
 // The complementarity setting of one homotopy step: epsilon (relaxed) or
 // rho (penalty).
 void SetHomotopyStep(ComplementarityStrategy strategy, double value,
@@ -217,13 +222,15 @@ void SetHomotopyStep(ComplementarityStrategy strategy, double value,
 // the options' own complementarity setting when `steps` is empty). The
 // first is warm-started from `warm_start` (primal, through Pack), or from
 // the task's guess when there is none; each next step on the same layout
-// from the previous solve's primal and dual point. Every stage is appended
+// from the previous solve's primal and dual point. `first_duals`, when
+// true, starts the first solve primal-dual from `warm_start`'s multipliers
+// carried to this mesh. Every stage is appended
 // to `solution`, with the transcription, NLP vector and trajectory of the
 // last one that returned an iterate. Stops at the first failure; true when
 // every solve converged.
 bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                const std::vector<double>& steps,
-               const std::optional<CollocationTrajectory>& warm_start,
+               const MeshWarmStart& warm_start, bool first_duals,
                TaskSolution* solution,
                const std::function<void(const SolveStage&)>& on_stage) {
   const ComplementarityStrategy strategy = task.transcription.contact.strategy;
@@ -242,9 +249,19 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       settings.z_lower0 = last.z_lower;
       settings.z_upper0 = last.z_upper;
       settings.multipliers0 = last.multipliers;
-      settings.options.insert(settings.options.begin(), {"mu_init", "1e-4"});
-    } else if (warm_start.has_value()) {
-      settings.x0 = transcription->Pack(*warm_start);
+      settings.options.insert(settings.options.begin(),
+                              {"mu_init", kWarmMuInit});
+    } else if (warm_start.trajectory.has_value()) {
+      settings.x0 = transcription->Pack(*warm_start.trajectory);
+      if (first_duals && warm_start.has_multipliers()) {
+        const Transcription::Multipliers m = transcription->TransferMultipliers(
+            *warm_start.transcription, warm_start.multipliers);
+        settings.z_lower0 = m.z_lower;
+        settings.z_upper0 = m.z_upper;
+        settings.multipliers0 = m.constraints;
+        settings.options.insert(settings.options.begin(),
+                                {"mu_init", kWarmMuInit});
+      }
     } else {
       if (task.guess.method == GuessMethod::kPhysics) {
         // Fitted on this very transcription: its NLP vector as is.
@@ -312,8 +329,9 @@ TaskSolution SolveTask(const TaskSpec& task,
       steps = last_mesh ? task.homotopy
                         : std::vector<double>{task.homotopy.front()};
     }
-    const std::optional<CollocationTrajectory> warm_start = solution.trajectory;
-    if (!SolveMesh(task, options, steps, warm_start, &solution, on_stage)) {
+    const MeshWarmStart warm_start(solution.trajectory);
+    if (!SolveMesh(task, options, steps, warm_start, false, &solution,
+                   on_stage)) {
       break;
     }
   }
@@ -323,6 +341,25 @@ TaskSolution SolveTask(const TaskSpec& task,
                   [](const SolveStage& st) { return st.result.converged; });
   solution.wall_time = SecondsSince(start);
   return solution;
+}
+
+MeshWarmStart MeshWarmStart::FromSolution(const TaskSolution& solution) {
+  MeshWarmStart warm(solution.trajectory);
+  if (solution.stages.empty() || solution.transcription == nullptr) {
+    return warm;
+  }
+  const SolveStage& last = solution.stages.back();
+  const int n = solution.transcription->nlp().num_variables();
+  const int m = solution.transcription->nlp().num_constraints();
+  if (!last.result.converged || last.result.z_lower.size() != n ||
+      last.result.z_upper.size() != n || last.result.multipliers.size() != m) {
+    return warm;
+  }
+  warm.transcription = solution.transcription;
+  warm.multipliers = {last.result.z_lower, last.result.z_upper,
+                      last.result.multipliers};
+  warm.homotopy = last.homotopy;
+  return warm;
 }
 
 TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh) {
@@ -335,27 +372,30 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh) {
 }
 
 TaskSolution SolveTaskOnMesh(
-    const TaskSpec& task, const TaskMesh& mesh,
-    const std::optional<CollocationTrajectory>& warm_start, HomotopyPlan plan,
-    const std::function<void(const SolveStage&)>& on_stage) {
+    const TaskSpec& task, const TaskMesh& mesh, const MeshWarmStart& warm_start,
+    HomotopyPlan plan, const std::function<void(const SolveStage&)>& on_stage) {
   TaskSolution solution;
   const auto start = std::chrono::steady_clock::now();
   const TranscriptionOptions options = OptionsOnMesh(task, mesh);
   std::vector<double> all_steps;
   if (HasHomotopy(task)) all_steps = task.homotopy;
   // Without a warm start the homotopy cannot be shortened.
-  if (!warm_start.has_value()) plan = HomotopyPlan::kAllSteps;
+  if (!warm_start.trajectory.has_value()) plan = HomotopyPlan::kAllSteps;
   const bool shortened =
       plan != HomotopyPlan::kAllSteps && all_steps.size() > 1;
   const std::vector<double> first_try =
       shortened ? std::vector<double>{all_steps.back()} : all_steps;
-  solution.converged =
-      SolveMesh(task, options, first_try, warm_start, &solution, on_stage);
+  // The multipliers fit a first solve at the homotopy value they came from.
+  const double first_value = first_try.empty() ? 0.0 : first_try.front();
+  const bool first_duals =
+      warm_start.has_multipliers() && first_value == warm_start.homotopy;
+  solution.converged = SolveMesh(task, options, first_try, warm_start,
+                                 first_duals, &solution, on_stage);
   if (!solution.converged && shortened &&
       plan == HomotopyPlan::kLastStepThenAll) {
-    // Fallback: the whole homotopy from the same warm start.
-    solution.converged =
-        SolveMesh(task, options, all_steps, warm_start, &solution, on_stage);
+    // Fallback: the whole homotopy from the same warm start, primal only.
+    solution.converged = SolveMesh(task, options, all_steps, warm_start, false,
+                                   &solution, on_stage);
   }
   solution.wall_time = SecondsSince(start);
   return solution;

@@ -82,19 +82,41 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
 // Tasks without a homotopy (strict strategy, or no values) solve once.
 enum class HomotopyPlan { kAllSteps, kLastStep, kLastStepThenAll };
 
+// A warm start for a solve on another mesh: the trajectory (primal point,
+// through its interpolant) and, when it comes from a solve in this process,
+// that solve's transcription and multipliers, carried to the new mesh by
+// Transcription::TransferMultipliers (a result read from files has none).
+struct MeshWarmStart {
+  std::optional<CollocationTrajectory> trajectory;
+  std::shared_ptr<const Transcription> transcription;  // null: primal only
+  Transcription::Multipliers multipliers;
+  double homotopy = 0.0;  // the solve's epsilon or rho (0 if none)
+
+  MeshWarmStart() = default;
+  // Primal only.
+  MeshWarmStart(std::optional<CollocationTrajectory> primal)  // NOLINT
+      : trajectory(std::move(primal)) {}
+  // Primal and dual from a solution whose last stage converged; primal only
+  // otherwise.
+  static MeshWarmStart FromSolution(const TaskSolution& solution);
+  bool has_multipliers() const { return transcription != nullptr; }
+};
+
 // Solves the task once on `mesh` (the task's knot stages are not used),
-// warm-started (primal) from `warm_start`'s interpolant, or from the task's
-// guess (with its noise) when there is none, in which case the whole
-// homotopy runs whatever `plan` says. Within one mesh, homotopy steps are
-// warm-started primal and dual as in SolveTask; across meshes only the
-// primal point carries over (the layouts differ). `converged` is that of
+// warm-started from `warm_start`, or from the task's guess (with its noise)
+// when it has no trajectory, in which case the whole homotopy runs whatever
+// `plan` says. Within one mesh, homotopy steps are warm-started primal and
+// dual as in SolveTask. Across meshes the primal point carries over, and
+// the multipliers too when `warm_start` has them and the first solve is at
+// their homotopy value (kLastStep from a solve at the task's last value;
+// the kLastStepThenAll fallback restarts primal-only, since the loose steps
+// have other multipliers). `converged` is that of
 // the last attempt: a failed kLastStep solve followed by a converged
 // fallback counts as converged (both attempts are in `stages`). Never throws
 // for solver failures; throws InputError for a mesh the transcription
 // rejects.
 TaskSolution SolveTaskOnMesh(
-    const TaskSpec& task, const TaskMesh& mesh,
-    const std::optional<CollocationTrajectory>& warm_start,
+    const TaskSpec& task, const TaskMesh& mesh, const MeshWarmStart& warm_start,
     HomotopyPlan plan = HomotopyPlan::kLastStepThenAll,
     const std::function<void(const SolveStage&)>& on_stage = nullptr);
 

@@ -664,9 +664,10 @@ void Transcription::AddDynamics() {
         }
       }
       const int inputs = static_cast<int>(vars.size());
-      nlp_.AddConstraint(Wrap("dynamics", inputs, na_, std::move(f), nonlinear),
-                         vars, Eigen::VectorXd::Zero(na_),
-                         Eigen::VectorXd::Zero(na_), "dynamics");
+      const int row = nlp_.AddConstraint(
+          Wrap("dynamics", inputs, na_, std::move(f), nonlinear), vars,
+          Eigen::VectorXd::Zero(na_), Eigen::VectorXd::Zero(na_), "dynamics");
+      TagRows(row, na_, "dynamics", p.fraction, PointScale(p));
     }
   }
 }
@@ -700,6 +701,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
       Wrap("inverse_dynamics", static_cast<int>(vars.size()), n, body,
            Range(0, 2 * r)),
       vars, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), "dynamics");
+  TagRows(row, n, "dynamics", p.fraction, PointScale(p));
   if (nu_ > 0) {
     std::vector<int> rows;
     for (int k : mb->actuated_coordinates()) rows.push_back(row + k);
@@ -774,7 +776,24 @@ void Transcription::AddDefects() {
             }
           }
         };
-    for (const DefectEquation& d : scheme_->Defects(degrees_[s])) {
+    const std::vector<DefectEquation> defects = scheme_->Defects(degrees_[s]);
+    for (size_t eq = 0; eq < defects.size(); ++eq) {
+      const DefectEquation& d = defects[eq];
+      // Multiplier tracking: integral-form rows by equation, point-wise rows
+      // at their point (any degree).
+      std::string key = "defect.";
+      double fraction_at = 0.5 * (mesh_[s] + mesh_[s + 1]), scale = 1.0;
+      if (d.multiplier_scale == MultiplierScale::kCostate) {
+        key += "span" + std::to_string(eq);
+      } else {
+        const int i = d.multiplier_point;
+        const double w = scheme_->QuadratureWeights(degrees_[s])[i];
+        key += "point";
+        fraction_at = points_[ids[i]].fraction;
+        scale = d.multiplier_scale == MultiplierScale::kPointWeight
+                    ? w
+                    : w * fraction;
+      }
       // Rows: q rows and v rows for kState on a mechanical model.
       std::vector<std::pair<int, int>> row_kinds;  // (value kind, rate kind)
       if (nq_ == 0) {
@@ -818,10 +837,12 @@ void Transcription::AddDefects() {
           linear = false;
         }
         const int inputs = static_cast<int>(vars.size());
-        nlp_.AddConstraint(
+        const int row = nlp_.AddConstraint(
             Wrap("defect", inputs, width, std::move(f), nonlinear, linear),
             vars, Eigen::VectorXd::Zero(width), Eigen::VectorXd::Zero(width),
             "defect");
+        TagRows(row, width, key + "." + std::to_string(value_kind), fraction_at,
+                scale);
       }
     }
   }
@@ -831,12 +852,13 @@ namespace {
 
 // Adds one pair block: factors a_i >= 0 (sticking extras within
 // +-epsilon) and either the products a_i b_i <= epsilon or, for the
-// penalty strategy, their sum in the objective.
+// penalty strategy, their sum in the objective. Returns the block's first
+// row and row count.
 template <typename Pair>
-void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
-                   const Pair& factors, const Pair& both, const Pair& sum,
-                   const std::vector<int>& vars, double epsilon,
-                   bool sticking_extras) {
+std::pair<int, int> AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
+                                  const Pair& factors, const Pair& both,
+                                  const Pair& sum, const std::vector<int>& vars,
+                                  double epsilon, bool sticking_extras) {
   const int inputs = factors.input_size();
   const int outputs = factors.output_size();
   const int pairs = factors.pair_count();
@@ -848,10 +870,11 @@ void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
         Eigen::VectorXd::Constant(pairs, -kInfinity);
     hi << Eigen::VectorXd::Constant(outputs, kInfinity),
         Eigen::VectorXd::Constant(pairs, epsilon);
-    nlp->AddConstraint(Wrap("complementarity", inputs, outputs + pairs, both,
-                            both.NonlinearInputs()),
-                       vars, lo, hi, "complementarity");
-    return;
+    const int row =
+        nlp->AddConstraint(Wrap("complementarity", inputs, outputs + pairs,
+                                both, both.NonlinearInputs()),
+                           vars, lo, hi, "complementarity");
+    return {row, outputs + pairs};
   }
   Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
   Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
@@ -859,13 +882,15 @@ void AddPairBlocks(SparseNlp* nlp, const ContactOptions& opt,
     lo[2] = -epsilon;  // -eps <= lambda_perp v_t <= eps
     hi[2] = epsilon;
   }
-  nlp->AddConstraint(Wrap("contact_factors", inputs, outputs, factors,
-                          factors.NonlinearInputs()),
-                     vars, lo, hi, "contact");
-  if (pairs == 0) return;
-  nlp->AddObjectiveTerm(
-      Wrap("complementarity_penalty", inputs, 1, sum, sum.NonlinearInputs()),
-      vars, opt.penalty_weight, "penalty");
+  const int row = nlp->AddConstraint(Wrap("contact_factors", inputs, outputs,
+                                          factors, factors.NonlinearInputs()),
+                                     vars, lo, hi, "contact");
+  if (pairs > 0) {
+    nlp->AddObjectiveTerm(
+        Wrap("complementarity_penalty", inputs, 1, sum, sum.NonlinearInputs()),
+        vars, opt.penalty_weight, "penalty");
+  }
+  return {row, outputs};
 }
 
 }  // namespace
@@ -903,10 +928,13 @@ void Transcription::AddContacts() {
       // Normal pair: phi(q') _|_ lambda_perp.
       std::vector<int> normal_vars = chain_vars(points_[gap_point].x);
       normal_vars.push_back(pt.contact + e);
-      AddPairBlocks(&nlp_, opt, NormalPair(mb, c, PairOutput::kFactors),
-                    NormalPair(mb, c, PairOutput::kFactorsAndProducts),
-                    NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
-                    epsilon, false);
+      const auto [normal_row, normal_rows] =
+          AddPairBlocks(&nlp_, opt, NormalPair(mb, c, PairOutput::kFactors),
+                        NormalPair(mb, c, PairOutput::kFactorsAndProducts),
+                        NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
+                        epsilon, false);
+      TagRows(normal_row, normal_rows, "normal." + std::to_string(c),
+              pt.fraction, PointScale(pt));
       contact_blocks_.push_back({normal_vars, c, true});
       // Friction pairs at (q, v).
       std::vector<int> friction_vars = chain_vars(pt.x);
@@ -915,20 +943,24 @@ void Transcription::AddContacts() {
       for (int j = 0; j < per_contact; ++j) {
         friction_vars.push_back(pt.contact + j * ne + e);
       }
-      AddPairBlocks(
+      const auto [friction_row, friction_rows] = AddPairBlocks(
           &nlp_, opt, FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
           FrictionPairs(mb, c, opt.slip, PairOutput::kFactorsAndProducts),
           FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
           friction_vars, epsilon, !opt.slip);
+      TagRows(friction_row, friction_rows, "friction." + std::to_string(c),
+              pt.fraction, PointScale(pt));
       contact_blocks_.push_back({friction_vars, c, false});
     }
   }
   // phi(q) >= 0 wherever no complementarity block covers the gap.
   for (int p : state_points) {
     if (gap_covered[p]) continue;
-    nlp_.AddConstraint(Wrap("gap", n, ne, GapFunction(mb, enabled_)),
-                       Range(points_[p].x, n), Eigen::VectorXd::Zero(ne),
-                       Eigen::VectorXd::Constant(ne, kInfinity), "gap");
+    const int row =
+        nlp_.AddConstraint(Wrap("gap", n, ne, GapFunction(mb, enabled_)),
+                           Range(points_[p].x, n), Eigen::VectorXd::Zero(ne),
+                           Eigen::VectorXd::Constant(ne, kInfinity), "gap");
+    TagRows(row, ne, "gap", points_[p].fraction, PointScale(points_[p]));
   }
 }
 
@@ -954,16 +986,9 @@ void Transcription::AddObjective() {
           obj.force_weight * we * force_scale_ * force_scale_;
     }
   }
-  const int segments = static_cast<int>(degrees_.size());
   for (size_t p = 0; p < points_.size(); ++p) {
     const PointLayout& pt = points_[p];
-    double weight = obj.integral ? pt.quadrature : (pt.is_knot ? 1.0 : 0.0);
-    if (obj.integral && weight == 0.0) {
-      // A point outside the quadrature (knot 0 of backward Euler / Radau)
-      // would leave its u and lambda undetermined: a vanishing weight fixes
-      // them without changing the optimum measurably.
-      weight = 1e-6 / segments;
-    }
+    double weight = obj.integral ? PointScale(pt) : (pt.is_knot ? 1.0 : 0.0);
     std::vector<int> vars = Range(pt.u, nu_);
     PointEffortFunctor f;
     f.nu = nu_;
@@ -1024,6 +1049,127 @@ void Transcription::AddObjective() {
                             "final_state");
     }
   }
+}
+
+void Transcription::TagRows(int first_row, int count, std::string key,
+                            double fraction, double scale) {
+  row_tags_.push_back({first_row, count, std::move(key), fraction, scale});
+}
+
+double Transcription::PointScale(const PointLayout& point) const {
+  if (point.quadrature > 0.0) return point.quadrature;
+  // A point outside the quadrature (knot 0 of backward Euler / Radau) would
+  // leave its u and lambda undetermined: a vanishing weight fixes them
+  // without changing the optimum measurably.
+  return 1e-6 / static_cast<double>(degrees_.size());
+}
+
+namespace {
+
+// Entries of one multiplier key in time order: t / T and density
+// (multipliers / scale) of each.
+struct MultiplierTrack {
+  std::vector<std::pair<double, Eigen::VectorXd>> entries;
+
+  void Add(double fraction, const Eigen::VectorXd& density) {
+    entries.emplace_back(fraction, density);
+  }
+  void Sort() {
+    std::stable_sort(
+        entries.begin(), entries.end(),
+        [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  // Linear in t / T between the neighbouring entries (the nearest outside
+  // them); zero when the track is empty or of another width.
+  Eigen::VectorXd At(double fraction, int count) const {
+    if (entries.empty() || entries.front().second.size() != count) {
+      return Eigen::VectorXd::Zero(count);
+    }
+    const auto next =
+        std::lower_bound(entries.begin(), entries.end(), fraction,
+                         [](const auto& e, double f) { return e.first < f; });
+    if (next == entries.begin()) return next->second;
+    if (next == entries.end()) return entries.back().second;
+    const auto& [f1, d1] = *next;
+    const auto& [f0, d0] = *(next - 1);
+    if (f1 == fraction) return d1;
+    const double w = (fraction - f0) / (f1 - f0);
+    return (1.0 - w) * d0 + w * d1;
+  }
+};
+
+}  // namespace
+
+Transcription::Multipliers Transcription::TransferMultipliers(
+    const Transcription& from, const Multipliers& duals) const {
+  const int n_from = from.nlp().num_variables();
+  if (duals.z_lower.size() != n_from || duals.z_upper.size() != n_from ||
+      duals.constraints.size() != from.nlp().num_constraints()) {
+    throw std::invalid_argument(
+        "Transcription::TransferMultipliers: multipliers of another NLP");
+  }
+  // Variables: x, u, contact and a of each point, by component; the first
+  // and last points apart (their bounds are the initial and final boxes).
+  auto variable_blocks = [](const Transcription& t, size_t index) {
+    const PointLayout& p = t.points_[index];
+    const std::string where = index == 0                      ? "first."
+                              : index + 1 == t.points_.size() ? "last."
+                                                              : "";
+    std::vector<std::pair<std::string, std::pair<int, int>>> blocks;
+    if (p.x >= 0) blocks.push_back({where + "x", {p.x, t.nx_}});
+    if (t.nu_ > 0) blocks.push_back({where + "u", {p.u, t.nu_}});
+    if (p.contact >= 0) {
+      blocks.push_back({where + "contact", {p.contact, t.contact_width_}});
+    }
+    if (p.a >= 0) blocks.push_back({where + "a", {p.a, t.na_}});
+    return blocks;
+  };
+  std::map<std::string, MultiplierTrack> tracks;
+  for (size_t i = 0; i < from.points_.size(); ++i) {
+    const PointLayout& p = from.points_[i];
+    const double scale = from.PointScale(p);
+    for (const auto& [key, block] : variable_blocks(from, i)) {
+      const auto& [first, count] = block;
+      Eigen::VectorXd density(2 * count);
+      density << duals.z_lower.segment(first, count),
+          duals.z_upper.segment(first, count);
+      tracks[key].Add(p.fraction, density / scale);
+    }
+  }
+  for (const RowTag& tag : from.row_tags_) {
+    tracks["row." + tag.key].Add(
+        tag.fraction,
+        duals.constraints.segment(tag.first_row, tag.count) / tag.scale);
+  }
+  for (auto& [key, track] : tracks) track.Sort();
+  auto track_at = [&](const std::string& key, double fraction, int count) {
+    const auto it = tracks.find(key);
+    return it == tracks.end() ? Eigen::VectorXd::Zero(count)
+                              : it->second.At(fraction, count);
+  };
+
+  const int n = nlp_.num_variables();
+  Multipliers out{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n),
+                  Eigen::VectorXd::Zero(nlp_.num_constraints())};
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const PointLayout& p = points_[i];
+    const double scale = PointScale(p);
+    for (const auto& [key, block] : variable_blocks(*this, i)) {
+      const auto& [first, count] = block;
+      const Eigen::VectorXd z = scale * track_at(key, p.fraction, 2 * count);
+      out.z_lower.segment(first, count) = z.head(count);
+      out.z_upper.segment(first, count) = z.tail(count);
+    }
+  }
+  if (duration_var_ >= 0 && from.duration_var_ >= 0) {
+    out.z_lower[duration_var_] = duals.z_lower[from.duration_var_];
+    out.z_upper[duration_var_] = duals.z_upper[from.duration_var_];
+  }
+  for (const RowTag& tag : row_tags_) {
+    out.constraints.segment(tag.first_row, tag.count) =
+        tag.scale * track_at("row." + tag.key, tag.fraction, tag.count);
+  }
+  return out;
 }
 
 double Transcription::Duration(const Eigen::VectorXd& z) const {

@@ -90,6 +90,28 @@ class Transcription {
   };
   ComplementarityReport Complementarity(const Eigen::VectorXd& z) const;
 
+  // Ipopt's multipliers of this NLP: bound multipliers of the variables
+  // (size n each) and constraint multipliers (size m).
+  struct Multipliers {
+    Eigen::VectorXd z_lower, z_upper, constraints;
+  };
+  // `from`'s multipliers (a solve on another mesh of the same model,
+  // options and contacts) carried to this NLP's variables and rows, so a
+  // refined mesh starts primal-dual. Each row and variable is tracked in
+  // time by a key (what it is: dynamics, a defect equation, the normal or
+  // friction pair of one contact, a variable's component, the first and
+  // last points apart). A point-wise multiplier is the point's quadrature
+  // weight times a density (its part of the Lagrangian approximates an
+  // integral), so the density is interpolated linearly in t / T between
+  // `from`'s entries of the same key and scaled by the new weight; the
+  // multipliers of integral-form defect rows approximate the costate and
+  // are interpolated unscaled (DefectEquation::multiplier_point). Rows and
+  // variables without a counterpart get zero. On the same mesh it returns
+  // `duals` unchanged. Throws std::invalid_argument for sizes that are not
+  // `from`'s.
+  Multipliers TransferMultipliers(const Transcription& from,
+                                  const Multipliers& duals) const;
+
  private:
   void BuildPoints();
   void AddDynamics();
@@ -99,6 +121,13 @@ class Transcription {
   void AddContacts();
   void AddObjective();
   void ApplyBoundsAndBoxes();
+  // Records rows [first_row, first_row + count) under `key` at t / T =
+  // `fraction` with multiplier scale `scale` (TransferMultipliers).
+  void TagRows(int first_row, int count, std::string key, double fraction,
+               double scale);
+  // The weight a point's multipliers scale with: its quadrature weight, or
+  // the objective's stand-in for a point outside the quadrature.
+  double PointScale(const PointLayout& point) const;
 
   std::shared_ptr<const DynamicsModel> model_;
   TranscriptionOptions options_;
@@ -120,6 +149,12 @@ class Transcription {
     bool normal;  // the normal pair, else the friction pairs
   };
   std::vector<ContactBlock> contact_blocks_;
+  struct RowTag {
+    int first_row, count;
+    std::string key;
+    double fraction, scale;
+  };
+  std::vector<RowTag> row_tags_;
 };
 
 }  // namespace workbench

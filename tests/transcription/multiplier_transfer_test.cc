@@ -1,0 +1,136 @@
+// Transcription::TransferMultipliers: Ipopt's multipliers of a solve carried
+// to another mesh of the same problem. References: the identity on the same
+// mesh (a block sliding on the floor with relaxed complementarity, so every
+// row kind carries multipliers), and the multipliers Ipopt itself converges
+// to on the target mesh (an independent solve) for the block move, whose
+// costates are smooth (lambda_p constant, lambda_v linear in t). The
+// sliding block's multipliers do not converge with the mesh (its motion is
+// fixed by physics and the force cost only picks among force splits), so it
+// is not a reference for the scaling.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tests/support/sliding_block.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/nlp/ipopt_solver.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+#include "workbench/transcription/transcription.h"
+
+namespace workbench {
+namespace {
+
+Transcription::Multipliers MultipliersOf(const TaskSolution& solution) {
+  const IpoptResult& r = solution.stages.back().result;
+  return {r.z_lower, r.z_upper, r.multipliers};
+}
+
+// Relative 2-norm distance of the rows of `group` between two multiplier
+// vectors of one NLP.
+double GroupDistance(const SparseNlp& nlp, const std::string& group,
+                     const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  double diff = 0.0, norm = 0.0;
+  for (const SparseNlp::Block& block : nlp.constraints()) {
+    if (block.group != group) continue;
+    const int rows = block.function->output_size();
+    for (int r = 0; r < rows; ++r) {
+      const int row = block.first_row + r;
+      diff += std::pow(a[row] - b[row], 2);
+      norm += std::pow(b[row], 2);
+    }
+  }
+  return std::sqrt(diff / norm);
+}
+
+class MultiplierTransferTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MultiplierTransferTest, SameMeshReturnsTheMultipliers) {
+  const TaskSolution solution =
+      SolveTask(testing::SlidingBlockTask(GetParam(), 9));
+  ASSERT_TRUE(solution.converged);
+  const Transcription::Multipliers duals = MultipliersOf(solution);
+  const Transcription::Multipliers back =
+      solution.transcription->TransferMultipliers(*solution.transcription,
+                                                  duals);
+  // Exact up to the rounding of dividing by a weight and multiplying back.
+  auto expect_same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_LE((a - b).lpNorm<Eigen::Infinity>(),
+              1e-14 * std::max(1.0, b.lpNorm<Eigen::Infinity>()));
+  };
+  expect_same(back.z_lower, duals.z_lower);
+  expect_same(back.z_upper, duals.z_upper);
+  expect_same(back.constraints, duals.constraints);
+}
+
+// From 11 knots to 21 (every segment halved): the carried defect and
+// dynamics multipliers are close to the ones Ipopt converges to on 21
+// knots. Not scaling the point-wise rows by the new quadrature weights
+// (half the old) would put them off by 100 %, and scaling the costate rows
+// of integral-form defects would put those off by 50 %.
+TEST_P(MultiplierTransferTest, RefinedMeshGetsTheFineSolvesMultipliers) {
+  const std::string scheme = GetParam();
+  TaskSpec task = LoadTask("block_move");
+  task.transcription.scheme = scheme;
+  task.transcription.degree = 3;
+  const TaskSolution coarse = SolveTask(task);
+  task.knots = {21};
+  const TaskSolution fine = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  ASSERT_TRUE(fine.converged);
+  const Transcription& target = *fine.transcription;
+  const Transcription::Multipliers carried =
+      target.TransferMultipliers(*coarse.transcription, MultipliersOf(coarse));
+  const Eigen::VectorXd& reference = fine.stages.back().result.multipliers;
+  const double defect =
+      GroupDistance(target.nlp(), "defect", carried.constraints, reference);
+  const double dynamics =
+      GroupDistance(target.nlp(), "dynamics", carried.constraints, reference);
+  RecordProperty("defect_relative_distance", std::to_string(defect));
+  RecordProperty("dynamics_relative_distance", std::to_string(dynamics));
+  EXPECT_LT(defect, 0.25) << scheme;
+  EXPECT_LT(dynamics, 0.25) << scheme;
+}
+
+// The refined solve of the pendulum swing-up (nonlinear) started
+// primal-dual takes fewer Ipopt iterations than the one started from the
+// primal point alone.
+TEST_P(MultiplierTransferTest, PrimalDualStartSavesIterations) {
+  TaskSpec task = LoadTask("pendulum_swing_up");
+  task.transcription.scheme = GetParam();
+  task.transcription.degree = 3;
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  const int knots = 2 * task.knots.back() - 1;
+  TaskMesh mesh;
+  for (int k = 0; k < knots; ++k) {
+    mesh.fractions.push_back(static_cast<double>(k) / (knots - 1));
+  }
+  mesh.degrees.assign(knots - 1, coarse.transcription->degrees().front());
+  const TaskSolution primal = SolveTaskOnMesh(
+      task, mesh, MeshWarmStart(coarse.trajectory), HomotopyPlan::kLastStep);
+  const TaskSolution primal_dual = SolveTaskOnMesh(
+      task, mesh, MeshWarmStart::FromSolution(coarse), HomotopyPlan::kLastStep);
+  ASSERT_TRUE(primal.converged);
+  ASSERT_TRUE(primal_dual.converged);
+  const int primal_iterations = primal.stages.back().result.iterations;
+  const int dual_iterations = primal_dual.stages.back().result.iterations;
+  RecordProperty("primal_iterations", primal_iterations);
+  RecordProperty("primal_dual_iterations", dual_iterations);
+  EXPECT_LT(dual_iterations, primal_iterations) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, MultiplierTransferTest,
+                         ::testing::Values("trapezoidal", "backward_euler",
+                                           "hermite_simpson",
+                                           "hermite_simpson_compressed",
+                                           "radau"));
+
+}  // namespace
+}  // namespace workbench
