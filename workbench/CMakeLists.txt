@@ -16,6 +16,7 @@ add_library(workbench_core
   collocation/hermite_simpson.cc
   collocation/radau.cc
   transcription/trajectory.cc
+  transcription/multiplier_tracks.cc
   transcription/transcription.cc
   nlp/ipopt_solver.cc
 )

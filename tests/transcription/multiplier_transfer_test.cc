@@ -12,13 +12,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "tests/support/sliding_block.h"
+#include "workbench/common/input_error.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/ipopt_solver.h"
+#include "workbench/task/result_reader.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/transcription.h"
@@ -126,11 +129,79 @@ TEST_P(MultiplierTransferTest, PrimalDualStartSavesIterations) {
   EXPECT_LT(dual_iterations, primal_iterations) << GetParam();
 }
 
+// multipliers.csv: the tracks read back exactly (%.17g), and a solve
+// warm-started from a result folder takes the same Ipopt iterations as the
+// one warm-started from the solution in memory.
+TEST_P(MultiplierTransferTest, ResultFolderRestartsPrimalDual) {
+  TaskSpec task = LoadTask("pendulum_swing_up");
+  task.transcription.scheme = GetParam();
+  task.transcription.degree = 3;
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  ASSERT_NE(coarse.converged_multipliers, nullptr);
+  const std::string dir =
+      ::testing::TempDir() + "/multiplier_restart_" + std::string(GetParam());
+  std::filesystem::remove_all(dir);
+  WriteSolution(task, coarse, dir);
+  const SolveResult read = ReadSolveResult(dir);
+  ASSERT_NE(read.multipliers, nullptr);
+  const MultiplierTracks& written = *coarse.converged_multipliers;
+  EXPECT_EQ(read.multipliers->homotopy, written.homotopy);
+  ASSERT_EQ(read.multipliers->tracks.size(), written.tracks.size());
+  for (const auto& [key, entries] : written.tracks) {
+    const auto it = read.multipliers->tracks.find(key);
+    ASSERT_NE(it, read.multipliers->tracks.end()) << key;
+    ASSERT_EQ(it->second.size(), entries.size()) << key;
+    for (size_t e = 0; e < entries.size(); ++e) {
+      EXPECT_EQ(it->second[e].fraction, entries[e].fraction) << key;
+      EXPECT_EQ(it->second[e].values, entries[e].values) << key;
+    }
+  }
+  TaskMesh mesh;
+  for (int k = 0; k < 15; ++k) mesh.fractions.push_back(k / 14.0);
+  mesh.degrees.assign(14, coarse.transcription->degrees().front());
+  MeshWarmStart from_files(read.trajectory);
+  from_files.multipliers = read.multipliers;
+  const TaskSolution a = SolveTaskOnMesh(task, mesh, from_files);
+  const TaskSolution b =
+      SolveTaskOnMesh(task, mesh, MeshWarmStart::FromSolution(coarse));
+  ASSERT_TRUE(a.converged);
+  EXPECT_EQ(a.stages.back().result.iterations,
+            b.stages.back().result.iterations);
+  EXPECT_NEAR(a.stages.back().result.objective,
+              b.stages.back().result.objective,
+              1e-9 * std::abs(b.stages.back().result.objective));
+}
+
 INSTANTIATE_TEST_SUITE_P(Schemes, MultiplierTransferTest,
                          ::testing::Values("trapezoidal", "backward_euler",
                                            "hermite_simpson",
                                            "hermite_simpson_compressed",
                                            "radau"));
+
+TEST(MultiplierTracksCsvTest, RejectsMalformedFiles) {
+  const std::string header = "key,fraction [t/T],component,value [NLP units]\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"key,t,component,value\n", "m.csv:1: key 'header'"},
+      {header + "u,0.5,0,nan\n", "m.csv:2: key 'value [NLP units]'"},
+      {header + "u,1.5,0,1\n", "m.csv:2: key 'fraction [t/T]'"},
+      {header + "u,0.5,1,1\n", "m.csv:2: key 'component'"},
+      {header + "u,0.5,0,1\nu,0.5,0,2\nu,0.5,1,3\n", "m.csv:4: key 'u'"},
+      {header + "u,0.5,0\n", "m.csv:2: key 'row'"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      ParseMultiplierTracksCsv(text, "m.csv");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u)
+          << e.what() << " for " << text;
+    }
+  }
+  const MultiplierTracks ok =
+      ParseMultiplierTracksCsv(header + "u,0.5,0,1\nu,0.5,1,2\n", "m.csv");
+  EXPECT_EQ(ok.At("u", 0.5, 2), Eigen::Vector2d(1.0, 2.0));
+}
 
 }  // namespace
 }  // namespace workbench

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -167,11 +168,13 @@ SolveResult ReadResultOfModel(const std::string& program,
 
 }  // namespace
 
-CollocationTrajectory ReadWarmStart(const std::string& program,
-                                    const std::string& flag,
-                                    const std::string& directory,
-                                    const TaskSpec& task) {
-  return *ReadResultOfModel(program, flag, directory, task).trajectory;
+MeshWarmStart ReadWarmStart(const std::string& program, const std::string& flag,
+                            const std::string& directory,
+                            const TaskSpec& task) {
+  const SolveResult result = ReadResultOfModel(program, flag, directory, task);
+  MeshWarmStart warm(result.trajectory);
+  warm.multipliers = result.multipliers;
+  return warm;
 }
 
 TaskSolution ReadSolution(const std::string& program, const std::string& flag,
@@ -204,19 +207,33 @@ TaskSolution ReadSolution(const std::string& program, const std::string& flag,
   solution.stages = result.stages;
   solution.converged_stage = static_cast<int>(result.stages.size()) - 1;
   solution.converged_trajectory = trajectory;
+  solution.converged_multipliers = result.multipliers;
   solution.wall_time = result.wall_time;
   return solution;
 }
 
+void PrintStage(const SolveStage& st) {
+  std::printf(
+      "  knots %3d%s: %-28s %4d iterations, objective %.6g, "
+      "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
+      st.knots,
+      st.homotopy > 0
+          ? (" (homotopy " + std::to_string(st.homotopy) + ")").c_str()
+          : "",
+      st.result.status.c_str(), st.result.iterations, st.result.objective,
+      st.result.constraint_violation, st.complementarity.normal,
+      st.complementarity.friction, st.result.wall_time);
+  std::fflush(stdout);
+}
+
 TaskSolution SolveFromWarmStart(
-    const TaskSpec& task, const CollocationTrajectory& warm,
+    const TaskSpec& task, const MeshWarmStart& warm,
     const std::function<void(const SolveStage&)>& on_stage) {
   TranscriptionOptions last = task.transcription;
   last.knots = task.knots.back();
   const Transcription transcription(task.model, last);
-  return SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh,
-                         MeshWarmStart(warm), HomotopyPlan::kLastStepThenAll,
-                         on_stage);
+  return SolveTaskOnMesh(task, meshrefine::MeshOf(transcription).mesh, warm,
+                         HomotopyPlan::kLastStepThenAll, on_stage);
 }
 
 }  // namespace workbench::cli

@@ -57,11 +57,10 @@ void CheckFirstTranscription(const TaskSpec& task);
 
 // The trajectory of the result in `directory` (a `solve` or `refine`
 // output), checked against the task's model (same name, state, control and
-// contact sizes). Throws InputError naming `program` and `flag` otherwise.
-CollocationTrajectory ReadWarmStart(const std::string& program,
-                                    const std::string& flag,
-                                    const std::string& directory,
-                                    const TaskSpec& task);
+// contact sizes), with its multipliers when it has multipliers.csv. Throws
+// InputError naming `program` and `flag` otherwise.
+MeshWarmStart ReadWarmStart(const std::string& program, const std::string& flag,
+                            const std::string& directory, const TaskSpec& task);
 
 // The converged result in `directory` as a solution of the task, not solved
 // again: its trajectory, the transcription of its own mesh and scheme, and
@@ -72,11 +71,15 @@ CollocationTrajectory ReadWarmStart(const std::string& program,
 TaskSolution ReadSolution(const std::string& program, const std::string& flag,
                           const std::string& directory, const TaskSpec& task);
 
+// One line per Ipopt solve (knots, homotopy value, status, iterations,
+// objective, violation, complementarity with units, wall time), flushed.
+void PrintStage(const SolveStage& stage);
+
 // Solves the task on its last knot count's mesh (uniform unless the task
 // sets one) warm-started from `warm` (HomotopyPlan::kLastStepThenAll: the
 // last homotopy value first, the whole homotopy if that fails).
 TaskSolution SolveFromWarmStart(
-    const TaskSpec& task, const CollocationTrajectory& warm,
+    const TaskSpec& task, const MeshWarmStart& warm,
     const std::function<void(const SolveStage&)>& on_stage);
 
 }  // namespace workbench::cli

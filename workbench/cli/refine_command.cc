@@ -156,7 +156,7 @@ int RunRefine(const std::string& program,
     ThrowInputError(program, 0, "--from",
                     "expected either --from or --warm-start, not both");
   }
-  std::optional<CollocationTrajectory> warm;
+  std::optional<MeshWarmStart> warm;
   if (vm.count("warm-start")) {
     warm = ReadWarmStart(program, "--warm-start", warm_start, task);
   }
@@ -169,6 +169,7 @@ int RunRefine(const std::string& program,
       task.name.c_str(), refine.settings.tol, refine.strategy.c_str(),
       refine.max_passes, refine.max_knots);
   meshrefine::RefineCallbacks callbacks;
+  callbacks.on_stage = PrintStage;
   callbacks.on_pass = [&](const RefinePass& pass, const TaskSolution& solution,
                           const std::vector<RefinePass>& passes) {
     PrintPass(pass);
@@ -176,7 +177,7 @@ int RunRefine(const std::string& program,
   };
   if (warm.has_value()) {
     callbacks.solve_initial = [&](const TaskSpec& t) {
-      return SolveFromWarmStart(t, *warm, nullptr);
+      return SolveFromWarmStart(t, *warm, PrintStage);
     };
   } else if (given.has_value()) {
     callbacks.solve_initial = [&](const TaskSpec&) { return *given; };

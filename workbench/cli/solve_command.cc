@@ -103,27 +103,14 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   }
   if (out.empty()) out = "results/" + task.name;
   CheckFirstTranscription(task);
-  std::optional<CollocationTrajectory> warm;
+  std::optional<MeshWarmStart> warm;
   if (vm.count("warm-start")) {
     warm = ReadWarmStart(program, "--warm-start", warm_start, task);
   }
 
-  auto report = [](const SolveStage& st) {
-    std::printf(
-        "  knots %3d%s: %-28s %4d iterations, objective %.6g, "
-        "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
-        st.knots,
-        st.homotopy > 0
-            ? (" (homotopy " + std::to_string(st.homotopy) + ")").c_str()
-            : "",
-        st.result.status.c_str(), st.result.iterations, st.result.objective,
-        st.result.constraint_violation, st.complementarity.normal,
-        st.complementarity.friction, st.result.wall_time);
-    std::fflush(stdout);
-  };
-  const TaskSolution solution = warm.has_value()
-                                    ? SolveFromWarmStart(task, *warm, report)
-                                    : SolveTask(task, report);
+  const TaskSolution solution =
+      warm.has_value() ? SolveFromWarmStart(task, *warm, PrintStage)
+                       : SolveTask(task, PrintStage);
   WriteSolution(task, solution, out);
   std::printf("%s: %s in %.2f s; results in %s\n", task.name.c_str(),
               solution.converged ? "converged" : "FAILED", solution.wall_time,

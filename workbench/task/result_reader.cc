@@ -357,6 +357,19 @@ SolveResult ReadSolveResult(const std::string& directory,
   const std::vector<CsvPoint> rows = ReadPoints(csv_path, *result.task.model);
   result.trajectory.emplace(
       BuildTrajectory(csv_path, scheme, *result.task.model, rows));
+  const fs::path multipliers_path = fs::path(directory) / "multipliers.csv";
+  if (fs::is_regular_file(multipliers_path, error)) {
+    auto tracks = std::make_shared<MultiplierTracks>(ParseMultiplierTracksCsv(
+        ReadWholeFile(multipliers_path, "multipliers.csv"),
+        multipliers_path.string()));
+    if (!summary.contains("multipliers_homotopy") ||
+        !summary["multipliers_homotopy"].is_number()) {
+      ThrowInputError(summary_path, 0, "multipliers_homotopy",
+                      "expected a number beside multipliers.csv");
+    }
+    tracks->homotopy = summary["multipliers_homotopy"].get<double>();
+    result.multipliers = std::move(tracks);
+  }
   return result;
 }
 

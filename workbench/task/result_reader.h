@@ -1,12 +1,14 @@
 #ifndef WORKBENCH_TASK_RESULT_READER_H_
 #define WORKBENCH_TASK_RESULT_READER_H_
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
+#include "workbench/transcription/multiplier_tracks.h"
 #include "workbench/transcription/trajectory.h"
 
 namespace workbench {
@@ -37,12 +39,16 @@ struct SolveResult {
   // other IpoptResult fields are not written) and "wall_time_s" [s].
   std::vector<SolveStage> stages;
   double wall_time = 0.0;
+  // multipliers.csv with summary.json's "multipliers_homotopy", when the
+  // result has them (null otherwise).
+  std::shared_ptr<const MultiplierTracks> multipliers;
   // What the reader had to assume, one sentence each (e.g. the task file
   // moved and the model was loaded by name instead).
   std::vector<std::string> notes;
 };
 
-// Reads DIR/summary.json and DIR/trajectory.csv. `task_file`, if not empty,
+// Reads DIR/summary.json, DIR/trajectory.csv and, when present,
+// DIR/multipliers.csv. `task_file`, if not empty,
 // replaces summary.json's "task_file". When the task file named there no
 // longer exists, the model named in summary.json ("model") is loaded by name
 // and a note says so (the task's perturbations are then unknown). Throws

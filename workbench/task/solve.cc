@@ -254,8 +254,8 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     } else if (warm_start.trajectory.has_value()) {
       settings.x0 = transcription->Pack(*warm_start.trajectory);
       if (first_duals && warm_start.has_multipliers()) {
-        const Transcription::Multipliers m = transcription->TransferMultipliers(
-            *warm_start.transcription, warm_start.multipliers);
+        const Transcription::Multipliers m =
+            transcription->ImportMultipliers(*warm_start.multipliers);
         settings.z_lower0 = m.z_lower;
         settings.z_upper0 = m.z_upper;
         settings.multipliers0 = m.constraints;
@@ -290,6 +290,16 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     if (last.converged && solution->trajectory.has_value()) {
       solution->converged_stage = static_cast<int>(solution->stages.size()) - 1;
       solution->converged_trajectory = solution->trajectory;
+      solution->converged_multipliers.reset();
+      const int n = transcription->nlp().num_variables();
+      if (last.z_lower.size() == n && last.z_upper.size() == n &&
+          last.multipliers.size() == transcription->nlp().num_constraints()) {
+        auto tracks =
+            std::make_shared<MultiplierTracks>(transcription->ExportMultipliers(
+                {last.z_lower, last.z_upper, last.multipliers}));
+        tracks->homotopy = stage.homotopy;
+        solution->converged_multipliers = std::move(tracks);
+      }
     }
     if (on_stage) on_stage(stage);
     solution->transcription = transcription;
@@ -344,21 +354,11 @@ TaskSolution SolveTask(const TaskSpec& task,
 }
 
 MeshWarmStart MeshWarmStart::FromSolution(const TaskSolution& solution) {
-  MeshWarmStart warm(solution.trajectory);
-  if (solution.stages.empty() || solution.transcription == nullptr) {
-    return warm;
+  if (!solution.converged_trajectory.has_value()) {
+    return MeshWarmStart(solution.trajectory);
   }
-  const SolveStage& last = solution.stages.back();
-  const int n = solution.transcription->nlp().num_variables();
-  const int m = solution.transcription->nlp().num_constraints();
-  if (!last.result.converged || last.result.z_lower.size() != n ||
-      last.result.z_upper.size() != n || last.result.multipliers.size() != m) {
-    return warm;
-  }
-  warm.transcription = solution.transcription;
-  warm.multipliers = {last.result.z_lower, last.result.z_upper,
-                      last.result.multipliers};
-  warm.homotopy = last.homotopy;
+  MeshWarmStart warm(solution.converged_trajectory);
+  warm.multipliers = solution.converged_multipliers;
   return warm;
 }
 
@@ -387,8 +387,8 @@ TaskSolution SolveTaskOnMesh(
       shortened ? std::vector<double>{all_steps.back()} : all_steps;
   // The multipliers fit a first solve at the homotopy value they came from.
   const double first_value = first_try.empty() ? 0.0 : first_try.front();
-  const bool first_duals =
-      warm_start.has_multipliers() && first_value == warm_start.homotopy;
+  const bool first_duals = warm_start.has_multipliers() &&
+                           first_value == warm_start.multipliers->homotopy;
   solution.converged = SolveMesh(task, options, first_try, warm_start,
                                  first_duals, &solution, on_stage);
   if (!solution.converged && shortened &&
@@ -569,6 +569,17 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     WriteTrajectoryFiles(model, *solution.trajectory, directory,
                          samples_per_segment);
   }
+  // The multipliers of the stage trajectory.csv holds, when it converged
+  // (restarts primal-dual on any mesh); none from an older run stays.
+  const fs::path multipliers_file = fs::path(directory) / "multipliers.csv";
+  const bool with_multipliers = (earlier_result || solution.converged) &&
+                                solution.converged_multipliers != nullptr;
+  if (with_multipliers) {
+    WriteFileAtomically(multipliers_file,
+                        MultiplierTracksCsv(*solution.converged_multipliers));
+  } else {
+    fs::remove(multipliers_file, error);
+  }
   nlohmann::json summary;
   summary["task"] = task.name;
   summary["task_file"] = task.source;
@@ -587,6 +598,10 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["result_stage"] = earlier_result || solution.converged
                                 ? solution.converged_stage
                                 : last_stage;
+  if (with_multipliers) {
+    // Their complementarity setting (epsilon or rho of that stage).
+    summary["multipliers_homotopy"] = solution.converged_multipliers->homotopy;
+  }
   int iterations = 0;
   double function_time = 0.0, linear_time = 0.0;
   nlohmann::json stages = nlohmann::json::array();

@@ -40,6 +40,9 @@ struct TaskSolution {
   // trajectory: what a failed homotopy step leaves usable.
   int converged_stage = -1;
   std::optional<CollocationTrajectory> converged_trajectory;
+  // That stage's multipliers, mesh-free, with its homotopy value (null when
+  // Ipopt returned none).
+  std::shared_ptr<const MultiplierTracks> converged_multipliers;
   // The physics-first guess's report (guess method "physics").
   std::optional<PhysicsGuessReport> physics_guess;
 };
@@ -83,23 +86,21 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
 enum class HomotopyPlan { kAllSteps, kLastStep, kLastStepThenAll };
 
 // A warm start for a solve on another mesh: the trajectory (primal point,
-// through its interpolant) and, when it comes from a solve in this process,
-// that solve's transcription and multipliers, carried to the new mesh by
-// Transcription::TransferMultipliers (a result read from files has none).
+// through its interpolant) and, when known, the multipliers of the solve it
+// came from in mesh-free form (Transcription::ExportMultipliers; a solve in
+// this process, or a result's multipliers.csv).
 struct MeshWarmStart {
   std::optional<CollocationTrajectory> trajectory;
-  std::shared_ptr<const Transcription> transcription;  // null: primal only
-  Transcription::Multipliers multipliers;
-  double homotopy = 0.0;  // the solve's epsilon or rho (0 if none)
+  std::shared_ptr<const MultiplierTracks> multipliers;  // null: primal only
 
   MeshWarmStart() = default;
   // Primal only.
   MeshWarmStart(std::optional<CollocationTrajectory> primal)  // NOLINT
       : trajectory(std::move(primal)) {}
-  // Primal and dual from a solution whose last stage converged; primal only
-  // otherwise.
+  // The last converged stage's trajectory and multipliers (the last
+  // iterate, primal only, when no stage converged).
   static MeshWarmStart FromSolution(const TaskSolution& solution);
-  bool has_multipliers() const { return transcription != nullptr; }
+  bool has_multipliers() const { return multipliers != nullptr; }
 };
 
 // Solves the task once on `mesh` (the task's knot stages are not used),
@@ -122,10 +123,12 @@ TaskSolution SolveTaskOnMesh(
 
 // Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv
 // (the scheme's interpolant at `samples_per_segment` per segment) and
-// DIR/summary.json, each atomically. Creates DIR. When the last stage failed
-// after an earlier one converged, trajectory.csv and dense.csv hold that
-// converged stage (summary.json: "result_stage") and the failed stage's last
-// iterate goes to DIR/last_iterate/.
+// DIR/summary.json, each atomically, and DIR/multipliers.csv (the
+// converged stage's multipliers, MultiplierTracksCsv; summary.json
+// "multipliers_homotopy" is their epsilon or rho). Creates DIR. When the last
+// stage failed after an earlier one converged, trajectory.csv and dense.csv
+// hold that converged stage (summary.json: "result_stage") and the failed
+// stage's last iterate goes to DIR/last_iterate/.
 void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                    const std::string& directory, int samples_per_segment = 10);
 

@@ -1064,112 +1064,88 @@ double Transcription::PointScale(const PointLayout& point) const {
   return 1e-6 / static_cast<double>(degrees_.size());
 }
 
-namespace {
-
-// Entries of one multiplier key in time order: t / T and density
-// (multipliers / scale) of each.
-struct MultiplierTrack {
-  std::vector<std::pair<double, Eigen::VectorXd>> entries;
-
-  void Add(double fraction, const Eigen::VectorXd& density) {
-    entries.emplace_back(fraction, density);
+// Variables of point `index` by component block: x, u, contact and a, the
+// first and last points apart (their bounds are the initial and final
+// boxes). (key, (first variable, count)) per block.
+std::vector<std::pair<std::string, std::pair<int, int>>>
+Transcription::VariableBlocks(size_t index) const {
+  const PointLayout& p = points_[index];
+  const std::string where = index == 0                    ? "first."
+                            : index + 1 == points_.size() ? "last."
+                                                          : "";
+  std::vector<std::pair<std::string, std::pair<int, int>>> blocks;
+  if (p.x >= 0) blocks.push_back({where + "x", {p.x, nx_}});
+  if (nu_ > 0) blocks.push_back({where + "u", {p.u, nu_}});
+  if (p.contact >= 0) {
+    blocks.push_back({where + "contact", {p.contact, contact_width_}});
   }
-  void Sort() {
-    std::stable_sort(
-        entries.begin(), entries.end(),
-        [](const auto& a, const auto& b) { return a.first < b.first; });
-  }
-  // Linear in t / T between the neighbouring entries (the nearest outside
-  // them); zero when the track is empty or of another width.
-  Eigen::VectorXd At(double fraction, int count) const {
-    if (entries.empty() || entries.front().second.size() != count) {
-      return Eigen::VectorXd::Zero(count);
-    }
-    const auto next =
-        std::lower_bound(entries.begin(), entries.end(), fraction,
-                         [](const auto& e, double f) { return e.first < f; });
-    if (next == entries.begin()) return next->second;
-    if (next == entries.end()) return entries.back().second;
-    const auto& [f1, d1] = *next;
-    const auto& [f0, d0] = *(next - 1);
-    if (f1 == fraction) return d1;
-    const double w = (fraction - f0) / (f1 - f0);
-    return (1.0 - w) * d0 + w * d1;
-  }
-};
+  if (p.a >= 0) blocks.push_back({where + "a", {p.a, na_}});
+  return blocks;
+}
 
-}  // namespace
-
-Transcription::Multipliers Transcription::TransferMultipliers(
-    const Transcription& from, const Multipliers& duals) const {
-  const int n_from = from.nlp().num_variables();
-  if (duals.z_lower.size() != n_from || duals.z_upper.size() != n_from ||
-      duals.constraints.size() != from.nlp().num_constraints()) {
+MultiplierTracks Transcription::ExportMultipliers(
+    const Multipliers& duals) const {
+  const int n = nlp_.num_variables();
+  if (duals.z_lower.size() != n || duals.z_upper.size() != n ||
+      duals.constraints.size() != nlp_.num_constraints()) {
     throw std::invalid_argument(
-        "Transcription::TransferMultipliers: multipliers of another NLP");
+        "Transcription::ExportMultipliers: multipliers of another NLP");
   }
-  // Variables: x, u, contact and a of each point, by component; the first
-  // and last points apart (their bounds are the initial and final boxes).
-  auto variable_blocks = [](const Transcription& t, size_t index) {
-    const PointLayout& p = t.points_[index];
-    const std::string where = index == 0                      ? "first."
-                              : index + 1 == t.points_.size() ? "last."
-                                                              : "";
-    std::vector<std::pair<std::string, std::pair<int, int>>> blocks;
-    if (p.x >= 0) blocks.push_back({where + "x", {p.x, t.nx_}});
-    if (t.nu_ > 0) blocks.push_back({where + "u", {p.u, t.nu_}});
-    if (p.contact >= 0) {
-      blocks.push_back({where + "contact", {p.contact, t.contact_width_}});
-    }
-    if (p.a >= 0) blocks.push_back({where + "a", {p.a, t.na_}});
-    return blocks;
-  };
-  std::map<std::string, MultiplierTrack> tracks;
-  for (size_t i = 0; i < from.points_.size(); ++i) {
-    const PointLayout& p = from.points_[i];
-    const double scale = from.PointScale(p);
-    for (const auto& [key, block] : variable_blocks(from, i)) {
+  MultiplierTracks tracks;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const PointLayout& p = points_[i];
+    const double scale = PointScale(p);
+    for (const auto& [key, block] : VariableBlocks(i)) {
       const auto& [first, count] = block;
       Eigen::VectorXd density(2 * count);
       density << duals.z_lower.segment(first, count),
           duals.z_upper.segment(first, count);
-      tracks[key].Add(p.fraction, density / scale);
+      tracks.Add(key, p.fraction, density / scale);
     }
   }
-  for (const RowTag& tag : from.row_tags_) {
-    tracks["row." + tag.key].Add(
-        tag.fraction,
-        duals.constraints.segment(tag.first_row, tag.count) / tag.scale);
+  if (duration_var_ >= 0) {
+    tracks.Add("duration", 0.0,
+               Eigen::Vector2d(duals.z_lower[duration_var_],
+                               duals.z_upper[duration_var_]));
   }
-  for (auto& [key, track] : tracks) track.Sort();
-  auto track_at = [&](const std::string& key, double fraction, int count) {
-    const auto it = tracks.find(key);
-    return it == tracks.end() ? Eigen::VectorXd::Zero(count)
-                              : it->second.At(fraction, count);
-  };
+  for (const RowTag& tag : row_tags_) {
+    tracks.Add("row." + tag.key, tag.fraction,
+               duals.constraints.segment(tag.first_row, tag.count) / tag.scale);
+  }
+  tracks.Sort();
+  return tracks;
+}
 
+Transcription::Multipliers Transcription::ImportMultipliers(
+    const MultiplierTracks& tracks) const {
   const int n = nlp_.num_variables();
   Multipliers out{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n),
                   Eigen::VectorXd::Zero(nlp_.num_constraints())};
   for (size_t i = 0; i < points_.size(); ++i) {
     const PointLayout& p = points_[i];
     const double scale = PointScale(p);
-    for (const auto& [key, block] : variable_blocks(*this, i)) {
+    for (const auto& [key, block] : VariableBlocks(i)) {
       const auto& [first, count] = block;
-      const Eigen::VectorXd z = scale * track_at(key, p.fraction, 2 * count);
+      const Eigen::VectorXd z = scale * tracks.At(key, p.fraction, 2 * count);
       out.z_lower.segment(first, count) = z.head(count);
       out.z_upper.segment(first, count) = z.tail(count);
     }
   }
-  if (duration_var_ >= 0 && from.duration_var_ >= 0) {
-    out.z_lower[duration_var_] = duals.z_lower[from.duration_var_];
-    out.z_upper[duration_var_] = duals.z_upper[from.duration_var_];
+  if (duration_var_ >= 0) {
+    const Eigen::VectorXd z = tracks.At("duration", 0.0, 2);
+    out.z_lower[duration_var_] = z[0];
+    out.z_upper[duration_var_] = z[1];
   }
   for (const RowTag& tag : row_tags_) {
     out.constraints.segment(tag.first_row, tag.count) =
-        tag.scale * track_at("row." + tag.key, tag.fraction, tag.count);
+        tag.scale * tracks.At("row." + tag.key, tag.fraction, tag.count);
   }
   return out;
+}
+
+Transcription::Multipliers Transcription::TransferMultipliers(
+    const Transcription& from, const Multipliers& duals) const {
+  return ImportMultipliers(from.ExportMultipliers(duals));
 }
 
 double Transcription::Duration(const Eigen::VectorXd& z) const {

@@ -5,11 +5,13 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/sparse_nlp.h"
+#include "workbench/transcription/multiplier_tracks.h"
 #include "workbench/transcription/trajectory.h"
 #include "workbench/transcription/transcription_options.h"
 
@@ -97,20 +99,23 @@ class Transcription {
   };
   // `from`'s multipliers (a solve on another mesh of the same model,
   // options and contacts) carried to this NLP's variables and rows, so a
-  // refined mesh starts primal-dual. Each row and variable is tracked in
-  // time by a key (what it is: dynamics, a defect equation, the normal or
-  // friction pair of one contact, a variable's component, the first and
-  // last points apart). A point-wise multiplier is the point's quadrature
-  // weight times a density (its part of the Lagrangian approximates an
-  // integral), so the density is interpolated linearly in t / T between
-  // `from`'s entries of the same key and scaled by the new weight; the
-  // multipliers of integral-form defect rows approximate the costate and
-  // are interpolated unscaled (DefectEquation::multiplier_point). Rows and
-  // variables without a counterpart get zero. On the same mesh it returns
-  // `duals` unchanged. Throws std::invalid_argument for sizes that are not
-  // `from`'s.
+  // refined mesh starts primal-dual: ImportMultipliers(from.
+  // ExportMultipliers(duals)). Each row and variable is tracked in time by a
+  // key (what it is: dynamics, a defect equation, the normal or friction
+  // pair of one contact, a variable's component, the first and last points
+  // apart). A point-wise multiplier is the point's quadrature weight times
+  // a density (its part of the Lagrangian approximates an integral), so the
+  // density is interpolated linearly in t / T between `from`'s entries of
+  // the same key and scaled by the new weight; defect rows scale as their
+  // scheme declares (DefectEquation::multiplier_scale: integral-form rows
+  // carry the costate unscaled). Rows and variables without a counterpart
+  // get zero. On the same mesh it returns `duals` (up to rounding).
   Multipliers TransferMultipliers(const Transcription& from,
                                   const Multipliers& duals) const;
+  // The mesh-free form of this NLP's multipliers, and back (homotopy left
+  // 0). Export throws std::invalid_argument for sizes not this NLP's.
+  MultiplierTracks ExportMultipliers(const Multipliers& duals) const;
+  Multipliers ImportMultipliers(const MultiplierTracks& tracks) const;
 
  private:
   void BuildPoints();
@@ -128,6 +133,8 @@ class Transcription {
   // The weight a point's multipliers scale with: its quadrature weight, or
   // the objective's stand-in for a point outside the quadrature.
   double PointScale(const PointLayout& point) const;
+  std::vector<std::pair<std::string, std::pair<int, int>>> VariableBlocks(
+      size_t index) const;
 
   std::shared_ptr<const DynamicsModel> model_;
   TranscriptionOptions options_;
