@@ -173,3 +173,42 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace workbench
+
+namespace workbench {
+namespace {
+
+// Transcription::ProjectContacts: a converged solve stays as it is, and a
+// point given an open gap with full weight on it and a friction force along
+// its slip (what interpolation onto a new mesh produces between a touching
+// and a lifted knot) gets contact variables within epsilon of its own
+// kinematics. Reference: the complementarity products of the transcription
+// itself (Transcription::Complementarity).
+TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
+  const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  const double tolerance = 1e-2;
+  Eigen::VectorXd z = solution.z;
+  transcription.ProjectContacts(&z, tolerance);
+  EXPECT_LE((z - solution.z).lpNorm<Eigen::Infinity>(), 1e-6)
+      << "a converged solve moved";
+  // Knot 3 (t = 0.12 s, sliding forward at about 1.4 m/s): its gap point
+  // is knot 4 (gap shift), lifted 5 cm; its forward friction force set to
+  // 0.3 body weights.
+  const auto& points = transcription.points();
+  const Transcription::PointLayout& knot = points[3];
+  const Transcription::PointLayout& next = points[4];
+  Eigen::VectorXd broken = solution.z;
+  broken[next.x + 1] += 0.05;      // m
+  broken[knot.contact + 1] = 0.3;  // lambda_par+, body weights
+  const double eps = transcription.options().contact.relaxation;
+  ASSERT_GT(transcription.Complementarity(broken).max_scaled, 0.04);
+  transcription.ProjectContacts(&broken, tolerance);
+  EXPECT_LE(transcription.Complementarity(broken).max_scaled, eps + tolerance);
+  EXPECT_LT(broken[knot.contact], 1e-5) << "normal force over an open gap";
+  EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
+}
+
+}  // namespace
+}  // namespace workbench

@@ -206,6 +206,12 @@ namespace {
 // barrier).
 constexpr const char* kWarmMuInit = "1e-4";
 
+// Complementarity excess (m x body weights, N-scaled NLP units) above which
+// a warm start's contact variables are repaired: a hundred times the 1e-4
+// constraint violation Ipopt accepts (constr_viol_tol), so the points of a
+// converged solve stay as they are.
+constexpr double kContactRepairTolerance = 1e-2;
+
 // The complementarity setting of one homotopy step: epsilon (relaxed) or
 // rho (penalty).
 void SetHomotopyStep(ComplementarityStrategy strategy, double value,
@@ -253,6 +259,9 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                               {"mu_init", kWarmMuInit});
     } else if (warm_start.trajectory.has_value()) {
       settings.x0 = transcription->Pack(*warm_start.trajectory);
+      // Interpolated contact states at new points disagree with their own
+      // gaps and slip speeds (Transcription::ProjectContacts).
+      transcription->ProjectContacts(&settings.x0, kContactRepairTolerance);
       if (first_duals && warm_start.has_multipliers()) {
         const Transcription::Multipliers m =
             transcription->ImportMultipliers(*warm_start.multipliers);

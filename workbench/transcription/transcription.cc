@@ -1201,6 +1201,65 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
   return z.cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
 }
 
+void Transcription::ProjectContacts(Eigen::VectorXd* z,
+                                    double tolerance) const {
+  const MultibodyModel* mb = model_->multibody();
+  const ContactOptions& opt = options_.contact;
+  if (mb == nullptr || enabled_.empty() || !opt.slip ||
+      opt.strategy != ComplementarityStrategy::kRelaxed ||
+      !(opt.relaxation > 0.0)) {
+    return;
+  }
+  const double eps = opt.relaxation;
+  const double mu = mb->friction();
+  const int ne = static_cast<int>(enabled_.size());
+  std::vector<int> state_points;
+  for (size_t p = 0; p < points_.size(); ++p) {
+    if (points_[p].x >= 0) state_points.push_back(static_cast<int>(p));
+  }
+  for (size_t k = 0; k < state_points.size(); ++k) {
+    const PointLayout& pt = points_[state_points[k]];
+    if (pt.contact < 0) continue;
+    // The gap point as in AddContacts (gap shift: the next state point).
+    const bool shifted = opt.gap_shift && k + 1 < state_points.size();
+    const PointLayout& gap_point = shifted ? points_[state_points[k + 1]] : pt;
+    const Eigen::VectorXd phi = Gap<double>(*mb, z->segment(gap_point.x, nq_));
+    const Eigen::VectorXd slip = SlipVelocity<double>(
+        *mb, z->segment(pt.x, nq_), z->segment(pt.x + nq_, nq_));
+    for (int e = 0; e < ne; ++e) {
+      const int c = enabled_[e];
+      double& normal = (*z)[pt.contact + e];
+      double& plus = (*z)[pt.contact + ne + e];
+      double& minus = (*z)[pt.contact + 2 * ne + e];
+      double& gamma = (*z)[pt.contact + 3 * ne + e];
+      const double vt = slip[c];
+      if (phi[c] > 0.0 && phi[c] * normal > eps + tolerance) {
+        normal = 0.5 * eps / phi[c];
+      }
+      gamma = std::max(gamma, std::abs(vt));
+      if ((gamma + vt) * plus > eps + tolerance) {
+        plus = 0.5 * eps / (gamma + vt);
+      }
+      if ((gamma - vt) * minus > eps + tolerance) {
+        minus = 0.5 * eps / (gamma - vt);
+      }
+      const double cone = mu * normal;
+      if (plus + minus > cone + tolerance) {
+        const double shrink = cone / (plus + minus);
+        plus *= shrink;
+        minus *= shrink;
+      }
+      if (gamma * (cone - plus - minus) > eps + tolerance) {
+        // Slipping: the force against the slip at the Coulomb limit.
+        double& against = vt > 0.0 ? minus : plus;
+        const double other = vt > 0.0 ? plus : minus;
+        against = std::max(0.0, cone - other - 0.5 * eps / gamma);
+      }
+    }
+  }
+  *z = z->cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
+}
+
 CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
   const double duration = Duration(z);
   const int nc = model_->contact_count();

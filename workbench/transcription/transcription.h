@@ -77,6 +77,21 @@ class Transcription {
   // initializes a free horizon.
   using Sampler = std::function<TrajectorySample(double fraction)>;
   Eigen::VectorXd Pack(const Sampler& sampler, double duration) const;
+  // Makes the contact variables of every point agree with that point's own
+  // kinematics in z (relaxed strategy with slip; other settings are left
+  // alone), as a warm start interpolated onto a new mesh needs: a new point
+  // between a touching and a lifted knot gets an open gap with half the
+  // force, or a slip speed with a sticking friction force, whose products
+  // exceed a small epsilon by orders of magnitude. Per contact, with phi at
+  // the gap point and v_t at the point, and only where a product or the
+  // cone exceeds its bound by more than `tolerance` (NLP units; points of
+  // a converged solve keep theirs): gamma >= |v_t|; lambda_perp = eps / (2
+  // phi) where phi > 0; lambda_par+ = eps / (2 (gamma + v_t)), lambda_par-
+  // = eps / (2 (gamma - v_t)); lambda_par+ + lambda_par- scaled down to mu
+  // lambda_perp; while slipping, the force against the slip raised to mu
+  // lambda_perp - eps / (2 gamma) (Coulomb). The dynamics rows then carry
+  // the change.
+  void ProjectContacts(Eigen::VectorXd* z, double tolerance) const;
   // The trajectory of an NLP vector.
   CollocationTrajectory Unpack(const Eigen::VectorXd& z) const;
   // Horizon of an NLP vector (s).
