@@ -51,6 +51,24 @@ double GroupDistance(const SparseNlp& nlp, const std::string& group,
   return std::sqrt(diff / norm);
 }
 
+// The pendulum swing-up with `scheme` (Radau of degree 3).
+TaskSpec PendulumTask(const std::string& scheme) {
+  TaskSpec task = LoadTask("pendulum_swing_up");
+  task.transcription.scheme = scheme;
+  task.transcription.degree = 3;
+  return task;
+}
+
+// A uniform mesh of `knots` knots, every segment of degree `degree`.
+TaskMesh UniformMesh(int knots, int degree) {
+  TaskMesh mesh;
+  for (int k = 0; k < knots; ++k) {
+    mesh.fractions.push_back(static_cast<double>(k) / (knots - 1));
+  }
+  mesh.degrees.assign(knots - 1, degree);
+  return mesh;
+}
+
 class MultiplierTransferTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MultiplierTransferTest, SameMeshReturnsTheMultipliers) {
@@ -105,17 +123,11 @@ TEST_P(MultiplierTransferTest, RefinedMeshGetsTheFineSolvesMultipliers) {
 // primal-dual takes fewer Ipopt iterations than the one started from the
 // primal point alone.
 TEST_P(MultiplierTransferTest, PrimalDualStartSavesIterations) {
-  TaskSpec task = LoadTask("pendulum_swing_up");
-  task.transcription.scheme = GetParam();
-  task.transcription.degree = 3;
+  const TaskSpec task = PendulumTask(GetParam());
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
-  const int knots = 2 * task.knots.back() - 1;
-  TaskMesh mesh;
-  for (int k = 0; k < knots; ++k) {
-    mesh.fractions.push_back(static_cast<double>(k) / (knots - 1));
-  }
-  mesh.degrees.assign(knots - 1, coarse.transcription->degrees().front());
+  const TaskMesh mesh = UniformMesh(2 * task.knots.back() - 1,
+                                    coarse.transcription->degrees().front());
   const TaskSolution primal = SolveTaskOnMesh(
       task, mesh, MeshWarmStart(coarse.trajectory), HomotopyPlan::kLastStep);
   const TaskSolution primal_dual = SolveTaskOnMesh(
@@ -133,9 +145,7 @@ TEST_P(MultiplierTransferTest, PrimalDualStartSavesIterations) {
 // warm-started from a result folder takes the same Ipopt iterations as the
 // one warm-started from the solution in memory.
 TEST_P(MultiplierTransferTest, ResultFolderRestartsPrimalDual) {
-  TaskSpec task = LoadTask("pendulum_swing_up");
-  task.transcription.scheme = GetParam();
-  task.transcription.degree = 3;
+  const TaskSpec task = PendulumTask(GetParam());
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
   ASSERT_NE(coarse.converged_multipliers, nullptr);
@@ -157,9 +167,8 @@ TEST_P(MultiplierTransferTest, ResultFolderRestartsPrimalDual) {
       EXPECT_EQ(it->second[e].values, entries[e].values) << key;
     }
   }
-  TaskMesh mesh;
-  for (int k = 0; k < 15; ++k) mesh.fractions.push_back(k / 14.0);
-  mesh.degrees.assign(14, coarse.transcription->degrees().front());
+  const TaskMesh mesh =
+      UniformMesh(15, coarse.transcription->degrees().front());
   MeshWarmStart from_files(read.trajectory);
   from_files.multipliers = read.multipliers;
   const TaskSolution a = SolveTaskOnMesh(task, mesh, from_files);
