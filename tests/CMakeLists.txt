@@ -75,7 +75,7 @@ workbench_add_test(solve_task_on_mesh_test meshrefine/solve_task_on_mesh_test.cc
 workbench_add_test(refine_loop_test meshrefine/refine_loop_test.cc LIBS workbench_meshrefine)
 workbench_add_test(refine_command_test meshrefine/refine_command_test.cc)
 add_dependencies(refine_command_test workbench)
-workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc)
+workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc LIBS workbench_meshrefine)
 
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)

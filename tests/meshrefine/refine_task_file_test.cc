@@ -1,7 +1,7 @@
 // Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
-// max_knots, max_degree) and the path bounds [bounds] lower / upper that the
-// Bryson-Denham task needs (p <= 1/9 m at every point). Bad values stop with
-// one line naming the file, line and key.
+// max_knots, max_degree, reentry) and the path bounds [bounds] lower / upper
+// that the Bryson-Denham task needs (p <= 1/9 m at every point). Bad values
+// stop with one line naming the file, line and key.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "meshrefine/refine_loop.h"
 #include "workbench/common/input_error.h"
 #include "workbench/task/task.h"
 
@@ -46,6 +47,17 @@ TEST(RefineTaskFileTest, RefineKeys) {
   EXPECT_EQ(task.refine.max_passes, 3);
   EXPECT_EQ(task.refine.max_knots, 300);
   EXPECT_EQ(task.refine.max_degree, 6);
+}
+
+TEST(RefineTaskFileTest, ReentryIsOneOfTheHomotopyValues) {
+  EXPECT_EQ(ParseTask(BlockMove(""), "t.toml").refine.reentry, 0.0);
+  const TaskSpec task = ParseTask(
+      BlockMove("[contact]\nstrategy = \"relaxed\"\nhomotopy = [0.1, 0.01, "
+                "1e-4]\n[refine]\nreentry = 0.01\n"),
+      "t.toml");
+  EXPECT_DOUBLE_EQ(task.refine.reentry, 0.01);
+  EXPECT_EQ(meshrefine::RefineOptions::FromTask(task).homotopy,
+            HomotopyPlan::kReentryThenAll);
 }
 
 TEST(RefineTaskFileTest, PathBounds) {
@@ -108,6 +120,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "refine.max_passes", "1..1000"},
         BadCase{"UnknownRefineKey", "[refine]\nmerge = true\n", 12,
                 "refine.merge", "max_degree"},
+        BadCase{"ReentryWithoutHomotopy", "[refine]\nreentry = 1e-3\n", 12,
+                "refine.reentry", "homotopy"},
+        BadCase{"ReentryNotAHomotopyValue",
+                "[contact]\nhomotopy = [0.1, 0.01]\n[refine]\nreentry = "
+                "0.05\n",
+                14, "refine.reentry", "0.05"},
         BadCase{"BoundsCrossed",
                 "[bounds]\nlower = { p = 2.0 }\nupper = { p = 1.5 }\n", 13,
                 "bounds.upper.p", "lower <= upper"},

@@ -164,5 +164,42 @@ TEST(SolveTaskOnMeshTest, FailedShortcutFallsBackToTheWholeHomotopy) {
   EXPECT_EQ(alone.stages.size(), 1u);
 }
 
+// kReentryThenAll: the refined mesh solves the homotopy from the re-entry
+// value down, the first step primal-dual, and reaches what the whole
+// homotopy reaches on the same mesh (an independent sequence of solves
+// from the same warm start, primal only). A re-entry value that is not one
+// of the task's homotopy values stops with an InputError.
+TEST(SolveTaskOnMeshTest, ReentryRunsTheHomotopyFromItsValueDown) {
+  TaskSpec task = SlidingBlockTask();
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  ASSERT_NE(coarse.converged_multipliers, nullptr);
+  TaskMesh mesh;
+  mesh.scheme = "trapezoidal";
+  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
+  mesh.degrees.assign(30, 1);
+  task.refine.reentry = 1e-3;
+  const TaskSolution reentry =
+      SolveTaskOnMesh(task, mesh, MeshWarmStart::FromSolution(coarse),
+                      HomotopyPlan::kReentryThenAll);
+  ASSERT_TRUE(reentry.converged);
+  std::vector<double> values;
+  for (const SolveStage& s : reentry.stages) values.push_back(s.homotopy);
+  EXPECT_EQ(values, (std::vector<double>{1e-3, 1e-4, 1e-6, 1e-8}));
+  EXPECT_LE(reentry.stages.back().complementarity.max_scaled, 1e-6);
+
+  const TaskSolution full =
+      SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(full.converged);
+  const double objective = full.stages.back().result.objective;
+  EXPECT_NEAR(reentry.stages.back().result.objective, objective,
+              1e-6 * std::abs(objective) + 1e-9);
+
+  task.refine.reentry = 5e-3;
+  EXPECT_THROW(SolveTaskOnMesh(task, mesh, MeshWarmStart::FromSolution(coarse),
+                               HomotopyPlan::kReentryThenAll),
+               InputError);
+}
+
 }  // namespace
 }  // namespace workbench

@@ -210,5 +210,52 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
 }
 
+// Transcription::SettleAccelerations: a knot whose gap point is lifted 5 cm
+// loses its normal and friction forces to ProjectContacts, so its
+// accelerations must become free flight's, (x, y, theta)'' = (0, -g, 0)
+// (closed form), while a converged solve keeps its own. Both dynamics
+// forms.
+class SlidingBlockSettleTest : public ::testing::TestWithParam<DynamicsForm> {};
+
+TEST_P(SlidingBlockSettleTest, AccelerationsFollowTheRepairedForces) {
+  const TaskSpec task =
+      testing::SlidingBlockTask("trapezoidal", 16, GetParam());
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  Eigen::VectorXd z = solution.z;
+  transcription.SettleAccelerations(&z);
+  EXPECT_LE((z - solution.z).lpNorm<Eigen::Infinity>(), 1e-6)
+      << "a converged solve moved";
+  const auto& points = transcription.points();
+  const Transcription::PointLayout& knot = points[3];
+  ASSERT_GE(knot.a, 0);
+  // On the floor the knot's forces hold and brake it (its y'' is not 0
+  // exactly: the trapezoid's alternating force split, thesis 6.2.3).
+  EXPECT_LT(z[knot.a], -0.5 * testing::kBlockGravity * testing::kBlockFriction);
+  EXPECT_LT(std::abs(z[knot.a + 1]), 0.1 * testing::kBlockGravity);
+  Eigen::VectorXd broken = solution.z;
+  broken[points[4].x + 1] += 0.05;  // m, the gap point of knot 3 lifted
+  transcription.ProjectContacts(&broken, 1e-2);
+  ASSERT_LT(broken[knot.contact], 1e-5);
+  transcription.SettleAccelerations(&broken);
+  EXPECT_NEAR(broken[knot.a], 0.0, 1e-4);                          // m/s^2
+  EXPECT_NEAR(broken[knot.a + 1], -testing::kBlockGravity, 1e-4);  // m/s^2
+  EXPECT_NEAR(broken[knot.a + 2], 0.0, 1e-9);                      // rad/s^2
+  // The other points keep theirs.
+  for (size_t p = 0; p < points.size(); ++p) {
+    if (p == 3 || points[p].a < 0) continue;
+    EXPECT_LE(
+        (broken.segment(points[p].a, 3) - solution.z.segment(points[p].a, 3))
+            .lpNorm<Eigen::Infinity>(),
+        1e-6)
+        << "point " << p;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Forms, SlidingBlockSettleTest,
+                         ::testing::Values(DynamicsForm::kExplicit,
+                                           DynamicsForm::kImplicit));
+
 }  // namespace
 }  // namespace workbench

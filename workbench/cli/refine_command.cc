@@ -4,6 +4,7 @@
 // the max relative eta is below the tolerance or a budget runs out; writes
 // the last converged pass's result and refinement.csv after every pass.
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -77,7 +78,7 @@ int RunRefine(const std::string& program,
               const std::vector<std::string>& args) {
   po::options_description options("options");
   std::string strategy, scheme, knots, out, warm_start, from;
-  double tol = 0.0, max_time = 0.0;
+  double tol = 0.0, max_time = 0.0, reentry = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
   options.add_options()("help,h", "show this help")(
       "tol", po::value(&tol),
@@ -90,6 +91,10 @@ int RunRefine(const std::string& program,
       "max-knots", po::value(&max_knots), "largest mesh a pass may have")(
       "max-degree", po::value(&max_degree), "Radau degree limit (hp), 1..9")(
       "max-time", po::value(&max_time), "wall-time budget in s (0 = none)")(
+      "reentry", po::value(&reentry),
+      "refined passes solve the task's homotopy from this value (one of "
+      "its values) down, the first step primal-dual (default: the task's "
+      "[refine] reentry, else the last value first)")(
       "merge", "merge neighbouring segments far below the tolerance")(
       "no-replay", "skip the CVODE replay drift of each pass")(
       "primal-warm-start",
@@ -138,6 +143,15 @@ int RunRefine(const std::string& program,
   if (vm.count("max-passes")) task.refine.max_passes = max_passes;
   if (vm.count("max-knots")) task.refine.max_knots = max_knots;
   if (vm.count("max-degree")) task.refine.max_degree = max_degree;
+  if (vm.count("reentry")) {
+    if (std::find(task.homotopy.begin(), task.homotopy.end(), reentry) ==
+        task.homotopy.end()) {
+      ThrowInputError(program, 0, "--reentry",
+                      "expected one of the task's homotopy values, got " +
+                          FormatCsvNumber(reentry));
+    }
+    task.refine.reentry = reentry;
+  }
   RefineOptions refine = RefineOptions::FromTask(task);
   if (vm.count("max-time")) refine.max_wall_time = max_time;
   refine.settings.merge = vm.count("merge") > 0;

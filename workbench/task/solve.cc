@@ -262,6 +262,7 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       // Interpolated contact states at new points disagree with their own
       // gaps and slip speeds (Transcription::ProjectContacts).
       transcription->ProjectContacts(&settings.x0, kContactRepairTolerance);
+      transcription->SettleAccelerations(&settings.x0);
       if (first_duals && warm_start.has_multipliers()) {
         const Transcription::Multipliers m =
             transcription->ImportMultipliers(*warm_start.multipliers);
@@ -390,18 +391,31 @@ TaskSolution SolveTaskOnMesh(
   if (HasHomotopy(task)) all_steps = task.homotopy;
   // Without a warm start the homotopy cannot be shortened.
   if (!warm_start.trajectory.has_value()) plan = HomotopyPlan::kAllSteps;
-  const bool shortened =
-      plan != HomotopyPlan::kAllSteps && all_steps.size() > 1;
-  const std::vector<double> first_try =
-      shortened ? std::vector<double>{all_steps.back()} : all_steps;
-  // The multipliers fit a first solve at the homotopy value they came from.
+  std::vector<double> first_try = all_steps;
+  if (plan == HomotopyPlan::kReentryThenAll) {
+    const auto entry =
+        std::find(all_steps.begin(), all_steps.end(), task.refine.reentry);
+    if (entry == all_steps.end()) {
+      ThrowInputError(task.source, 0, "refine.reentry",
+                      "expected one of the task's homotopy values, got " +
+                          std::to_string(task.refine.reentry));
+    }
+    first_try.assign(entry, all_steps.end());
+  } else if (plan != HomotopyPlan::kAllSteps && !all_steps.empty()) {
+    first_try = {all_steps.back()};
+  }
+  const bool shortened = first_try.size() < all_steps.size();
+  // The multipliers fit a first solve at the homotopy value they came from;
+  // a re-entry starts from them at its looser value too.
   const double first_value = first_try.empty() ? 0.0 : first_try.front();
   const bool first_duals = warm_start.has_multipliers() &&
-                           first_value == warm_start.multipliers->homotopy;
+                           (first_value == warm_start.multipliers->homotopy ||
+                            plan == HomotopyPlan::kReentryThenAll);
   solution.converged = SolveMesh(task, options, first_try, warm_start,
                                  first_duals, &solution, on_stage);
   if (!solution.converged && shortened &&
-      plan == HomotopyPlan::kLastStepThenAll) {
+      (plan == HomotopyPlan::kLastStepThenAll ||
+       plan == HomotopyPlan::kReentryThenAll)) {
     // Fallback: the whole homotopy from the same warm start, primal only.
     solution.converged = SolveMesh(task, options, all_steps, warm_start, false,
                                    &solution, on_stage);

@@ -82,8 +82,21 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
 //     undo it.
 //   kLastStepThenAll: kLastStep; when that solve fails, every step again
 //     from the same warm start (the fallback of mesh refinement).
+//   kReentryThenAll: the steps from task.refine.reentry (one of the
+//     homotopy's values) to the last, the first one primal-dual from the
+//     warm start's multipliers; when they fail, every step again, primal
+//     only. For contact tasks on a refined mesh: a point between a
+//     touching and a lifted knot is far outside the last epsilon's
+//     complementarity set, and a looser epsilon lets the solve choose its
+//     contact state continuously (kLastStepThenAll without a re-entry
+//     value).
 // Tasks without a homotopy (strict strategy, or no values) solve once.
-enum class HomotopyPlan { kAllSteps, kLastStep, kLastStepThenAll };
+enum class HomotopyPlan {
+  kAllSteps,
+  kLastStep,
+  kLastStepThenAll,
+  kReentryThenAll
+};
 
 // A warm start for a solve on another mesh: the trajectory (primal point,
 // through its interpolant) and, when known, the multipliers of the solve it

@@ -48,6 +48,10 @@ struct RefineSpec {
   int max_passes = 8;           // solves, the first one included
   int max_knots = 2000;         // largest mesh a pass may have
   int max_degree = 9;           // Radau degree limit of the hp strategy
+  // Homotopy value at which refined passes re-enter the task's homotopy
+  // (one of its values; 0 = go straight to the last value first,
+  // HomotopyPlan::kReentryThenAll).
+  double reentry = 0.0;
 };
 
 // Everything needed to solve one trajectory-optimization problem.

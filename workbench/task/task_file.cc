@@ -105,6 +105,9 @@
 //   max_passes = 8                   # solves, the first included, >= 1
 //   max_knots = 2000                 # >= 2, largest mesh of a pass
 //   max_degree = 9                   # 1..9, Radau degree limit (hp)
+//   reentry = 1e-3                   # one of [contact] homotopy's values:
+//                                    #   refined passes solve from it down
+//                                    #   (default: the last value first)
 //
 //   [[perturbation]]                 # external forces, any number
 //   body = "upper_body"              # required, a body of the model
@@ -210,7 +213,7 @@ class TaskFileParser : public toml_reader::Reader {
     ParseControls(Section(root, "controls"), &tr);
     ParseGuess(Section(root, "guess"), &spec.guess);
     ParseIpopt(Section(root, "ipopt"), &spec.ipopt);
-    ParseRefine(Section(root, "refine"), &spec.refine);
+    ParseRefine(Section(root, "refine"), spec.homotopy, &spec.refine);
     ParsePerturbations(root, &tr.perturbations);
     return spec;
   }
@@ -1125,10 +1128,23 @@ class TaskFileParser : public toml_reader::Reader {
 
   // [refine]: settings of `workbench refine`. The strategy names are those
   // of meshrefine/refinement_strategy.h (a test holds the two lists equal).
-  void ParseRefine(const toml::table* table, RefineSpec* refine) const {
+  void ParseRefine(const toml::table* table,
+                   const std::vector<double>& homotopy,
+                   RefineSpec* refine) const {
     if (table == nullptr) return;
     CheckKeys(*table, "refine", LineOf(*table),
-              {"tol", "strategy", "max_passes", "max_knots", "max_degree"});
+              {"tol", "strategy", "max_passes", "max_knots", "max_degree",
+               "reentry"});
+    if (const toml::node* n = table->get("reentry")) {
+      const double value = Positive(*n, "refine.reentry", "a homotopy value");
+      if (std::find(homotopy.begin(), homotopy.end(), value) ==
+          homotopy.end()) {
+        Fail(LineOf(*n), "refine.reentry",
+             "expected one of [contact] homotopy's values, got " +
+                 FormatValue(value));
+      }
+      refine->reentry = value;
+    }
     if (const toml::node* n = table->get("tol")) {
       refine->tol = Positive(*n, "refine.tol", "relative eta");
     }

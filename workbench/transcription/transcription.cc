@@ -1,6 +1,7 @@
 #include "workbench/transcription/transcription.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -668,6 +669,7 @@ void Transcription::AddDynamics() {
           Wrap("dynamics", inputs, na_, std::move(f), nonlinear), vars,
           Eigen::VectorXd::Zero(na_), Eigen::VectorXd::Zero(na_), "dynamics");
       TagRows(row, na_, "dynamics", p.fraction, PointScale(p));
+      dynamics_rows_.push_back({row, p.a});
     }
   }
 }
@@ -702,6 +704,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
            Range(0, 2 * r)),
       vars, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), "dynamics");
   TagRows(row, n, "dynamics", p.fraction, PointScale(p));
+  dynamics_rows_.push_back({row, p.a});
   if (nu_ > 0) {
     std::vector<int> rows;
     for (int k : mb->actuated_coordinates()) rows.push_back(row + k);
@@ -1256,6 +1259,46 @@ void Transcription::ProjectContacts(Eigen::VectorXd* z,
         against = std::max(0.0, cone - other - 0.5 * eps / gamma);
       }
     }
+  }
+  *z = z->cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
+}
+
+void Transcription::SettleAccelerations(Eigen::VectorXd* z) const {
+  if (dynamics_rows_.empty() || na_ == 0) return;
+  const int m = nlp_.num_constraints();
+  std::vector<int> owner(m, -1);
+  for (size_t i = 0; i < dynamics_rows_.size(); ++i) {
+    for (int r = 0; r < na_; ++r) {
+      owner[dynamics_rows_[i].first_row + r] = static_cast<int>(i);
+    }
+  }
+  Eigen::VectorXd residual(m);
+  nlp_.Constraints(z->data(), residual.data());
+  const std::vector<int>& rows = nlp_.jacobian_rows();
+  const std::vector<int>& cols = nlp_.jacobian_cols();
+  std::vector<double> values(rows.size());
+  nlp_.JacobianValues(z->data(), values.data());
+  std::vector<Eigen::MatrixXd> d_rows_d_a(dynamics_rows_.size(),
+                                          Eigen::MatrixXd::Zero(na_, na_));
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const int i = owner[rows[k]];
+    if (i < 0) continue;
+    const DynamicsRows& block = dynamics_rows_[i];
+    const int col = cols[k] - block.a;
+    if (col < 0 || col >= na_) continue;
+    d_rows_d_a[i](rows[k] - block.first_row, col) += values[k];
+  }
+  for (size_t i = 0; i < dynamics_rows_.size(); ++i) {
+    const DynamicsRows& block = dynamics_rows_[i];
+    // The rows are equalities: lower = upper (zero).
+    const Eigen::VectorXd r =
+        residual.segment(block.first_row, na_) -
+        nlp_.constraint_lower().segment(block.first_row, na_);
+    if (!r.allFinite()) continue;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(d_rows_d_a[i]);
+    if (!lu.isInvertible()) continue;
+    const Eigen::VectorXd step = lu.solve(r);
+    if (step.allFinite()) z->segment(block.a, na_) -= step;
   }
   *z = z->cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
 }

@@ -92,6 +92,14 @@ class Transcription {
   // lambda_perp - eps / (2 gamma) (Coulomb). The dynamics rows then carry
   // the change.
   void ProjectContacts(Eigen::VectorXd* z, double tolerance) const;
+  // Sets every collocated point's acceleration variables to what its own
+  // dynamics rows give at its state, controls and contact forces: one
+  // Newton step on those rows, exact because they are linear in a (M(q) a
+  // in the implicit form, eq. 3.3.2; a itself in the explicit form). A
+  // warm start interpolated onto a new mesh, or repaired by
+  // ProjectContacts, then leaves its mismatch in the defect rows, where it
+  // is O(h) times the change in a, instead of in the force balance.
+  void SettleAccelerations(Eigen::VectorXd* z) const;
   // The trajectory of an NLP vector.
   CollocationTrajectory Unpack(const Eigen::VectorXd& z) const;
   // Horizon of an NLP vector (s).
@@ -177,6 +185,11 @@ class Transcription {
     double fraction, scale;
   };
   std::vector<RowTag> row_tags_;
+  struct DynamicsRows {
+    int first_row;  // na_ rows
+    int a;          // the point's first acceleration variable
+  };
+  std::vector<DynamicsRows> dynamics_rows_;
 };
 
 }  // namespace workbench
