@@ -241,9 +241,11 @@ TEST_F(RefineCommandTest, FromErrors) {
 TEST_F(RefineCommandTest, BadInputWritesNothing) {
   const fs::path out = dir_ / "out";
   const std::vector<std::vector<std::string>> cases = {
-      {"--strategy", "bisect"}, {"--tol", "nan"},       {"--tol", "-1"},
-      {"--max-passes", "0"},    {"--max-degree", "12"}, {"--knots", "1"},
-      {"--scheme", "euler"},    {"--degree", "0"}};
+      {"--strategy", "bisect"}, {"--tol", "nan"},
+      {"--tol", "-1"},          {"--max-passes", "0"},
+      {"--max-degree", "12"},   {"--knots", "1"},
+      {"--scheme", "euler"},    {"--degree", "0"},
+      {"--reentry", "1e-3"}};  // block_move has no homotopy
   for (const std::vector<std::string>& flags : cases) {
     std::vector<std::string> args = {"refine", "block_move"};
     args.insert(args.end(), flags.begin(), flags.end());

@@ -398,7 +398,7 @@ TaskSolution SolveTaskOnMesh(
     if (entry == all_steps.end()) {
       ThrowInputError(task.source, 0, "refine.reentry",
                       "expected one of the task's homotopy values, got " +
-                          std::to_string(task.refine.reentry));
+                          FormatCsvNumber(task.refine.reentry));
     }
     first_try.assign(entry, all_steps.end());
   } else if (plan != HomotopyPlan::kAllSteps && !all_steps.empty()) {
