@@ -144,8 +144,8 @@ int RunRefine(const std::string& program,
   if (vm.count("max-knots")) task.refine.max_knots = max_knots;
   if (vm.count("max-degree")) task.refine.max_degree = max_degree;
   if (vm.count("reentry")) {
-    if (std::find(task.homotopy.begin(), task.homotopy.end(), reentry) ==
-        task.homotopy.end()) {
+    // Checked here too, so a bad value stops before pass 0 is solved.
+    if (!IsHomotopyValue(task.homotopy, reentry)) {
       ThrowInputError(program, 0, "--reentry",
                       "expected one of the task's homotopy values, got " +
                           FormatCsvNumber(reentry));

@@ -393,14 +393,14 @@ TaskSolution SolveTaskOnMesh(
   if (!warm_start.trajectory.has_value()) plan = HomotopyPlan::kAllSteps;
   std::vector<double> first_try = all_steps;
   if (plan == HomotopyPlan::kReentryThenAll) {
-    const auto entry =
-        std::find(all_steps.begin(), all_steps.end(), task.refine.reentry);
-    if (entry == all_steps.end()) {
+    if (!IsHomotopyValue(all_steps, task.refine.reentry)) {
       ThrowInputError(task.source, 0, "refine.reentry",
                       "expected one of the task's homotopy values, got " +
                           FormatCsvNumber(task.refine.reentry));
     }
-    first_try.assign(entry, all_steps.end());
+    first_try.assign(
+        std::find(all_steps.begin(), all_steps.end(), task.refine.reentry),
+        all_steps.end());
   } else if (plan != HomotopyPlan::kAllSteps && !all_steps.empty()) {
     first_try = {all_steps.back()};
   }

@@ -49,10 +49,14 @@ struct RefineSpec {
   int max_knots = 2000;         // largest mesh a pass may have
   int max_degree = 9;           // Radau degree limit of the hp strategy
   // Homotopy value at which refined passes re-enter the task's homotopy
-  // (one of its values; 0 = go straight to the last value first,
-  // HomotopyPlan::kReentryThenAll).
+  // (one of its values, HomotopyPlan::kReentryThenAll; 0 = straight to the
+  // last value first, kLastStepThenAll).
   double reentry = 0.0;
 };
+
+// True when `value` is one of `homotopy`'s steps (a valid RefineSpec
+// reentry).
+bool IsHomotopyValue(const std::vector<double>& homotopy, double value);
 
 // Everything needed to solve one trajectory-optimization problem.
 struct TaskSpec {

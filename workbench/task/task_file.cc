@@ -1137,8 +1137,7 @@ class TaskFileParser : public toml_reader::Reader {
                "reentry"});
     if (const toml::node* n = table->get("reentry")) {
       const double value = Positive(*n, "refine.reentry", "a homotopy value");
-      if (std::find(homotopy.begin(), homotopy.end(), value) ==
-          homotopy.end()) {
+      if (!IsHomotopyValue(homotopy, value)) {
         Fail(LineOf(*n), "refine.reentry",
              "expected one of [contact] homotopy's values, got " +
                  FormatValue(value));
@@ -1216,6 +1215,10 @@ class TaskFileParser : public toml_reader::Reader {
 };
 
 }  // namespace
+
+bool IsHomotopyValue(const std::vector<double>& homotopy, double value) {
+  return std::find(homotopy.begin(), homotopy.end(), value) != homotopy.end();
+}
 
 TaskSpec ParseTask(std::string_view text, const std::string& source_name) {
   TaskFileParser parser(text, source_name);

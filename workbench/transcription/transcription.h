@@ -90,7 +90,7 @@ class Transcription {
   // = eps / (2 (gamma - v_t)); lambda_par+ + lambda_par- scaled down to mu
   // lambda_perp; while slipping, the force against the slip raised to mu
   // lambda_perp - eps / (2 gamma) (Coulomb). The dynamics rows then carry
-  // the change.
+  // the change until SettleAccelerations moves it into the defect rows.
   void ProjectContacts(Eigen::VectorXd* z, double tolerance) const;
   // Sets every collocated point's acceleration variables to what its own
   // dynamics rows give at its state, controls and contact forces: one
