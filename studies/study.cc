@@ -26,6 +26,7 @@
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/task/task.h"
 
 namespace workbench::studies {
@@ -254,9 +255,9 @@ StudySpec LoadStudy(const std::string& path) {
   const std::vector<std::string> strategies =
       StringList(reader, root, "strategies", {"task"});
   for (const std::string& s : strategies) {
-    if (s != "task" && s != "strict" && s != "relaxed" && s != "penalty") {
+    if (s != "task" && FindContactStrategy(s) == nullptr) {
       reader.Fail(LineOf(*root.get("strategies")), "strategies",
-                  "strict, relaxed, penalty or task, got '" + s + "'");
+                  ContactStrategyList() + " or task, got '" + s + "'");
     }
   }
   const std::vector<std::string> refines =

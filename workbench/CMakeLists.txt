@@ -18,6 +18,16 @@ add_library(workbench_core
   transcription/trajectory.cc
   transcription/multiplier_tracks.cc
   transcription/transcription.cc
+  transcription/dynamics_blocks.cc
+  transcription/defect_blocks.cc
+  transcription/contact_blocks.cc
+  transcription/objective_blocks.cc
+  transcription/multiplier_rows.cc
+  contact/contact_strategy.cc
+  contact/strict_strategy.cc
+  contact/relaxed_strategy.cc
+  contact/penalty_strategy.cc
+  contact/elastic_strategy.cc
   nlp/ipopt_solver.cc
 )
 add_library(workbench::core ALIAS workbench_core)

@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   workbench::TranscriptionOptions options = task.transcription;
   options.knots = argc > 2 ? std::stoi(argv[2]) : task.knots.back();
   const int repetitions = argc > 3 ? std::stoi(argv[3]) : 5;
-  if (!task.homotopy.empty()) options.contact.relaxation = task.homotopy.back();
+  if (!task.homotopy.empty())
+    options.contact.homotopy_value = task.homotopy.back();
   const workbench::Transcription transcription(task.model, options);
   const workbench::SparseNlp& nlp = transcription.nlp();
   const Eigen::VectorXd x =

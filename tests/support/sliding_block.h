@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_spec.h"
 #include "workbench/model/multibody_model.h"
@@ -48,12 +49,11 @@ inline std::shared_ptr<const MultibodyModel> SlidingBlockModel() {
 // The block sliding from v0 for 0.6 s on `knots` knots, free at the end,
 // with a small force cost (it picks the smooth split among knot forces the
 // trapezoid leaves free, its alternating null-space mode of thesis
-// §6.2.3), the relaxed homotopy 1e-1 .. 1e-8 (or the penalty one 1 ..
-// 1000), a held guess and Ipopt tol 1e-9.
-inline TaskSpec SlidingBlockTask(
-    const std::string& scheme, int knots,
-    DynamicsForm form = DynamicsForm::kImplicit,
-    ComplementarityStrategy strategy = ComplementarityStrategy::kRelaxed) {
+// §6.2.3), the relaxed homotopy 1e-1 .. 1e-8 (another strategy: its
+// default schedule), a held guess and Ipopt tol 1e-9.
+inline TaskSpec SlidingBlockTask(const std::string& scheme, int knots,
+                                 DynamicsForm form = DynamicsForm::kImplicit,
+                                 const std::string& strategy = "relaxed") {
   TaskSpec task;
   task.name = "sliding_block";
   task.model = std::make_shared<const MultibodyDynamics>(SlidingBlockModel());
@@ -63,10 +63,10 @@ inline TaskSpec SlidingBlockTask(
   options.contact.strategy = strategy;
   options.duration = 0.6;  // s, past the stop
   task.knots = {knots};
-  if (strategy == ComplementarityStrategy::kRelaxed) {
+  if (strategy == "relaxed") {
     task.homotopy = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8};
-  } else if (strategy == ComplementarityStrategy::kPenalty) {
-    task.homotopy = {1.0, 10.0, 100.0, 1000.0};
+  } else if (const ContactStrategy* s = FindContactStrategy(strategy)) {
+    task.homotopy = s->DefaultHomotopy();
   }
   options.objective.force_weight = 1e-2;
   options.objective.control_weight = 0.0;

@@ -130,9 +130,10 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_EQ(tr.degree, 3);
   EXPECT_EQ(tr.form, DynamicsForm::kExplicit);
 
-  EXPECT_EQ(tr.contact.strategy, ComplementarityStrategy::kRelaxed);
+  EXPECT_EQ(tr.contact.strategy, "relaxed");
   EXPECT_EQ(task.homotopy, (std::vector<double>{1.0, 0.1, 0.01}));
-  EXPECT_DOUBLE_EQ(tr.contact.relaxation, 1.0);  // the first step
+  EXPECT_DOUBLE_EQ(tr.contact.homotopy_value.value_or(0.0),
+                   1.0);  // the first step
   EXPECT_FALSE(tr.contact.slip);
   EXPECT_FALSE(tr.contact.at_collocation_points);
   EXPECT_FALSE(tr.contact.gap_shift);

@@ -46,13 +46,12 @@ double ClosedFormX(double t) {
 struct Case {
   const char* scheme;
   DynamicsForm form;
-  ComplementarityStrategy strategy;
+  std::string strategy;
 };
 void PrintTo(const Case& c, std::ostream* out) {
-  const char* strategies[] = {"strict", "relaxed", "penalty"};
   *out << c.scheme
        << (c.form == DynamicsForm::kImplicit ? " implicit " : " explicit ")
-       << strategies[static_cast<int>(c.strategy)];
+       << c.strategy;
 }
 
 class SlidingBlockTest : public ::testing::TestWithParam<Case> {};
@@ -112,8 +111,8 @@ TEST_P(SlidingBlockTest, DeceleratesAtMuG) {
 // factors) fails after two converged steps: the result folder keeps the
 // last converged step as trajectory.csv and the failed iterate beside it.
 TEST(SlidingBlockResultTest, FailedHomotopyStepKeepsTheLastConvergedStep) {
-  TaskSpec task = SlidingBlockTask({"trapezoidal", DynamicsForm::kImplicit,
-                                    ComplementarityStrategy::kRelaxed});
+  TaskSpec task =
+      SlidingBlockTask({"trapezoidal", DynamicsForm::kImplicit, "relaxed"});
   task.homotopy = {1e-1, 1e-2, -1e-3};
   task.ipopt.max_iterations = 200;
   const TaskSolution solution = SolveTask(task);
@@ -156,20 +155,15 @@ TEST(SlidingBlockResultTest, FailedHomotopyStepKeepsTheLastConvergedStep) {
 
 INSTANTIATE_TEST_SUITE_P(
     Schemes, SlidingBlockTest,
-    ::testing::Values(Case{"trapezoidal", DynamicsForm::kExplicit,
-                           ComplementarityStrategy::kRelaxed},
-                      Case{"trapezoidal", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kRelaxed},
-                      Case{"trapezoidal", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kPenalty},
-                      Case{"backward_euler", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kRelaxed},
-                      Case{"hermite_simpson", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kRelaxed},
-                      Case{"hermite_simpson_2nd", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kRelaxed},
-                      Case{"radau", DynamicsForm::kImplicit,
-                           ComplementarityStrategy::kRelaxed}));
+    ::testing::Values(
+        Case{"trapezoidal", DynamicsForm::kExplicit, "relaxed"},
+        Case{"trapezoidal", DynamicsForm::kImplicit, "relaxed"},
+        Case{"trapezoidal", DynamicsForm::kImplicit, "penalty"},
+        Case{"trapezoidal", DynamicsForm::kImplicit, "elastic"},
+        Case{"backward_euler", DynamicsForm::kImplicit, "relaxed"},
+        Case{"hermite_simpson", DynamicsForm::kImplicit, "relaxed"},
+        Case{"hermite_simpson_2nd", DynamicsForm::kImplicit, "relaxed"},
+        Case{"radau", DynamicsForm::kImplicit, "relaxed"}));
 
 }  // namespace
 }  // namespace workbench
@@ -202,7 +196,7 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   Eigen::VectorXd broken = solution.z;
   broken[next.x + 1] += 0.05;      // m
   broken[knot.contact + 1] = 0.3;  // lambda_par+, body weights
-  const double eps = transcription.options().contact.relaxation;
+  const double eps = *transcription.options().contact.homotopy_value;
   ASSERT_GT(transcription.Complementarity(broken).max_scaled, 0.04);
   transcription.ProjectContacts(&broken, tolerance);
   EXPECT_LE(transcription.Complementarity(broken).max_scaled, eps + tolerance);

@@ -10,7 +10,7 @@
 #include <random>
 #include <string>
 
-#include "tests/support/finite_difference.h"
+#include "tests/support/nlp_derivative_check.h"
 #include "tests/support/random_state.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_file.h"
@@ -18,9 +18,6 @@
 
 namespace workbench {
 namespace {
-
-using testing::CentralDifferenceJacobian;
-using testing::RelativeDifference;
 
 struct Case {
   std::string model;
@@ -34,18 +31,6 @@ void PrintTo(const Case& c, std::ostream* out) {
   *out << c.model << " " << c.scheme
        << (c.form == DynamicsForm::kImplicit ? " implicit" : " explicit")
        << (c.slip ? " slip" : " stick") << (c.free_time ? " free-T" : "");
-}
-
-Eigen::MatrixXd Dense(const std::vector<int>& rows,
-                      const std::vector<int>& cols,
-                      const std::vector<double>& values, int m, int n,
-                      bool symmetric) {
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, n);
-  for (size_t k = 0; k < values.size(); ++k) {
-    d(rows[k], cols[k]) += values[k];
-    if (symmetric && rows[k] != cols[k]) d(cols[k], rows[k]) += values[k];
-  }
-  return d;
 }
 
 class TranscriptionDerivativesTest : public ::testing::TestWithParam<Case> {};
@@ -87,46 +72,12 @@ TEST_P(TranscriptionDerivativesTest, MatchFiniteDifferences) {
   const Eigen::VectorXd y = testing::RandomVector(m, 1.0, &rng);
   const double sigma = 0.8;
 
-  auto constraints = [&](const Eigen::VectorXd& v) {
-    Eigen::VectorXd g(m);
-    nlp.Constraints(v.data(), g.data());
-    return g;
-  };
-  std::vector<double> jac(nlp.jacobian_rows().size());
-  nlp.JacobianValues(x.data(), jac.data());
-  const Eigen::MatrixXd dense_jac =
-      Dense(nlp.jacobian_rows(), nlp.jacobian_cols(), jac, m, n, false);
-  const double jac_error =
-      RelativeDifference(dense_jac, CentralDifferenceJacobian(constraints, x));
-  EXPECT_LE(jac_error, 1e-6);
-
-  auto gradient = [&](const Eigen::VectorXd& v) {
-    Eigen::VectorXd g(n);
-    nlp.ObjectiveGradient(v.data(), g.data());
-    return g;
-  };
-  auto objective = [&](const Eigen::VectorXd& v) {
-    return Eigen::VectorXd::Constant(1, nlp.Objective(v.data()));
-  };
-  EXPECT_LE(RelativeDifference(gradient(x).transpose(),
-                               CentralDifferenceJacobian(objective, x)),
-            1e-6);
-
-  // Hessian of the Lagrangian against differences of its exact gradient.
-  auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
-    std::vector<double> values(nlp.jacobian_rows().size());
-    nlp.JacobianValues(v.data(), values.data());
-    const Eigen::MatrixXd j =
-        Dense(nlp.jacobian_rows(), nlp.jacobian_cols(), values, m, n, false);
-    return Eigen::VectorXd(sigma * gradient(v) + j.transpose() * y);
-  };
-  std::vector<double> hes(nlp.hessian_rows().size());
-  nlp.HessianValues(x.data(), sigma, y.data(), hes.data());
-  const Eigen::MatrixXd dense_hes =
-      Dense(nlp.hessian_rows(), nlp.hessian_cols(), hes, n, n, true);
-  const double hes_error = RelativeDifference(
-      dense_hes, CentralDifferenceJacobian(lagrangian_gradient, x, 1e-5));
-  EXPECT_LE(hes_error, 1e-6);
+  const testing::NlpDerivativeErrors errors =
+      testing::CheckNlpDerivatives(nlp, x, sigma, y);
+  EXPECT_LE(errors.jacobian, 1e-6);
+  EXPECT_LE(errors.gradient, 1e-6);
+  EXPECT_LE(errors.hessian, 1e-6);
+  const double jac_error = errors.jacobian, hes_error = errors.hessian;
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.3e", jac_error);
   RecordProperty("jacobian_fd_rel", buffer);

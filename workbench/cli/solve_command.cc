@@ -13,6 +13,7 @@
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 
@@ -32,7 +33,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "knots", po::value(&knots),
       "knot counts of successive solves, e.g. 4,49")(
       "strategy", po::value(&strategy),
-      "complementarity: strict | relaxed | penalty")(
+      "complementarity strategy: strict | relaxed | penalty | elastic")(
       "form", po::value(&form), "dynamics: explicit | implicit")(
       "hessian", po::value(&hessian), "exact | limited-memory")(
       "homotopy", po::value(&homotopy),
@@ -61,21 +62,11 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   TaskSpec task = LoadTask(task_name);
   ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
   if (vm.count("strategy")) {
-    if (strategy == "strict") {
-      task.transcription.contact.strategy = ComplementarityStrategy::kStrict;
-    } else if (strategy == "relaxed") {
-      task.transcription.contact.strategy = ComplementarityStrategy::kRelaxed;
-      if (task.homotopy.empty()) {
-        task.homotopy = {1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8};
-      }
-    } else if (strategy == "penalty") {
-      task.transcription.contact.strategy = ComplementarityStrategy::kPenalty;
-      if (task.homotopy.empty()) task.homotopy = {1.0, 10.0, 100.0, 1000.0};
-    } else {
-      ThrowInputError(
-          program, 0, "--strategy",
-          "expected strict, relaxed or penalty, got '" + strategy + "'");
-    }
+    task.transcription.contact.strategy = strategy;
+    const ContactStrategy& chosen =
+        ContactStrategyOf(task.transcription.contact, program, "--strategy");
+    // A task without its own schedule gets the strategy's.
+    if (task.homotopy.empty()) task.homotopy = chosen.DefaultHomotopy();
   }
   if (vm.count("form")) {
     if (form == "explicit") {

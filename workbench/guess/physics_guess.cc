@@ -586,12 +586,8 @@ TranscriptionOptions FirstSolveOptions(const TaskSpec& task) {
   options.knots = task.knots.empty() ? options.knots : task.knots.front();
   options.mesh.clear();
   options.degrees.clear();
-  const ComplementarityStrategy strategy = options.contact.strategy;
-  if (!task.homotopy.empty() && strategy == ComplementarityStrategy::kRelaxed) {
-    options.contact.relaxation = task.homotopy.front();
-  } else if (!task.homotopy.empty() &&
-             strategy == ComplementarityStrategy::kPenalty) {
-    options.contact.penalty_weight = task.homotopy.front();
+  if (!task.homotopy.empty()) {
+    options.contact.homotopy_value = task.homotopy.front();
   }
   return options;
 }

@@ -212,17 +212,6 @@ constexpr const char* kWarmMuInit = "1e-4";
 // converged solve stay as they are.
 constexpr double kContactRepairTolerance = 1e-2;
 
-// The complementarity setting of one homotopy step: epsilon (relaxed) or
-// rho (penalty).
-void SetHomotopyStep(ComplementarityStrategy strategy, double value,
-                     TranscriptionOptions* options) {
-  if (strategy == ComplementarityStrategy::kRelaxed) {
-    options->contact.relaxation = value;
-  } else if (strategy == ComplementarityStrategy::kPenalty) {
-    options->contact.penalty_weight = value;
-  }
-}
-
 // The solves of one mesh, the stage loop SolveTask and SolveTaskOnMesh
 // share: one Ipopt solve per homotopy value in `steps` (a single solve at
 // the options' own complementarity setting when `steps` is empty). The
@@ -239,13 +228,12 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                const MeshWarmStart& warm_start, bool first_duals,
                TaskSolution* solution,
                const std::function<void(const SolveStage&)>& on_stage) {
-  const ComplementarityStrategy strategy = task.transcription.contact.strategy;
   const size_t solves = std::max<size_t>(steps.size(), 1);
   std::shared_ptr<const Transcription> same_layout;
   IpoptResult last;
   for (size_t h = 0; h < solves; ++h) {
     TranscriptionOptions options = mesh_options;
-    if (!steps.empty()) SetHomotopyStep(strategy, steps[h], &options);
+    if (!steps.empty()) options.contact.homotopy_value = steps[h];
     auto transcription =
         std::make_shared<const Transcription>(task.model, options);
     IpoptSettings settings = task.ipopt;
@@ -315,13 +303,21 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     solution->transcription = transcription;
     same_layout = transcription;
     if (!last.converged) return false;
+    // A strategy with a variable relaxation (elastic) may reach the
+    // complementarity target before the schedule ends.
+    if (h + 1 < solves &&
+        transcription->contact_strategy().MeetsTarget(
+            options.contact, transcription->strategy_variables(), last.x)) {
+      return true;
+    }
   }
   return true;
 }
 
 bool HasHomotopy(const TaskSpec& task) {
-  return !task.homotopy.empty() && task.transcription.contact.strategy !=
-                                       ComplementarityStrategy::kStrict;
+  return !task.homotopy.empty() &&
+         ContactStrategyOf(task.transcription.contact, task.source)
+             .has_homotopy();
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -503,18 +499,6 @@ const char* FormName(DynamicsForm form) {
   return form == DynamicsForm::kExplicit ? "explicit" : "implicit";
 }
 
-const char* StrategyName(ComplementarityStrategy s) {
-  switch (s) {
-    case ComplementarityStrategy::kStrict:
-      return "strict";
-    case ComplementarityStrategy::kRelaxed:
-      return "relaxed";
-    case ComplementarityStrategy::kPenalty:
-      return "penalty";
-  }
-  return "unknown";
-}
-
 }  // namespace
 
 namespace {
@@ -612,8 +596,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                           ? solution.transcription->scheme().name()
                           : task.transcription.scheme;
   summary["dynamics_form"] = FormName(task.transcription.form);
-  summary["complementarity_strategy"] =
-      StrategyName(task.transcription.contact.strategy);
+  summary["complementarity_strategy"] = task.transcription.contact.strategy;
   summary["hessian"] = task.ipopt.exact_hessian ? "exact" : "limited-memory";
   summary["converged"] = solution.converged;
   summary["wall_time_s"] = solution.wall_time;
@@ -640,6 +623,12 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     j["complementarity_normal_m_N"] = st.complementarity.normal;
     j["complementarity_friction_N_m_per_s"] = st.complementarity.friction;
     j["complementarity_max_scaled"] = st.complementarity.max_scaled;
+    if (st.complementarity.slack >= 0.0) {
+      j["complementarity_slack"] = st.complementarity.slack;
+    }
+    // The objective without the strategy's own terms (penalty, slack).
+    j["task_objective"] =
+        st.result.objective - st.complementarity.objective_term;
     j["wall_time_s"] = st.result.wall_time;
     j["function_time_s"] = st.result.function_time;
     j["linear_solver_time_s"] = st.result.linear_solver_time;
@@ -661,6 +650,8 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     const SolveStage& final_stage = solution.stages.back();
     summary["status"] = final_stage.result.status;
     summary["objective"] = final_stage.result.objective;
+    summary["task_objective"] = final_stage.result.objective -
+                                final_stage.complementarity.objective_term;
     summary["max_constraint_violation"] =
         final_stage.result.constraint_violation;
     summary["complementarity_normal_m_N"] = final_stage.complementarity.normal;

@@ -23,9 +23,12 @@
 //   form = "explicit"                # explicit | implicit dynamics
 //
 //   [contact]
-//   strategy = "strict"              # strict | relaxed | penalty
+//   strategy = "strict"              # strict | relaxed | penalty | elastic
 //   homotopy = [1.0, 0.1, 0.01]      # relaxed: epsilons (units of a b);
-//                                    #   penalty: weights rho; each > 0
+//                                    #   penalty, elastic: weights rho;
+//                                    #   each > 0
+//   tolerance = 1e-6                 # elastic: the product bound s at
+//                                    #   which its homotopy stops, > 0
 //   slip = true                      # slipping contacts allowed
 //   at = "collocation_points"        # collocation_points | knots
 //   gap_shift = true                 # force paired with the next gap
@@ -141,6 +144,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/task.h"
@@ -454,11 +458,11 @@ class TaskFileParser : public toml_reader::Reader {
     if (table == nullptr) return;
     ContactOptions& contact = spec->transcription.contact;
     CheckKeys(*table, "contact", LineOf(*table),
-              {"strategy", "homotopy", "slip", "at", "gap_shift", "disabled",
-               "force_scale"});
+              {"strategy", "homotopy", "tolerance", "slip", "at", "gap_shift",
+               "disabled", "force_scale"});
     if (const toml::node* n = table->get("strategy")) {
-      contact.strategy = static_cast<ComplementarityStrategy>(
-          Choice(*n, "contact.strategy", {"strict", "relaxed", "penalty"}));
+      contact.strategy = ContactStrategyNames()[Choice(*n, "contact.strategy",
+                                                       ContactStrategyNames())];
     }
     if (const toml::node* n = table->get("homotopy")) {
       const toml::array* array = n->as_array();
@@ -474,11 +478,11 @@ class TaskFileParser : public toml_reader::Reader {
                      "epsilon or rho"));
       }
       // The first step is the setting of a single solve.
-      if (contact.strategy == ComplementarityStrategy::kRelaxed) {
-        contact.relaxation = spec->homotopy.front();
-      } else if (contact.strategy == ComplementarityStrategy::kPenalty) {
-        contact.penalty_weight = spec->homotopy.front();
-      }
+      contact.homotopy_value = spec->homotopy.front();
+    }
+    if (const toml::node* n = table->get("tolerance")) {
+      contact.complementarity_tolerance =
+          Positive(*n, "contact.tolerance", "a product bound");
     }
     if (const toml::node* n = table->get("slip")) {
       contact.slip = Bool(*n, "contact.slip");

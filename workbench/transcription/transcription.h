@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/sparse_nlp.h"
 #include "workbench/transcription/multiplier_tracks.h"
@@ -68,6 +69,11 @@ class Transcription {
   int contact_variables_per_point() const { return contact_width_; }
   double force_scale() const { return force_scale_; }
   int duration_variable() const { return duration_var_; }
+  // The complementarity strategy and the variables it shares.
+  const ContactStrategy& contact_strategy() const { return *strategy_; }
+  const StrategyVariables& strategy_variables() const {
+    return strategy_variables_;
+  }
 
   // The NLP vector of a trajectory given on any mesh: every point's
   // variables from the trajectory's interpolant at the point's time
@@ -112,6 +118,11 @@ class Transcription {
     double normal = 0.0;      // max |phi lambda_perp|, m N
     double friction = 0.0;    // max of the cone and slip products, N m/s
     double max_scaled = 0.0;  // max over every product, NLP units
+    // The elastic strategy's product bound s (NLP units); -1 without one.
+    double slack = -1.0;
+    // The strategy's own objective terms at z (penalty products, elastic
+    // slack; objective units): the task's objective is the rest.
+    double objective_term = 0.0;
   };
   ComplementarityReport Complementarity(const Eigen::VectorXd& z) const;
 
@@ -162,6 +173,8 @@ class Transcription {
   std::shared_ptr<const DynamicsModel> model_;
   TranscriptionOptions options_;
   std::shared_ptr<const CollocationScheme> scheme_;
+  const ContactStrategy* strategy_ = nullptr;
+  StrategyVariables strategy_variables_;
   SparseNlp nlp_;
   std::vector<double> mesh_;  // knot fractions
   std::vector<int> degrees_;

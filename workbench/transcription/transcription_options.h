@@ -2,6 +2,7 @@
 #define WORKBENCH_TRANSCRIPTION_TRANSCRIPTION_OPTIONS_H_
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,19 +14,18 @@ namespace workbench {
 //   implicit: M(q) a + C qd + g - B u - J^T lambda = 0 (no M^-1)
 enum class DynamicsForm { kExplicit, kImplicit };
 
-// Complementarity 0 <= a _|_ b >= 0 (thesis §3.2.2) is imposed as a, b >= 0
-// and
-//   strict:  a b <= 0 (eq. 3.2.6, the thesis);
-//   relaxed: a b <= epsilon, epsilon driven to 0 over warm-started solves
-//            (Posa, Cantu, Tedrake, IJRR 2014);
-//   penalty: a b moved into the objective with weight rho (a schedule of
-//            increasing rho over warm-started solves).
-enum class ComplementarityStrategy { kStrict, kRelaxed, kPenalty };
-
+// Complementarity 0 <= a _|_ b >= 0 (thesis §3.2.2) is imposed by a
+// contact strategy chosen by name (contact/contact_strategy.h: strict,
+// relaxed, penalty, elastic), with one homotopy value whose meaning the
+// strategy gives (relaxed: epsilon; penalty and elastic: a weight rho).
 struct ContactOptions {
-  ComplementarityStrategy strategy = ComplementarityStrategy::kStrict;
-  double relaxation = 0.0;      // epsilon of the relaxed form (units of a b)
-  double penalty_weight = 1e3;  // rho of the penalty form
+  std::string strategy = "strict";  // a registered ContactStrategy name
+  // The strategy's homotopy value; none selects its DefaultValue().
+  std::optional<double> homotopy_value;
+  // Largest product (NLP units: m or m/s times body weights) a strategy
+  // with a variable relaxation (elastic) must reach before its homotopy may
+  // stop early: the relaxed schedule's usual last epsilon.
+  double complementarity_tolerance = 1e-6;
   // Slipping contacts (eqs. 4.3.1i-k with gamma); false keeps sticking
   // contacts only (§6.4): lambda_par free in the cone, slip velocity zero
   // while the normal force acts.

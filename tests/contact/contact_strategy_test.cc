@@ -1,0 +1,106 @@
+// Conformance of every registered contact strategy (contact_strategy.h):
+// its registry entry, exact NLP derivatives against central finite
+// differences on the walker, and the sliding block (closed form: it
+// decelerates at mu g and stops) solved through its default homotopy.
+
+#include "workbench/contact/contact_strategy.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "tests/support/nlp_derivative_check.h"
+#include "tests/support/random_state.h"
+#include "tests/support/sliding_block.h"
+#include "workbench/common/input_error.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/model/model_file.h"
+#include "workbench/task/solve.h"
+#include "workbench/transcription/transcription.h"
+
+namespace workbench {
+namespace {
+
+class ContactStrategyTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ContactStrategyTest, IsRegisteredUnderItsName) {
+  const ContactStrategy* strategy = FindContactStrategy(GetParam());
+  ASSERT_NE(strategy, nullptr);
+  EXPECT_EQ(strategy->name(), GetParam());
+  // A homotopy value has a meaning exactly when a schedule is offered.
+  EXPECT_EQ(strategy->has_homotopy(), !strategy->DefaultHomotopy().empty());
+  for (double value : strategy->DefaultHomotopy()) EXPECT_GT(value, 0.0);
+}
+
+TEST_P(ContactStrategyTest, DerivativesMatchFiniteDifferences) {
+  auto multibody = LoadModel("walker");
+  auto model = std::make_shared<const MultibodyDynamics>(multibody);
+  TranscriptionOptions options;
+  options.scheme = "trapezoidal";
+  options.form = DynamicsForm::kImplicit;
+  options.knots = 3;
+  options.duration = 0.5;
+  options.objective.control_weight = 0.5;
+  options.objective.force_weight = 0.25;
+  options.contact.strategy = GetParam();
+  const ContactStrategy& strategy = ContactStrategyOf(options.contact);
+  if (strategy.has_homotopy()) {
+    options.contact.homotopy_value = strategy.DefaultHomotopy().front();
+  }
+  const Transcription transcription(model, options);
+  const SparseNlp& nlp = transcription.nlp();
+  std::mt19937 rng(7);
+  Eigen::VectorXd x = testing::RandomVector(nlp.num_variables(), 0.5, &rng);
+  for (const Transcription::PointLayout& p : transcription.points()) {
+    x.segment(p.x, multibody->dof()) =
+        testing::RandomConfiguration(*multibody, &rng);
+  }
+  const Eigen::VectorXd y =
+      testing::RandomVector(nlp.num_constraints(), 1.0, &rng);
+  const testing::NlpDerivativeErrors errors =
+      testing::CheckNlpDerivatives(nlp, x, 0.7, y);
+  EXPECT_LE(errors.jacobian, 1e-6);
+  EXPECT_LE(errors.gradient, 1e-6);
+  EXPECT_LE(errors.hessian, 1e-6);
+}
+
+TEST_P(ContactStrategyTest, SlidingBlockStopsAtMuG) {
+  const TaskSpec task = testing::SlidingBlockTask(
+      "trapezoidal", 16, DynamicsForm::kImplicit, GetParam());
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
+  // The closed-form stop, v0 / (mu g) after the start, at x = v0^2 / (2 mu g).
+  const double stop_distance =
+      testing::kBlockInitialSpeed * testing::kBlockInitialSpeed /
+      (2.0 * testing::kBlockFriction * testing::kBlockGravity);
+  const TrajectoryPoint& last = solution.trajectory->points().back();
+  EXPECT_NEAR(last.x[0], stop_distance, 0.02 * stop_distance);  // m
+  EXPECT_NEAR(last.x[3], 0.0, 1e-3);                            // m/s
+  EXPECT_LE(solution.transcription->Complementarity(solution.z).max_scaled,
+            1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Registry, ContactStrategyTest, ::testing::ValuesIn(ContactStrategyNames()),
+    [](const ::testing::TestParamInfo<std::string>& entry) {
+      return entry.param;
+    });
+
+TEST(ContactStrategyRegistryTest, UnknownNameNamesTheRegisteredOnes) {
+  ContactOptions options;
+  options.strategy = "lcp";
+  try {
+    ContactStrategyOf(options, "task.toml", "contact.strategy");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("task.toml"), std::string::npos) << message;
+    EXPECT_NE(message.find("'lcp'"), std::string::npos) << message;
+    EXPECT_NE(message.find(ContactStrategyList()), std::string::npos)
+        << message;
+  }
+}
+
+}  // namespace
+}  // namespace workbench

@@ -1,0 +1,96 @@
+#include "workbench/contact/contact_strategy.h"
+
+#include "workbench/common/input_error.h"
+#include "workbench/model/model_spec.h"
+
+namespace workbench {
+
+// One factory per strategy file.
+std::unique_ptr<const ContactStrategy> MakeStrictStrategy();
+std::unique_ptr<const ContactStrategy> MakeRelaxedStrategy();
+std::unique_ptr<const ContactStrategy> MakePenaltyStrategy();
+std::unique_ptr<const ContactStrategy> MakeElasticStrategy();
+
+namespace {
+
+const std::vector<std::unique_ptr<const ContactStrategy>>& Registry() {
+  static const std::vector<std::unique_ptr<const ContactStrategy>> registry =
+      [] {
+        std::vector<std::unique_ptr<const ContactStrategy>> r;
+        r.push_back(MakeStrictStrategy());
+        r.push_back(MakeRelaxedStrategy());
+        r.push_back(MakePenaltyStrategy());
+        r.push_back(MakeElasticStrategy());
+        return r;
+      }();
+  return registry;
+}
+
+}  // namespace
+
+namespace contact_rows {
+
+PairRows AddFactorsAndProducts(const PairBlock& block, double bound,
+                               SparseNlp* nlp) {
+  if (block.pairs == 0) return AddFactors(block, bound, nlp);
+  const NlpFunction& f = *block.factors_and_products;
+  const int factors = f.output_size() - block.pairs;
+  Eigen::VectorXd lo(f.output_size()), hi(f.output_size());
+  lo << Eigen::VectorXd::Zero(factors),
+      Eigen::VectorXd::Constant(block.pairs, -kInfinity);
+  hi << Eigen::VectorXd::Constant(factors, kInfinity),
+      Eigen::VectorXd::Constant(block.pairs, bound);
+  const int row = nlp->AddConstraint(
+      block.factors_and_products, block.variables, lo, hi, "complementarity");
+  return {row, f.output_size()};
+}
+
+PairRows AddFactors(const PairBlock& block, double bound, SparseNlp* nlp) {
+  const int outputs = block.factors->output_size();
+  Eigen::VectorXd lo = Eigen::VectorXd::Zero(outputs);
+  Eigen::VectorXd hi = Eigen::VectorXd::Constant(outputs, kInfinity);
+  if (block.sticking_extras) {
+    lo[2] = -bound;  // -bound <= lambda_perp v_t <= bound
+    hi[2] = bound;
+  }
+  const int row =
+      nlp->AddConstraint(block.factors, block.variables, lo, hi, "contact");
+  return {row, outputs};
+}
+
+}  // namespace contact_rows
+
+const ContactStrategy* FindContactStrategy(const std::string& name) {
+  for (const auto& strategy : Registry()) {
+    if (strategy->name() == name) return strategy.get();
+  }
+  return nullptr;
+}
+
+std::vector<std::string> ContactStrategyNames() {
+  std::vector<std::string> names;
+  for (const auto& strategy : Registry()) names.push_back(strategy->name());
+  return names;
+}
+
+std::string ContactStrategyList() {
+  std::string list;
+  for (const std::string& name : ContactStrategyNames()) {
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  return list;
+}
+
+const ContactStrategy& ContactStrategyOf(const ContactOptions& options,
+                                         const std::string& source,
+                                         const std::string& key) {
+  const ContactStrategy* strategy = FindContactStrategy(options.strategy);
+  if (strategy == nullptr) {
+    ThrowInputError(source, 0, key,
+                    "unknown complementarity strategy '" + options.strategy +
+                        "', expected one of: " + ContactStrategyList());
+  }
+  return *strategy;
+}
+
+}  // namespace workbench

@@ -1,0 +1,130 @@
+#ifndef WORKBENCH_CONTACT_CONTACT_STRATEGY_H_
+#define WORKBENCH_CONTACT_CONTACT_STRATEGY_H_
+
+// How the complementarity pairs 0 <= a_i _|_ b_i >= 0 of the implicit
+// contacts (thesis §3.2.2, eqs. 4.3.1g-k; contact_constraints.h) enter the
+// NLP. A strategy adds the rows of every pair block, may add variables the
+// whole NLP shares, says what a homotopy value means and which schedule it
+// takes by default, and how a warm start's contact variables are repaired.
+// One file per strategy (strict_strategy.cc, ...), one line each in the
+// registry (contact_strategy.cc); FindContactStrategy picks one by the name
+// task files, the command line and studies use.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "workbench/nlp/sparse_nlp.h"
+#include "workbench/transcription/transcription_options.h"
+
+namespace workbench {
+
+// The pairs of one contact point at one mesh point (a NormalPair or a
+// FrictionPairs of contact_constraints.h) as three views of one function.
+struct PairBlock {
+  std::shared_ptr<const NlpFunction> factors;  // a_i (>= 0), extras
+  // [a_1..a_k, a_1 b_1..a_k b_k], from one evaluation of the kinematics.
+  std::shared_ptr<const NlpFunction> factors_and_products;
+  std::shared_ptr<const NlpFunction> product_sum;  // sum_i a_i b_i
+  std::vector<int> variables;                      // NLP variable per input
+  int pairs = 0;                                   // k
+  // No-slip friction: factor 2 is the sticking product lambda_perp v_t,
+  // imposed within +-(the strategy's relaxation).
+  bool sticking_extras = false;
+};
+
+// The objective group of every term a strategy adds to the objective (the
+// penalty's products, the elastic slack), so reports can take it out.
+inline constexpr const char* kComplementarityObjectiveGroup = "complementarity";
+
+// NLP variables a strategy shares across every pair block (-1: none).
+struct StrategyVariables {
+  int slack = -1;  // the elastic mode's bound s on every product
+};
+
+// Rows a strategy added for one pair block.
+struct PairRows {
+  int first_row = -1;
+  int count = 0;
+};
+
+class ContactStrategy {
+ public:
+  virtual ~ContactStrategy() = default;
+
+  // The registry name ("strict", "relaxed", ...).
+  virtual const std::string& name() const = 0;
+  // What a homotopy value is, with its unit (for messages and help); empty
+  // when the strategy takes no homotopy (a single solve).
+  virtual std::string homotopy_meaning() const = 0;
+  bool has_homotopy() const { return !homotopy_meaning().empty(); }
+  // The schedule a task without its own `homotopy` gets.
+  virtual std::vector<double> DefaultHomotopy() const = 0;
+  // The setting of a single solve without a homotopy value.
+  virtual double DefaultValue() const { return 0.0; }
+
+  // Adds the variables every pair block shares; called once per NLP before
+  // the pair blocks.
+  virtual StrategyVariables AddSharedVariables(
+      const ContactOptions& /*options*/, SparseNlp* /*nlp*/) const {
+    return {};
+  }
+  // Adds the rows (and objective terms) of one pair block.
+  virtual PairRows AddPairBlock(const ContactOptions& options,
+                                const StrategyVariables& shared,
+                                const PairBlock& block,
+                                SparseNlp* nlp) const = 0;
+  // Sets the shared variables of a start whose largest product is
+  // `max_product` (NLP units), so the start satisfies the product rows.
+  virtual void InitializeSharedVariables(const StrategyVariables& /*shared*/,
+                                         double /*max_product*/,
+                                         Eigen::VectorXd* /*z*/) const {}
+
+  // The product bound epsilon a warm start's contact variables are repaired
+  // to (Transcription::ProjectContacts); 0 switches the repair off.
+  virtual double RepairRelaxation(const ContactOptions& /*options*/) const {
+    return 0.0;
+  }
+  // True when a converged solve at `z` already meets the complementarity
+  // target (ContactOptions::complementarity_tolerance), so the rest of the
+  // homotopy can be skipped.
+  virtual bool MeetsTarget(const ContactOptions& /*options*/,
+                           const StrategyVariables& /*shared*/,
+                           const Eigen::VectorXd& /*z*/) const {
+    return false;
+  }
+
+  // The homotopy value of `options` (its own, or DefaultValue()).
+  double Value(const ContactOptions& options) const {
+    return options.homotopy_value.value_or(DefaultValue());
+  }
+};
+
+// Row builders the strategies share.
+namespace contact_rows {
+// 0 <= a_i and a_i b_i <= bound in one block of factors_and_products (the
+// kinematics behind a_i evaluated once for values, Jacobian and Hessian);
+// without pairs, the factors alone (sticking extras within +-bound).
+PairRows AddFactorsAndProducts(const PairBlock& block, double bound,
+                               SparseNlp* nlp);
+// 0 <= a_i only (sticking extras within +-bound).
+PairRows AddFactors(const PairBlock& block, double bound, SparseNlp* nlp);
+}  // namespace contact_rows
+
+// The registered strategy called `name`, or null.
+const ContactStrategy* FindContactStrategy(const std::string& name);
+// The strategy of `options`; throws InputError naming `source` and `key`
+// (with the registered names) when it is not registered.
+const ContactStrategy& ContactStrategyOf(
+    const ContactOptions& options, const std::string& source = "task",
+    const std::string& key = "contact.strategy");
+// Registered names, in registry order.
+std::vector<std::string> ContactStrategyNames();
+// "strict, relaxed, ..." for messages.
+std::string ContactStrategyList();
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_CONTACT_CONTACT_STRATEGY_H_

@@ -1,0 +1,105 @@
+#include <stdexcept>
+
+#include "workbench/transcription/block_terms.h"
+#include "workbench/transcription/transcription.h"
+
+namespace workbench {
+
+void Transcription::TagRows(int first_row, int count, std::string key,
+                            double fraction, double scale) {
+  row_tags_.push_back({first_row, count, std::move(key), fraction, scale});
+}
+
+double Transcription::PointScale(const PointLayout& point) const {
+  if (point.quadrature > 0.0) return point.quadrature;
+  // A point outside the quadrature (knot 0 of backward Euler / Radau) would
+  // leave its u and lambda undetermined: a vanishing weight fixes them
+  // without changing the optimum measurably.
+  return 1e-6 / static_cast<double>(degrees_.size());
+}
+
+// Variables of point `index` by component block: x, u, contact and a, the
+// first and last points apart (their bounds are the initial and final
+// boxes). (key, (first variable, count)) per block.
+std::vector<std::pair<std::string, std::pair<int, int>>>
+Transcription::VariableBlocks(size_t index) const {
+  const PointLayout& p = points_[index];
+  const std::string where = index == 0                    ? "first."
+                            : index + 1 == points_.size() ? "last."
+                                                          : "";
+  std::vector<std::pair<std::string, std::pair<int, int>>> blocks;
+  if (p.x >= 0) blocks.push_back({where + "x", {p.x, nx_}});
+  if (nu_ > 0) blocks.push_back({where + "u", {p.u, nu_}});
+  if (p.contact >= 0) {
+    blocks.push_back({where + "contact", {p.contact, contact_width_}});
+  }
+  if (p.a >= 0) blocks.push_back({where + "a", {p.a, na_}});
+  return blocks;
+}
+
+MultiplierTracks Transcription::ExportMultipliers(
+    const Multipliers& duals) const {
+  const int n = nlp_.num_variables();
+  if (duals.z_lower.size() != n || duals.z_upper.size() != n ||
+      duals.constraints.size() != nlp_.num_constraints()) {
+    throw std::invalid_argument(
+        "Transcription::ExportMultipliers: multipliers of another NLP");
+  }
+  MultiplierTracks tracks;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const PointLayout& p = points_[i];
+    const double scale = PointScale(p);
+    for (const auto& [key, block] : VariableBlocks(i)) {
+      const auto& [first, count] = block;
+      Eigen::VectorXd density(2 * count);
+      density << duals.z_lower.segment(first, count),
+          duals.z_upper.segment(first, count);
+      tracks.Add(key, p.fraction, density / scale);
+    }
+  }
+  if (duration_var_ >= 0) {
+    tracks.Add("duration", 0.0,
+               Eigen::Vector2d(duals.z_lower[duration_var_],
+                               duals.z_upper[duration_var_]));
+  }
+  for (const RowTag& tag : row_tags_) {
+    tracks.Add("row." + tag.key, tag.fraction,
+               duals.constraints.segment(tag.first_row, tag.count) / tag.scale);
+  }
+  tracks.Sort();
+  return tracks;
+}
+
+Transcription::Multipliers Transcription::ImportMultipliers(
+    const MultiplierTracks& tracks) const {
+  const int n = nlp_.num_variables();
+  Multipliers out{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n),
+                  Eigen::VectorXd::Zero(nlp_.num_constraints())};
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const PointLayout& p = points_[i];
+    const double scale = PointScale(p);
+    for (const auto& [key, block] : VariableBlocks(i)) {
+      const auto& [first, count] = block;
+      const Eigen::VectorXd z = scale * tracks.At(key, p.fraction, 2 * count);
+      out.z_lower.segment(first, count) = z.head(count);
+      out.z_upper.segment(first, count) = z.tail(count);
+    }
+  }
+  if (duration_var_ >= 0) {
+    const Eigen::VectorXd z = tracks.At("duration", 0.0, 2);
+    out.z_lower[duration_var_] = z[0];
+    out.z_upper[duration_var_] = z[1];
+  }
+  for (const RowTag& tag : row_tags_) {
+    out.constraints.segment(tag.first_row, tag.count) =
+        tag.scale * tracks.At("row." + tag.key, tag.fraction, tag.count);
+  }
+  return out;
+}
+
+Transcription::Multipliers Transcription::TransferMultipliers(
+    const Transcription& from, const Multipliers& duals) const {
+  return ImportMultipliers(from.ExportMultipliers(duals));
+}
+
+}  // namespace workbench
