@@ -1,29 +1,44 @@
 #!/usr/bin/env python3
-"""Benchmark: the four thesis tasks with the workbench's default settings and
-with the thesis's setting (1st-order trapezoidal, explicit dynamics, strict
-complementarity, limited-memory quasi-Newton Hessian, Table 4.1's torque
-limits: the shipped getting-up task raises them 1.5 times).
+"""Benchmark: the four thesis tasks, per complementarity setting.
 
-Prints, per task and setting: median wall time and median process CPU time
-over the runs (s; CPU time is the steadier figure on a shared machine),
-Ipopt iterations, status, objective, and the final complementarity residuals
-(normal pairs in m N, friction pairs in N m/s). The thesis's setting solves
-the gait on 4 and then 49 knots, as the thesis did (§4.6.1).
+Settings: `default` (the shipped task file as it is), `relaxed` (the
+relaxed homotopy of eight epsilons the task files shipped before the
+elastic mode; falling from 0.01), `thesis` (1st-order trapezoidal,
+explicit dynamics, strict complementarity, limited-memory Hessian, Table
+4.1's torque limits, the gait on 4 then 49 knots as in thesis §4.6.1), and
+any `--extra NAME=FLAGS` (e.g. `--extra "scale1=--effort-scale 1"`).
 
-usage: studies/benchmarks/thesis_tasks.py [--runs 3] [--tasks gait,...]
-                                          [--workbench build/workbench/cli/workbench]
+Prints per task and setting (medians over --runs where a time is
+concerned): the process CPU time of the whole command (s), Ipopt
+iterations, CPU ms per iteration split into Hessian / Jacobian / linear
+solver (Ipopt's augmented-system solves) / rest (Ipopt itself, values,
+gradients), status, task objective (without a strategy's own penalty or
+slack term), complementarity residuals (normal pairs m N, friction N m/s)
+and, from `workbench analyze --no-rollout`, the largest eta per unit (m,
+rad, m/s, rad/s; thesis eq. 4.5.8). The thesis's wall times (minutes,
+Ryzen 5 PRO 4650U) are given beside the CPU times with their ratio.
+
+usage: studies/benchmarks/thesis_tasks.py [--runs 1] [--tasks gait,...]
+           [--settings default,relaxed,thesis] [--extra NAME=FLAGS]...
+           [--workbench build/workbench/cli/workbench] [--keep DIR]
 """
 import argparse
+import csv
 import json
 import os
 import resource
+import shlex
 import statistics
 import subprocess
 import sys
 import tempfile
 
+RELAXED = "0.1,0.03,0.01,0.003,0.001,1e-4,1e-5,1e-6"
+RELAXED_FALLING = "0.01,0.003,0.001,1e-4,1e-5,1e-6"
+
 SETTINGS = {
     "default": [],
+    "relaxed": ["--strategy", "relaxed", "--homotopy", RELAXED],
     "thesis": ["--scheme", "trapezoidal", "--form", "explicit",
                "--strategy", "strict", "--hessian", "limited-memory",
                "--effort-scale", "1"],
@@ -35,6 +50,8 @@ THESIS_MINUTES = {"gait": 38, "perturbation": 14, "falling": 83,
 # Knot sequences of the thesis's own runs where they differ from the task's.
 THESIS_KNOTS = {"gait": "4,49"}
 
+UNITS = ["m", "rad", "m/s", "rad/s"]
+
 
 def task_name(task):
     return os.path.splitext(os.path.basename(task))[0]
@@ -45,7 +62,18 @@ def child_cpu_seconds():
     return usage.ru_utime + usage.ru_stime
 
 
-def run(workbench, task, flags, out):
+def flags_for(setting, name, extra):
+    if setting in extra:
+        return shlex.split(extra[setting])
+    flags = list(SETTINGS[setting])
+    if setting == "relaxed" and name == "falling":
+        flags[flags.index("--homotopy") + 1] = RELAXED_FALLING
+    if setting == "thesis" and name in THESIS_KNOTS:
+        flags += ["--knots", THESIS_KNOTS[name]]
+    return flags
+
+
+def solve(workbench, task, flags, out):
     completed = subprocess.run([workbench, "solve", task, "--out", out] + flags,
                                capture_output=True, text=True)
     if completed.returncode not in (0, 3):
@@ -55,50 +83,97 @@ def run(workbench, task, flags, out):
         return json.load(f)
 
 
+def max_eta_per_unit(workbench, out):
+    """Largest eta per unit over segments and rows, from errors.csv."""
+    completed = subprocess.run(
+        [workbench, "analyze", out, "--no-rollout"], capture_output=True,
+        text=True)
+    path = os.path.join(out, "errors.csv")
+    if completed.returncode not in (0, 3) or not os.path.exists(path):
+        return {}
+    worst = {}
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            for column, value in row.items():
+                if not column.startswith("eta."):
+                    continue
+                unit = column[column.rindex("[") + 1:-1]
+                worst[unit] = max(worst.get(unit, 0.0), float(value))
+    return worst
+
+
+def split_ms(summary):
+    """CPU ms per iteration: Hessian, Jacobian, linear solver, rest."""
+    iterations = max(summary["iterations"], 1)
+    total = summary.get("cpu_time_s", 0.0)
+    hessian = summary.get("hessian_cpu_time_s", 0.0)
+    jacobian = summary.get("jacobian_cpu_time_s", 0.0)
+    linear = summary.get("linear_solver_cpu_time_s", 0.0)
+    rest = total - hessian - jacobian - linear
+    return [1e3 * x / iterations for x in (total, hessian, jacobian, linear,
+                                            rest)]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--runs", type=int, default=1)
     parser.add_argument("--tasks", default="gait,perturbation,falling,getting_up")
-    parser.add_argument("--settings", default="default,thesis")
+    parser.add_argument("--settings", default="default,relaxed,thesis")
+    parser.add_argument("--extra", action="append", default=[],
+                        help="NAME=FLAGS: another setting")
     parser.add_argument("--workbench", default="build/workbench/cli/workbench")
+    parser.add_argument("--keep", help="keep the result folders here")
     args = parser.parse_args()
     if args.runs < 1:
         sys.exit("--runs: expected a positive number of runs")
+    extra = {}
+    for item in args.extra:
+        if "=" not in item:
+            sys.exit(f"--extra: expected NAME=FLAGS, got '{item}'")
+        key, value = item.split("=", 1)
+        extra[key] = value
+    for setting in args.settings.split(","):
+        if setting not in SETTINGS and setting not in extra:
+            sys.exit(f"--settings: unknown setting '{setting}', expected one "
+                     f"of {', '.join(list(SETTINGS) + list(extra))}")
     rows = []
-    with tempfile.TemporaryDirectory() as scratch:
-        for task in args.tasks.split(","):
-            for setting in args.settings.split(","):
-                if setting not in SETTINGS:
-                    sys.exit(f"--settings: unknown setting '{setting}', "
-                             f"expected one of {', '.join(SETTINGS)}")
-                flags = list(SETTINGS[setting])
-                name = task_name(task)
-                if setting == "thesis" and name in THESIS_KNOTS:
-                    flags += ["--knots", THESIS_KNOTS[name]]
-                times, cpu, last = [], [], None
-                for r in range(args.runs):
-                    out = os.path.join(scratch, f"{name}_{setting}_{r}")
-                    before = child_cpu_seconds()
-                    last = run(args.workbench, task, flags, out)
-                    cpu.append(child_cpu_seconds() - before)
-                    times.append(last["wall_time_s"])
-                rows.append((name, setting, statistics.median(times),
-                             statistics.median(cpu), last))
-                print(f"  {name} / {setting}: {last['status']}, "
-                      f"median {statistics.median(times):.1f} s wall, "
-                      f"{statistics.median(cpu):.1f} s CPU", flush=True)
+    scratch = args.keep or tempfile.mkdtemp(prefix="thesis_tasks_")
+    os.makedirs(scratch, exist_ok=True)
+    for task in args.tasks.split(","):
+        name = task_name(task)
+        for setting in args.settings.split(","):
+            flags = flags_for(setting, name, extra)
+            cpu, last, out = [], None, None
+            for r in range(args.runs):
+                out = os.path.join(scratch, f"{name}_{setting}_{r}")
+                before = child_cpu_seconds()
+                last = solve(args.workbench, task, flags, out)
+                cpu.append(child_cpu_seconds() - before)
+            eta = max_eta_per_unit(args.workbench, out)
+            rows.append((name, setting, statistics.median(cpu), last, eta))
+            print(f"  {name} / {setting}: {last['status']}, "
+                  f"{last['iterations']} iterations, median "
+                  f"{statistics.median(cpu):.1f} s CPU", flush=True)
     print()
-    print(f"| task | setting | wall time [s] | CPU time [s] | iterations | "
-          "status | objective | complementarity normal [m N] | "
-          "friction [N m/s] | thesis [min] |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for task, setting, median, cpu, s in rows:
-        print(f"| {task} | {setting} | {median:.1f} | {cpu:.1f} | "
-              f"{s['iterations']} | "
-              f"{s['status']} | {s['objective']:.4g} | "
-              f"{s['complementarity_normal_m_N']:.2e} | "
-              f"{s['complementarity_friction_N_m_per_s']:.2e} | "
-              f"{THESIS_MINUTES.get(task, '')} |")
+    print("| task | setting | CPU time [s] | iterations | ms/iteration: "
+          "total / Hessian / Jacobian / linear solver / rest | status | "
+          "task objective | complementarity normal [m N] / friction "
+          "[N m/s] | max eta [m / rad / m/s / rad/s] | thesis [min] | "
+          "thesis / CPU time |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for task, setting, cpu, s, eta in rows:
+        split = " / ".join(f"{x:.0f}" for x in split_ms(s))
+        etas = " / ".join(f"{eta[u]:.3g}" if u in eta else "-" for u in UNITS)
+        minutes = THESIS_MINUTES.get(task)
+        ratio = f"{60.0 * minutes / cpu:.0f}" if minutes else ""
+        objective = s.get("task_objective", s.get("objective", float("nan")))
+        print(f"| {task} | {setting} | {cpu:.1f} | {s['iterations']} | "
+              f"{split} | {s['status']} | {objective:.4g} | "
+              f"{s['complementarity_normal_m_N']:.2e} / "
+              f"{s['complementarity_friction_N_m_per_s']:.2e} | {etas} | "
+              f"{minutes or ''} | {ratio} |")
+    if not args.keep:
+        print(f"(result folders in {scratch})")
 
 
 if __name__ == "__main__":

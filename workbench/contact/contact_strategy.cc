@@ -10,6 +10,7 @@ std::unique_ptr<const ContactStrategy> MakeStrictStrategy();
 std::unique_ptr<const ContactStrategy> MakeRelaxedStrategy();
 std::unique_ptr<const ContactStrategy> MakePenaltyStrategy();
 std::unique_ptr<const ContactStrategy> MakeElasticStrategy();
+std::unique_ptr<const ContactStrategy> MakeElasticRelaxedStrategy();
 
 namespace {
 
@@ -21,6 +22,7 @@ const std::vector<std::unique_ptr<const ContactStrategy>>& Registry() {
         r.push_back(MakeRelaxedStrategy());
         r.push_back(MakePenaltyStrategy());
         r.push_back(MakeElasticStrategy());
+        r.push_back(MakeElasticRelaxedStrategy());
         return r;
       }();
   return registry;

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -94,6 +95,13 @@ class ContactStrategy {
                            const StrategyVariables& /*shared*/,
                            const Eigen::VectorXd& /*z*/) const {
     return false;
+  }
+
+  // The value to solve next when the last step of `schedule` converged
+  // without meeting the target (MeetsTarget); none ends the homotopy there.
+  virtual std::optional<double> ExtraHomotopyValue(
+      const std::vector<double>& /*schedule*/) const {
+    return std::nullopt;
   }
 
   // The homotopy value of `options` (its own, or DefaultValue()).

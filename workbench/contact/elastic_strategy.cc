@@ -13,9 +13,19 @@
 // MPCC, on which interior-point iterations crawl). Units of rho: objective
 // units per NLP product unit. No-slip sticking products (lambda_perp v_t)
 // stay exact.
+//
+// "elastic_relaxed" turns it around: the homotopy value is the bound
+// epsilon of s (s >= epsilon, NLP product units) and rho is fixed at
+// kRelaxedWeight, so each step is the relaxed NLP at epsilon (as the
+// relaxed strategy) whose warm start stays feasible: the previous s is
+// above the new bound, where a relaxed step starts with every active
+// product violating its new epsilon.
 
 #include <algorithm>
 #include <limits>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "workbench/contact/contact_strategy.h"
 
@@ -41,24 +51,37 @@ struct Slack {
 
 class ElasticStrategy final : public ContactStrategy {
  public:
+  // `value_is_bound`: the homotopy value is the slack's bound epsilon (rho
+  // fixed), else the weight rho (bound at the target).
+  ElasticStrategy(std::string name, bool value_is_bound)
+      : name_(std::move(name)), value_is_bound_(value_is_bound) {}
+
   const std::string& name() const override { return name_; }
   std::string homotopy_meaning() const override {
-    return "weight rho of the slack (objective units per NLP product unit)";
+    return value_is_bound_
+               ? "bound epsilon of the slack (NLP product units, m x body "
+                 "weights)"
+               : "weight rho of the slack (objective units per NLP product "
+                 "unit)";
   }
+  // Measured on the gait (studies/benchmarks/README.md).
   std::vector<double> DefaultHomotopy() const override {
-    return {1e2, 1e4, 1e6};
+    if (value_is_bound_) return {0.1, 0.01, 1e-3, 1e-4, 1e-5, 1e-6};
+    return {1e6, 1e8, 1e10};
   }
-  double DefaultValue() const override { return 1e4; }
+  double DefaultValue() const override { return value_is_bound_ ? 1e-6 : 1e10; }
 
   StrategyVariables AddSharedVariables(const ContactOptions& options,
                                        SparseNlp* nlp) const override {
     StrategyVariables shared;
-    shared.slack = nlp->AddVariables(1, options.complementarity_tolerance,
-                                     std::numeric_limits<double>::infinity(),
-                                     options.complementarity_tolerance);
+    const double bound =
+        value_is_bound_ ? Value(options) : options.complementarity_tolerance;
+    const double weight = value_is_bound_ ? kRelaxedWeight : Value(options);
+    shared.slack = nlp->AddVariables(
+        1, bound, std::numeric_limits<double>::infinity(), bound);
     nlp->AddObjectiveTerm(
         MakeNlpFunction("elastic_slack", 1, 1, Slack{}, {}, /*linear=*/true),
-        {shared.slack}, Value(options), kComplementarityObjectiveGroup);
+        {shared.slack}, weight, kComplementarityObjectiveGroup);
     return shared;
   }
 
@@ -88,6 +111,20 @@ class ElasticStrategy final : public ContactStrategy {
     (*z)[shared.slack] = std::max((*z)[shared.slack], 2.0 * max_product);
   }
 
+  // The weight keeps growing by the schedule's last ratio (at least
+  // kMinimumGrowth): the exact-penalty threshold scales with the task's
+  // objective, which no fixed schedule knows.
+  std::optional<double> ExtraHomotopyValue(
+      const std::vector<double>& schedule) const override {
+    if (value_is_bound_ || schedule.empty()) return std::nullopt;
+    double growth = kMinimumGrowth;
+    if (schedule.size() >= 2 && schedule[schedule.size() - 2] > 0.0) {
+      growth =
+          std::max(growth, schedule.back() / schedule[schedule.size() - 2]);
+    }
+    return schedule.back() * growth;
+  }
+
   bool MeetsTarget(const ContactOptions& options,
                    const StrategyVariables& shared,
                    const Eigen::VectorXd& z) const override {
@@ -99,13 +136,22 @@ class ElasticStrategy final : public ContactStrategy {
  private:
   // How far above its bound tol the slack may end and meet the target.
   static constexpr double kTargetMargin = 1.01;
-  std::string name_ = "elastic";
+  static constexpr double kMinimumGrowth = 10.0;
+  // rho of elastic_relaxed (objective units per NLP product unit): above
+  // the exact-penalty threshold of the walker's tasks.
+  static constexpr double kRelaxedWeight = 1e10;
+  std::string name_;
+  bool value_is_bound_;
 };
 
 }  // namespace
 
 std::unique_ptr<const ContactStrategy> MakeElasticStrategy() {
-  return std::make_unique<ElasticStrategy>();
+  return std::make_unique<ElasticStrategy>("elastic", false);
+}
+
+std::unique_ptr<const ContactStrategy> MakeElasticRelaxedStrategy() {
+  return std::make_unique<ElasticStrategy>("elastic_relaxed", true);
 }
 
 }  // namespace workbench

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <limits>
 #include <string>
 
@@ -63,19 +64,34 @@ const char* StatusName(Ipopt::ApplicationReturnStatus status) {
   return "Unknown_Status";
 }
 
+// CPU time of the calling thread, s.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Adds the wall time (s) of its scope to `total`, and its CPU time (s) to
+// `cpu_total` when given.
 class Clock {
  public:
-  explicit Clock(double* total)
-      : total_(total), start_(std::chrono::steady_clock::now()) {}
+  explicit Clock(double* total, double* cpu_total = nullptr)
+      : total_(total),
+        cpu_total_(cpu_total),
+        start_(std::chrono::steady_clock::now()),
+        cpu_start_(cpu_total != nullptr ? ThreadCpuSeconds() : 0.0) {}
   ~Clock() {
     *total_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
             .count();
+    if (cpu_total_ != nullptr) *cpu_total_ += ThreadCpuSeconds() - cpu_start_;
   }
 
  private:
   double* total_;
+  double* cpu_total_;
   std::chrono::steady_clock::time_point start_;
+  double cpu_start_;
 };
 
 class NlpAdapter : public Ipopt::TNLP {
@@ -154,7 +170,7 @@ class NlpAdapter : public Ipopt::TNLP {
 
   bool eval_jac_g(Index, const Number* x, bool, Index, Index nele_jac,
                   Index* iRow, Index* jCol, Number* values) override {
-    Clock clock(&result_->function_time);
+    Clock clock(&result_->function_time, &result_->jacobian_cpu_time);
     if (values == nullptr) {
       for (Index k = 0; k < nele_jac; ++k) {
         iRow[k] = nlp_.jacobian_rows()[k];
@@ -170,7 +186,7 @@ class NlpAdapter : public Ipopt::TNLP {
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index,
               const Number* lambda, bool, Index nele_hess, Index* iRow,
               Index* jCol, Number* values) override {
-    Clock clock(&result_->function_time);
+    Clock clock(&result_->function_time, &result_->hessian_cpu_time);
     if (values == nullptr) {
       for (Index k = 0; k < nele_hess; ++k) {
         iRow[k] = nlp_.hessian_rows()[k];
@@ -200,6 +216,9 @@ class NlpAdapter : public Ipopt::TNLP {
       // timer stays at zero.
       result_->linear_solver_time =
           timing.StdAugSystemSolverMultiSolve().TotalWallclockTime();
+      result_->linear_solver_cpu_time =
+          timing.StdAugSystemSolverMultiSolve().TotalCpuTime();
+      result_->cpu_time = timing.OverallAlgorithm().TotalCpuTime();
     }
   }
 

@@ -45,6 +45,13 @@ struct IpoptResult {
   double wall_time = 0.0;
   double function_time = 0.0;
   double linear_solver_time = 0.0;
+  // Process CPU seconds of the solve (Ipopt's whole algorithm), of the
+  // augmented-system solves, and of our Hessian and Jacobian callbacks:
+  // the per-iteration split the benchmarks report.
+  double cpu_time = 0.0;
+  double linear_solver_cpu_time = 0.0;
+  double hessian_cpu_time = 0.0;
+  double jacobian_cpu_time = 0.0;
   int hessian_evaluations = 0;
   int jacobian_evaluations = 0;
 };

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -212,6 +213,10 @@ constexpr const char* kWarmMuInit = "1e-4";
 // converged solve stay as they are.
 constexpr double kContactRepairTolerance = 1e-2;
 
+// Values a strategy may add after the schedule when its last step misses
+// the complementarity target (ContactStrategy::ExtraHomotopyValue).
+constexpr int kMaxScheduleExtensions = 4;
+
 // The solves of one mesh, the stage loop SolveTask and SolveTaskOnMesh
 // share: one Ipopt solve per homotopy value in `steps` (a single solve at
 // the options' own complementarity setting when `steps` is empty). The
@@ -228,12 +233,16 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                const MeshWarmStart& warm_start, bool first_duals,
                TaskSolution* solution,
                const std::function<void(const SolveStage&)>& on_stage) {
-  const size_t solves = std::max<size_t>(steps.size(), 1);
+  // The schedule may grow: a strategy whose target is a product bound
+  // (elastic) takes further values while a converged last step misses it.
+  std::vector<double> schedule = steps;
+  int extensions = 0;
   std::shared_ptr<const Transcription> same_layout;
   IpoptResult last;
-  for (size_t h = 0; h < solves; ++h) {
+  for (size_t h = 0; h < std::max<size_t>(schedule.size(), 1); ++h) {
+    const bool last_step = h + 1 >= schedule.size();
     TranscriptionOptions options = mesh_options;
-    if (!steps.empty()) options.contact.homotopy_value = steps[h];
+    if (!schedule.empty()) options.contact.homotopy_value = schedule[h];
     auto transcription =
         std::make_shared<const Transcription>(task.model, options);
     IpoptSettings settings = task.ipopt;
@@ -275,7 +284,7 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     SolveStage stage;
     stage.knots = options.mesh.empty() ? options.knots
                                        : static_cast<int>(options.mesh.size());
-    stage.homotopy = steps.empty() ? 0.0 : steps[h];
+    stage.homotopy = schedule.empty() ? 0.0 : schedule[h];
     stage.result = last;
     stage.variables = transcription->nlp().num_variables();
     stage.constraints = transcription->nlp().num_constraints();
@@ -303,12 +312,19 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     solution->transcription = transcription;
     same_layout = transcription;
     if (!last.converged) return false;
+    const ContactStrategy& strategy = transcription->contact_strategy();
+    const bool met = strategy.MeetsTarget(
+        options.contact, transcription->strategy_variables(), last.x);
     // A strategy with a variable relaxation (elastic) may reach the
-    // complementarity target before the schedule ends.
-    if (h + 1 < solves &&
-        transcription->contact_strategy().MeetsTarget(
-            options.contact, transcription->strategy_variables(), last.x)) {
-      return true;
+    // complementarity target before the schedule ends...
+    if (!last_step && met) return true;
+    // ...or need more of it.
+    if (last_step && !met && extensions < kMaxScheduleExtensions) {
+      if (const std::optional<double> next =
+              strategy.ExtraHomotopyValue(schedule)) {
+        schedule.push_back(*next);
+        ++extensions;
+      }
     }
   }
   return true;
@@ -610,6 +626,8 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   }
   int iterations = 0;
   double function_time = 0.0, linear_time = 0.0;
+  double cpu_time = 0.0, linear_cpu = 0.0, hessian_cpu = 0.0,
+         jacobian_cpu = 0.0;
   nlohmann::json stages = nlohmann::json::array();
   for (const SolveStage& st : solution.stages) {
     nlohmann::json j;
@@ -632,11 +650,19 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     j["wall_time_s"] = st.result.wall_time;
     j["function_time_s"] = st.result.function_time;
     j["linear_solver_time_s"] = st.result.linear_solver_time;
+    j["cpu_time_s"] = st.result.cpu_time;
+    j["linear_solver_cpu_time_s"] = st.result.linear_solver_cpu_time;
+    j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
+    j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
     j["variables"] = st.variables;
     j["constraints"] = st.constraints;
     iterations += st.result.iterations;
     function_time += st.result.function_time;
     linear_time += st.result.linear_solver_time;
+    cpu_time += st.result.cpu_time;
+    linear_cpu += st.result.linear_solver_cpu_time;
+    hessian_cpu += st.result.hessian_cpu_time;
+    jacobian_cpu += st.result.jacobian_cpu_time;
     stages.push_back(j);
   }
   summary["stages"] = stages;
@@ -646,6 +672,11 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["iterations"] = iterations;
   summary["function_time_s"] = function_time;
   summary["linear_solver_time_s"] = linear_time;
+  // Ipopt's process CPU time of all stages, and its parts.
+  summary["cpu_time_s"] = cpu_time;
+  summary["linear_solver_cpu_time_s"] = linear_cpu;
+  summary["hessian_cpu_time_s"] = hessian_cpu;
+  summary["jacobian_cpu_time_s"] = jacobian_cpu;
   if (!solution.stages.empty()) {
     const SolveStage& final_stage = solution.stages.back();
     summary["status"] = final_stage.result.status;
