@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "integrators/quadrature.h"
+#include "workbench/common/time_window.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {
@@ -18,7 +19,7 @@ VectorX<T> PerturbationAcceleration(
   VectorX<T> force = VectorX<T>::Zero(n);
   bool active = false;
   for (const Perturbation& push : perturbations) {
-    if (t < push.start || t > push.end) continue;
+    if (!InTimeWindow(t, push.start, push.end)) continue;
     const int body = model.FindBody(push.body);
     if (body < 0) {
       throw std::invalid_argument("perturbation on unknown body '" + push.body +

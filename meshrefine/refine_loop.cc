@@ -10,8 +10,10 @@
 #include <utility>
 
 #include "integrators/replay.h"
+#include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/task/result_folder.h"
 
 namespace workbench::meshrefine {
 namespace {
@@ -58,20 +60,25 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
   return record;
 }
 
-// eta per segment and row, its maxima, and the replay drift.
+// eta per segment and row, its maxima, and the replay drift
+// (AnalyzeTrajectory without the per-segment replay and the rollout).
 void Measure(const TaskSpec& task, const RefineOptions& options,
              const CollocationTrajectory& trajectory, RefinePass* record) {
   const DynamicsModel& model = *task.model;
-  integrators::CollocationErrorOptions error_options = options.errors;
-  error_options.perturbations = task.transcription.perturbations;
-  const std::vector<integrators::SegmentError> errors =
-      integrators::ComputeCollocationErrors(model, trajectory, error_options);
+  AnalysisOptions analysis;
+  analysis.errors = options.errors;
+  analysis.whole_replay = options.replay;
+  analysis.segment_replay = false;
+  analysis.rollout_enabled = false;
+  analysis.SetPerturbations(task.transcription.perturbations);
+  const AnalysisReport report =
+      AnalyzeTrajectory(model, trajectory, analysis);
   const int nx = model.state_size();
   record->max_eta = Eigen::VectorXd::Zero(nx);
   record->max_relative_eta_per_row = Eigen::VectorXd::Zero(nx);
   record->segment_error.clear();
   bool finite = true;
-  for (const integrators::SegmentError& e : errors) {
+  for (const integrators::SegmentError& e : report.errors) {
     finite = finite && e.relative_eta.allFinite() && e.eta.allFinite();
     record->segment_error.push_back(nx > 0 ? e.relative_eta.maxCoeff() : 0.0);
     record->max_eta = record->max_eta.cwiseMax(e.eta);
@@ -80,16 +87,12 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   }
   record->max_relative_eta =
       finite && nx > 0 ? record->max_relative_eta_per_row.maxCoeff() : kNaN;
-  if (!options.replay) {
+  if (!report.replay.has_value()) {
     record->replay_status = "off";
     return;
   }
-  integrators::ReplayOptions replay_options;
-  replay_options.perturbations = task.transcription.perturbations;
-  const integrators::ReplayResult replay =
-      integrators::ReplayPrescribedForces(model, trajectory, replay_options);
-  record->max_replay_drift = replay.max_drift;
-  record->replay_status = replay.ok() ? "ok" : replay.message;
+  record->max_replay_drift = report.replay->max_drift;
+  record->replay_status = report.replay->ok() ? "ok" : report.replay->message;
   if (record->replay_status.empty()) record->replay_status = "failed";
 }
 

@@ -5,7 +5,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "workbench/task/task.h"
 
 namespace workbench::meshrefine {
 namespace {
@@ -274,10 +273,6 @@ std::shared_ptr<const RefinementStrategy> FindRefinementStrategy(
   if (name == "h") return std::make_shared<HStrategy>();
   if (name == "hp") return std::make_shared<HpStrategy>();
   return nullptr;
-}
-
-std::vector<std::string> RefinementStrategyNames() {
-  return RefineStrategyNames();
 }
 
 int SegmentErrorExponent(const CollocationScheme& scheme, int degree) {

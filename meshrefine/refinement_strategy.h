@@ -77,6 +77,7 @@
 #include <string>
 #include <vector>
 
+#include "meshrefine/refinement_strategy_names.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/task/solve.h"
 
@@ -141,7 +142,6 @@ class RefinementStrategy {
 // The strategies by name (uniform, h, hp); nullptr when unknown.
 std::shared_ptr<const RefinementStrategy> FindRefinementStrategy(
     const std::string& name);
-std::vector<std::string> RefinementStrategyNames();
 
 // q = c + 1 of B1 for a segment of `degree`, c its collocated points.
 int SegmentErrorExponent(const CollocationScheme& scheme, int degree);

@@ -4,7 +4,6 @@
 find_path(GNUPLOT_IOSTREAM_INCLUDE_DIR gnuplot-iostream.h REQUIRED)
 add_library(workbench_plots
   contact_modes.cc
-  csv_table.cc
   figure.cc
   gnuplot_runner.cc
   plot_directory.cc

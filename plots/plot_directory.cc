@@ -2,7 +2,7 @@
 
 #include <system_error>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "plots/gnuplot_runner.h"
 #include "plots/result_data.h"
 #include "plots/study_figures.h"

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/multibody_model.h"
 

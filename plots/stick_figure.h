@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/multibody_model.h"
 
 namespace workbench::plots {

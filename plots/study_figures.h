@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "plots/figure.h"
 
 namespace workbench::plots {

@@ -2,7 +2,7 @@
 add_library(workbench_studies study.cc)
 target_include_directories(workbench_studies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(workbench_studies PUBLIC workbench_task
-  PRIVATE workbench_plots nlohmann_json::nlohmann_json workbench_warnings)
+  PRIVATE nlohmann_json::nlohmann_json workbench_warnings)
 
 # Benchmarks (executables that print figures; not tests).
 add_executable(nlp_evaluation_benchmark benchmarks/nlp_evaluation_benchmark.cc)

@@ -21,12 +21,15 @@
 #include <thread>
 #include <tuple>
 
-#include "plots/csv_table.h"
+#include "meshrefine/refinement_strategy_names.h"
+#include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
 #include "workbench/contact/contact_strategy.h"
+#include "workbench/io/csv_table.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/task.h"
 
 namespace workbench::studies {
@@ -262,7 +265,8 @@ StudySpec LoadStudy(const std::string& path) {
   }
   const std::vector<std::string> refines =
       StringList(reader, root, "refine", {"none"});
-  std::vector<std::string> refine_names = RefineStrategyNames();
+  std::vector<std::string> refine_names =
+      meshrefine::RefinementStrategyNames();
   for (const std::string& r : refines) {
     if (r != "none" && std::find(refine_names.begin(), refine_names.end(), r) ==
                            refine_names.end()) {
@@ -568,8 +572,8 @@ CaseRow MeasureCase(const StudySpec& spec, const StudyCase& c,
   std::map<std::string, double> eta, drift;
   if (fs::exists(dir / "errors.csv")) {
     try {
-      const plots::CsvTable table = plots::CsvTable::Read(dir / "errors.csv");
-      for (const plots::ColumnName& col : table.columns()) {
+      const CsvTable table = CsvTable::Read(dir / "errors.csv");
+      for (const ColumnName& col : table.columns()) {
         std::map<std::string, double>* target =
             col.name.starts_with("eta.")            ? &eta
             : col.name.starts_with("replay_drift.") ? &drift
@@ -600,6 +604,29 @@ CaseRow MeasureCase(const StudySpec& spec, const StudyCase& c,
   return row;
 }
 
+// errors.csv and replay.csv of the result in `dir` (AnalyzeTrajectory as
+// `workbench analyze --no-rollout`); what it wrote or why it could not, in
+// dir/analyze.log.
+void AnalyzeCase(const fs::path& dir) {
+  std::string log;
+  try {
+    const SolveResult result = ReadSolveResult(dir.string());
+    AnalysisOptions options;
+    options.rollout_enabled = false;
+    options.SetPerturbations(result.task.transcription.perturbations);
+    const AnalysisReport report = AnalyzeTrajectory(
+        *result.task.model, *result.trajectory, options);
+    for (const std::string& path :
+         WriteAnalysisFiles(*result.task.model, report, dir)) {
+      log += "wrote " + path + "\n";
+    }
+    if (!report.ok()) log += "replay failed: " + report.replay->message + "\n";
+  } catch (const std::exception& e) {
+    log += std::string("error: ") + e.what() + "\n";
+  }
+  WriteFileAtomically(dir / "analyze.log", log);
+}
+
 // Solves and analyzes one case in `dir` (created here).
 CaseRow RunCase(const StudySpec& spec, const StudyCase& c, const fs::path& dir,
                 const fs::path& binary) {
@@ -628,10 +655,7 @@ CaseRow RunCase(const StudySpec& spec, const StudyCase& c, const fs::path& dir,
     args.insert(args.end(), {"--strategy", c.strategy});
   }
   const int solve_exit = RunWorker(binary, args, dir / "solve.log");
-  if (fs::exists(dir / "summary.json")) {
-    RunWorker(binary, {"analyze", dir.string(), "--no-rollout"},
-              dir / "analyze.log");
-  }
+  if (fs::exists(dir / "summary.json")) AnalyzeCase(dir);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
@@ -733,7 +757,7 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
                                ": not a row of this study");
     }
     table += lines[1] + "\n";
-    const std::vector<std::string> cells = plots::SplitCsvRecord(
+    const std::vector<std::string> cells = SplitCsvRecord(
         lines[1], (cases_dir / c.id / "case.csv").string(), 2);
     if (cells.at(converged_column) != "true") ++summary.failed;
   }
@@ -744,7 +768,7 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
 namespace {
 
 // A study table is a refinement study's when a case was refined.
-bool HasRefinedCases(const plots::CsvTable& table) {
+bool HasRefinedCases(const CsvTable& table) {
   if (!table.Has("refine")) return false;
   for (const std::string& r : table.Text("refine")) {
     if (r != "none") return true;
@@ -756,7 +780,7 @@ bool HasRefinedCases(const plots::CsvTable& table) {
 
 fs::path FigureTableDirectory(const StudySpec& spec, const fs::path& out) {
   if (spec.figure_columns.empty()) return out;
-  const plots::CsvTable table = plots::CsvTable::Read(out / "study.csv");
+  const CsvTable table = CsvTable::Read(out / "study.csv");
   // What the figures group and filter by (plots/study_figures.h): the grid
   // columns that name series and split figures per task, converged, and
   // the NLP size on the x axis of a refinement study's figures.
@@ -865,7 +889,7 @@ int MergeStudies(const std::vector<fs::path>& directories,
       ThrowInputError(file.string(), 0, "study.csv",
                       "a study folder written by workbench study");
     }
-    const plots::CsvTable table = plots::CsvTable::Read(file);
+    const CsvTable table = CsvTable::Read(file);
     const std::vector<std::string> lines = SplitLines(ReadText(file));
     if (header.empty()) header = lines[0];
     if (lines[0] != header) {

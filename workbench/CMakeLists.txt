@@ -16,6 +16,8 @@ add_library(workbench_core
   collocation/hermite_simpson.cc
   collocation/radau.cc
   transcription/trajectory.cc
+  io/csv_table.cc
+  io/trajectory_file.cc
   transcription/multiplier_tracks.cc
   transcription/transcription.cc
   transcription/dynamics_blocks.cc
@@ -46,7 +48,8 @@ add_library(workbench_task
   task/solve.cc
   task/task_file.cc
   guess/physics_guess.cc
-  task/result_reader.cc
+  task/result_folder.cc
+  analysis/trajectory_analysis.cc
 )
 add_library(workbench::task ALIAS workbench_task)
 target_link_libraries(workbench_task

@@ -1,5 +1,5 @@
 // `workbench analyze RESULT_DIR` and the result reader behind it
-// (workbench/task/result_reader.h).
+// (workbench/task/result_folder.h).
 //
 // References: the reader against the in-memory solution it was written from
 // (WriteSolution prints 17 significant digits, so the interpolants must
@@ -17,7 +17,7 @@
 
 #include "integrators/collocation_error.h"
 #include "tests/support/command_runner.h"
-#include "workbench/task/result_reader.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

@@ -120,8 +120,7 @@ TEST(RefinementStrategyTest, PhRule) {
   EXPECT_FALSE(RaiseDidNotPay(1e-2, 1e-3, 0, 8));
 }
 
-TEST(RefinementStrategyTest, RegistryMatchesTaskFileNames) {
-  EXPECT_EQ(RefinementStrategyNames(), RefineStrategyNames());
+TEST(RefinementStrategyTest, RegistryBuildsEveryName) {
   for (const std::string& name : RefinementStrategyNames()) {
     const auto strategy = FindRefinementStrategy(name);
     ASSERT_NE(strategy, nullptr) << name;

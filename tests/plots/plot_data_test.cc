@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "plots/contact_modes.h"
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "plots/figure.h"
 #include "plots/result_data.h"
 #include "plots/result_figures.h"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "plots/figure.h"
 #include "workbench/common/input_error.h"
 

@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 #include "tests/support/command_runner.h"
 #include "workbench/common/input_error.h"
 
@@ -35,9 +35,9 @@ const std::string kTiny = WORKBENCH_TEST_SOURCE_DIR "/studies/tiny.toml";
 
 // study.csv without the columns in s (wall times differ between runs).
 std::vector<std::vector<std::string>> TableWithoutTimes(const fs::path& file) {
-  const plots::CsvTable table = plots::CsvTable::Read(file);
+  const CsvTable table = CsvTable::Read(file);
   std::vector<std::vector<std::string>> columns;
-  for (const plots::ColumnName& c : table.columns()) {
+  for (const ColumnName& c : table.columns()) {
     if (c.unit == "s") continue;
     std::vector<std::string> column = {c.name};
     for (const std::string& cell : table.Text(c.name)) column.push_back(cell);
@@ -195,10 +195,10 @@ TEST_F(StudyFigureTableTest, RefinementTablesKeepTheVariablesAxis) {
        {std::vector<std::string>{"max_eta.m"},
         std::vector<std::string>{"max_eta.m", "variables"}}) {
     spec.figure_columns = figures;
-    const plots::CsvTable table = plots::CsvTable::Read(
+    const CsvTable table = CsvTable::Read(
         FigureTableDirectory(spec, dir_ / "ref") / "study.csv");
     std::vector<std::string> names;
-    for (const plots::ColumnName& c : table.columns()) names.push_back(c.name);
+    for (const ColumnName& c : table.columns()) names.push_back(c.name);
     EXPECT_EQ(names, (std::vector<std::string>{
                          "scheme", "degree", "knots", "task", "strategy",
                          "refine", "converged", "variables", "max_eta.m"}));
@@ -238,7 +238,7 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
   const fs::path full = dir_ / "full";
   testing::RunResult r = Study({"-j", "2", "--out", full.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const plots::CsvTable table = plots::CsvTable::Read(full / "study.csv");
+  const CsvTable table = CsvTable::Read(full / "study.csv");
   ASSERT_EQ(table.rows(), 8);
   for (const std::string& c : table.Text("converged")) EXPECT_EQ(c, "true");
   // block_move with Hermite-Simpson represents the optimum exactly (task
@@ -266,10 +266,10 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
   spec.figure_columns = {"max_eta.m", "solve_time"};
   const fs::path selected = FigureTableDirectory(spec, full);
   EXPECT_EQ(selected, full / "selected");
-  const plots::CsvTable figure_table =
-      plots::CsvTable::Read(selected / "study.csv");
+  const CsvTable figure_table =
+      CsvTable::Read(selected / "study.csv");
   std::vector<std::string> names;
-  for (const plots::ColumnName& c : figure_table.columns()) {
+  for (const ColumnName& c : figure_table.columns()) {
     names.push_back(c.name);
   }
   EXPECT_EQ(names, (std::vector<std::string>{
@@ -287,7 +287,7 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
       Study({"--shard", "1/2", "--out", (dir_ / "s1").string()}).exit_code, 0);
   ASSERT_EQ(
       Study({"--shard", "2/2", "--out", (dir_ / "s2").string()}).exit_code, 0);
-  EXPECT_EQ(plots::CsvTable::Read(dir_ / "s1" / "study.csv").rows(), 4);
+  EXPECT_EQ(CsvTable::Read(dir_ / "s1" / "study.csv").rows(), 4);
   r = Workbench({"study", "merge", (dir_ / "s2").string(),
                  (dir_ / "s1").string(), "--out", (dir_ / "m").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -21,7 +21,7 @@
 #include "workbench/common/input_error.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/ipopt_solver.h"
-#include "workbench/task/result_reader.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/transcription.h"

@@ -22,6 +22,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/ipopt_solver.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/transcription/transcription.h"
 

@@ -14,14 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "integrators/replay.h"
-#include "integrators/rollout.h"
+#include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
-#include "workbench/task/result_reader.h"
+#include "workbench/task/result_folder.h"
 
 namespace workbench::cli {
 namespace {
@@ -70,68 +68,6 @@ CvodeOptions::Method ParseMethod(const std::string& program,
                   "expected bdf or adams, got '" + method + "'");
 }
 
-// errors.csv: one row per segment.
-std::string ErrorTable(const DynamicsModel& model,
-                       const std::vector<SegmentError>& errors,
-                       const ReplayResult& replay,
-                       const std::vector<SegmentDefect>& defects) {
-  const std::vector<std::string> names = model.StateNames();
-  const std::vector<std::string> units = model.StateUnits();
-  const std::vector<std::string> eps_units = integrators::ResidualUnits(model);
-  std::vector<std::string> header = {"segment", "t_start [s]", "t_end [s]"};
-  auto add = [&](const std::string& prefix, const std::vector<std::string>& u) {
-    for (size_t i = 0; i < names.size(); ++i) {
-      header.push_back(prefix + names[i] + " [" + u[i] + "]");
-    }
-  };
-  add("eta.", units);
-  add("relative_eta.", std::vector<std::string>(names.size(), "-"));
-  add("max_residual.", eps_units);
-  add("replay_drift.", units);
-  add("segment_defect.", units);
-  header.push_back("quadrature_converged");
-  std::string text = CsvLine(header);
-  const int nx = model.state_size();
-  for (size_t s = 0; s < errors.size(); ++s) {
-    const SegmentError& e = errors[s];
-    std::vector<std::string> row = {std::to_string(e.segment),
-                                    FormatCsvNumber(e.t_start),
-                                    FormatCsvNumber(e.t_end)};
-    auto append = [&](const Eigen::VectorXd& v) {
-      for (int i = 0; i < nx; ++i) row.push_back(FormatCsvNumber(v[i]));
-    };
-    append(e.eta);
-    append(e.relative_eta);
-    append(e.max_residual);
-    append(replay.segment_max_drift.row(s).transpose());
-    append(defects[s].max_drift);
-    row.push_back(e.quadrature_converged ? "true" : "false");
-    text += CsvLine(row);
-  }
-  return text;
-}
-
-// replay.csv / rollout.csv: drift per state row over time.
-std::string DriftTable(const DynamicsModel& model,
-                       const std::vector<double>& times,
-                       const std::vector<Eigen::VectorXd>& drift) {
-  const std::vector<std::string> names = model.StateNames();
-  const std::vector<std::string> units = model.StateUnits();
-  std::vector<std::string> header = {"t [s]"};
-  for (size_t i = 0; i < names.size(); ++i) {
-    header.push_back("drift." + names[i] + " [" + units[i] + "]");
-  }
-  std::string text = CsvLine(header);
-  for (size_t k = 0; k < times.size(); ++k) {
-    std::vector<std::string> row = {FormatCsvNumber(times[k])};
-    for (int i = 0; i < drift[k].size(); ++i) {
-      row.push_back(FormatCsvNumber(drift[k][i]));
-    }
-    text += CsvLine(row);
-  }
-  return text;
-}
-
 // "q.x at 1.2 s" style: the largest entry per unit, never across units.
 struct UnitMaximum {
   double value = -1.0;
@@ -172,49 +108,98 @@ std::string CrossingText(const DynamicsModel& model,
          model.StateNames()[crossing.component] + ")";
 }
 
-}  // namespace
+// The command line of `analyze`: its measures' options and folders.
+struct AnalyzeCommand {
+  std::string directory, out, task_file, method = "bdf";
+  AnalysisOptions analysis;
+  bool help = false;
+};
 
-int RunAnalyze(const std::string& program,
-               const std::vector<std::string>& args) {
+po::options_description AnalyzeFlags(AnalyzeCommand* c, double* friction) {
+  integrators::ReplayOptions& replay = c->analysis.replay;
+  integrators::RolloutOptions& rollout = c->analysis.rollout;
+  CollocationErrorOptions& errors = c->analysis.errors;
   po::options_description options("options");
-  std::string out, task_file, method = "bdf";
-  ReplayOptions replay_options;
-  RolloutOptions rollout_options;
-  CollocationErrorOptions error_options;
-  double friction = -1.0;
   options.add_options()("help,h", "show this help")(
-      "out", po::value(&out),
+      "out", po::value(&c->out),
       "directory for errors.csv, replay.csv, rollout.csv (default "
-      "RESULT_DIR)")("task", po::value(&task_file),
+      "RESULT_DIR)")("task", po::value(&c->task_file),
                      "task file (default: summary.json's task_file)")(
-      "rtol", Defaulted(&replay_options.cvode.rtol),
+      "rtol", Defaulted(&replay.cvode.rtol),
       "replay: CVODE relative tolerance (-)")(
-      "atol", Defaulted(&replay_options.cvode.atol),
+      "atol", Defaulted(&replay.cvode.atol),
       "replay: CVODE absolute tolerance (state units)")(
-      "method", Defaulted(&method), "replay: CVODE bdf | adams")(
-      "samples", Defaulted(&replay_options.samples_per_segment),
+      "method", Defaulted(&c->method), "replay: CVODE bdf | adams")(
+      "samples", Defaulted(&replay.samples_per_segment),
       "drift samples per segment")(
-      "quadrature-points", Defaulted(&error_options.quadrature_points),
+      "quadrature-points", Defaulted(&errors.quadrature_points),
       "eta: Gauss-Legendre points per piece (1..64)")(
-      "quadrature-rtol", Defaulted(&error_options.quadrature_rtol),
+      "quadrature-rtol", Defaulted(&errors.quadrature_rtol),
       "eta: relative bound on the quadrature error estimate")(
       "no-rollout", "skip the compliant-ground rollout")(
-      "rollout-rtol", Defaulted(&rollout_options.cvode.rtol),
+      "rollout-rtol", Defaulted(&rollout.cvode.rtol),
       "rollout: CVODE relative tolerance (-)")(
-      "rollout-atol", Defaulted(&rollout_options.cvode.atol),
+      "rollout-atol", Defaulted(&rollout.cvode.atol),
       "rollout: CVODE absolute tolerance (state units)")(
-      "ground-stiffness", Defaulted(&rollout_options.ground.stiffness),
+      "ground-stiffness", Defaulted(&rollout.ground.stiffness),
       "rollout: floor stiffness per contact point (N/m)")(
-      "ground-damping", Defaulted(&rollout_options.ground.damping),
+      "ground-damping", Defaulted(&rollout.ground.damping),
       "rollout: floor damping per contact point (N s/m)")(
-      "friction-smoothing",
-      Defaulted(&rollout_options.ground.friction_smoothing),
+      "friction-smoothing", Defaulted(&rollout.ground.friction_smoothing),
       "rollout: regularized Coulomb velocity scale (m/s)")(
-      "friction", po::value(&friction),
+      "friction", po::value(friction),
       "rollout: Coulomb coefficient (-, default the model's)");
-  std::string directory;
+  return options;
+}
+
+// Checks every option; throws InputError naming the flag.
+void CheckAnalyzeOptions(const std::string& program, AnalyzeCommand* c) {
+  if (c->directory.empty()) {
+    ThrowInputError(program, 0, "RESULT_DIR",
+                    "expected a result directory written by workbench solve");
+  }
+  integrators::ReplayOptions& replay = c->analysis.replay;
+  integrators::RolloutOptions& rollout = c->analysis.rollout;
+  const CollocationErrorOptions& errors = c->analysis.errors;
+  RequireNumber(program, "--rtol", replay.cvode.rtol, false);
+  RequireNumber(program, "--atol", replay.cvode.atol, false);
+  RequireNumber(program, "--rollout-rtol", rollout.cvode.rtol, false);
+  RequireNumber(program, "--rollout-atol", rollout.cvode.atol, false);
+  RequireNumber(program, "--quadrature-rtol", errors.quadrature_rtol, false);
+  replay.cvode.method = ParseMethod(program, c->method);
+  if (replay.samples_per_segment < 1) {
+    ThrowInputError(program, 0, "--samples", "expected an integer >= 1");
+  }
+  rollout.samples_per_segment = replay.samples_per_segment;
+  if (errors.quadrature_points < 1 || errors.quadrature_points > 64) {
+    ThrowInputError(program, 0, "--quadrature-points",
+                    "expected an integer from 1 to 64");
+  }
+  RequireNumber(program, "--ground-stiffness", rollout.ground.stiffness,
+                false);
+  RequireNumber(program, "--ground-damping", rollout.ground.damping, true);
+  RequireNumber(program, "--friction-smoothing",
+                rollout.ground.friction_smoothing, false);
+  std::string why;
+  if (!rollout.ground.IsValid(&why)) {
+    ThrowInputError(program, 0, "ground", why);
+  }
+  std::error_code error;
+  if (c->out.empty()) {
+    c->out = c->directory;  // checked by the reader
+  } else if (!fs::is_directory(c->out, error)) {
+    ThrowInputError(program, 0, "--out", "expected an existing directory");
+  }
+}
+
+// The parsed and checked command line; help printed when asked.
+AnalyzeCommand ParseAnalyze(const std::string& program,
+                            const std::vector<std::string>& args) {
+  AnalyzeCommand c;
+  double friction = -1.0;
+  const po::options_description options = AnalyzeFlags(&c, &friction);
   const po::variables_map vm = ParseCommandLine(
-      program, args, options, "result", po::value(&directory), "");
+      program, args, options, "result", po::value(&c.directory), "");
   if (vm.count("help")) {
     PrintHelp("usage: " + program +
                   " RESULT_DIR [options]\n"
@@ -227,84 +212,28 @@ int RunAnalyze(const std::string& program,
                   "rollout.csv; exit 3 when the replay fails or the rollout "
                   "fails before diverging (files still written).\n",
               options);
-    return kExitOk;
+    c.help = true;
+    return c;
   }
-  if (directory.empty()) {
-    ThrowInputError(program, 0, "RESULT_DIR",
-                    "expected a result directory written by workbench solve");
-  }
-  RequireNumber(program, "--rtol", replay_options.cvode.rtol, false);
-  RequireNumber(program, "--atol", replay_options.cvode.atol, false);
-  RequireNumber(program, "--rollout-rtol", rollout_options.cvode.rtol, false);
-  RequireNumber(program, "--rollout-atol", rollout_options.cvode.atol, false);
-  RequireNumber(program, "--quadrature-rtol", error_options.quadrature_rtol,
-                false);
-  replay_options.cvode.method = ParseMethod(program, method);
-  if (replay_options.samples_per_segment < 1) {
-    ThrowInputError(program, 0, "--samples", "expected an integer >= 1");
-  }
-  rollout_options.samples_per_segment = replay_options.samples_per_segment;
-  if (error_options.quadrature_points < 1 ||
-      error_options.quadrature_points > 64) {
-    ThrowInputError(program, 0, "--quadrature-points",
-                    "expected an integer from 1 to 64");
-  }
-  RequireNumber(program, "--ground-stiffness", rollout_options.ground.stiffness,
-                false);
-  RequireNumber(program, "--ground-damping", rollout_options.ground.damping,
-                true);
-  RequireNumber(program, "--friction-smoothing",
-                rollout_options.ground.friction_smoothing, false);
+  c.analysis.rollout_enabled = vm.count("no-rollout") == 0;
   if (vm.count("friction")) {
     RequireNumber(program, "--friction", friction, true);
-    rollout_options.ground.friction_coefficient = friction;
+    c.analysis.rollout.ground.friction_coefficient = friction;
   }
-  {
-    std::string why;
-    if (!rollout_options.ground.IsValid(&why)) {
-      ThrowInputError(program, 0, "ground", why);
-    }
-  }
-  std::error_code error;
-  if (out.empty()) {
-    out = directory;  // checked by the reader
-  } else if (!fs::is_directory(out, error)) {
-    ThrowInputError(program, 0, "--out", "expected an existing directory");
-  }
+  CheckAnalyzeOptions(program, &c);
+  return c;
+}
 
-  const SolveResult result = ReadSolveResult(directory, task_file);
-  const DynamicsModel& model = *result.task.model;
-  const CollocationTrajectory& trajectory = *result.trajectory;
-  const std::vector<Perturbation>& pushes =
-      result.task.transcription.perturbations;
-  error_options.perturbations = pushes;
-  replay_options.perturbations = pushes;
-  rollout_options.perturbations = pushes;
-  for (const std::string& note : result.notes) {
-    std::printf("note: %s\n", note.c_str());
-  }
-  std::printf(
-      "%s: model %s, scheme %s, %d segments, %s to %s%s\n",
-      result.task.name.c_str(), model.name().c_str(), result.scheme.c_str(),
-      trajectory.segment_count(),
-      Format("%.4g", trajectory.start_time()).c_str(),
-      Format("%.4g s", trajectory.end_time()).c_str(),
-      result.converged
-          ? ""
-          : (" (solve did not converge: " + result.status + ")").c_str());
-
-  // Dynamics error per segment.
-  const std::vector<SegmentError> errors =
-      integrators::ComputeCollocationErrors(model, trajectory, error_options);
+void PrintErrors(const DynamicsModel& model,
+                 const std::vector<SegmentError>& errors) {
   const std::vector<std::string> names = model.StateNames();
   const std::vector<std::string> units = integrators::EtaUnits(model);
-  const int nx = model.state_size();
   std::printf(
       "dynamics error eta = integral |f(x,u,lambda) - xdot| dt per segment "
       "(eq. 4.5.8), largest per coordinate:\n");
   int unconverged = 0;
   for (const SegmentError& e : errors) unconverged += !e.quadrature_converged;
-  for (int i = 0; i < nx; ++i) {
+  for (int i = 0; i < model.state_size(); ++i) {
     int worst = 0;
     for (size_t s = 0; s < errors.size(); ++s) {
       if (!(errors[s].eta[i] <= errors[worst].eta[i])) {
@@ -322,86 +251,104 @@ int RunAnalyze(const std::string& program,
     std::printf("  (quadrature above its error bound on %d segments)\n",
                 unconverged);
   }
+}
 
-  // Prescribed-force replay, whole horizon and per segment.
-  const ReplayResult replay =
-      integrators::ReplayPrescribedForces(model, trajectory, replay_options);
-  const std::vector<SegmentDefect> defects =
-      integrators::ReplaySegments(model, trajectory, replay_options);
+void PrintReplay(const DynamicsModel& model, const AnalyzeCommand& c,
+                 const ReplayResult& replay,
+                 const std::vector<SegmentDefect>& defects) {
+  const ReplayOptions& options = c.analysis.replay;
   std::printf(
       "replay with the plan's u(t) and lambda(t) (CVODE %s, rtol %s, atol "
       "%s): %s, max drift\n",
-      method.c_str(), Format("%.3g", replay_options.cvode.rtol).c_str(),
-      Format("%.3g", replay_options.cvode.atol).c_str(),
+      c.method.c_str(), Format("%.3g", options.cvode.rtol).c_str(),
+      Format("%.3g", options.cvode.atol).c_str(),
       replay.ok() ? "reached the end" : ("FAILED: " + replay.message).c_str());
   PrintMaxima(model, replay.max_drift, replay.max_drift_time);
   const ThresholdCrossing replay_crossing = integrators::FirstCrossing(
       replay.times, replay.drift, integrators::DivergenceThresholds(model));
   std::printf("    exceeds 1 cm / 1 deg: %s\n",
               CrossingText(model, replay_crossing).c_str());
-  {
-    Eigen::VectorXd local = Eigen::VectorXd::Zero(nx);
-    Eigen::VectorXd where = Eigen::VectorXd::Zero(nx);
-    int failed = 0;
-    for (const SegmentDefect& d : defects) {
-      failed += d.status != integrators::IntegrationResult::kSuccess;
-      for (int i = 0; i < nx; ++i) {
-        if (!(d.max_drift[i] <= local[i])) {
-          local[i] = d.max_drift[i];
-          where[i] = d.t_start;
-        }
+  const int nx = model.state_size();
+  Eigen::VectorXd local = Eigen::VectorXd::Zero(nx);
+  Eigen::VectorXd where = Eigen::VectorXd::Zero(nx);
+  int failed = 0;
+  for (const SegmentDefect& d : defects) {
+    failed += d.status != integrators::IntegrationResult::kSuccess;
+    for (int i = 0; i < nx; ++i) {
+      if (!(d.max_drift[i] <= local[i])) {
+        local[i] = d.max_drift[i];
+        where[i] = d.t_start;
       }
     }
-    std::printf(
-        "replay restarted at every knot (local defect), max over segments%s\n",
-        failed > 0
-            ? (" (" + std::to_string(failed) + " segments FAILED)").c_str()
-            : "");
-    PrintMaxima(model, local, where);
-    std::printf("    (time = start of the segment)\n");
   }
+  std::printf(
+      "replay restarted at every knot (local defect), max over segments%s\n",
+      failed > 0 ? (" (" + std::to_string(failed) + " segments FAILED)").c_str()
+                 : "");
+  PrintMaxima(model, local, where);
+  std::printf("    (time = start of the segment)\n");
+}
 
-  // Open-loop rollout on the compliant ground.
-  std::optional<RolloutResult> rollout;
-  if (vm.count("no-rollout") == 0 && model.multibody() != nullptr) {
-    rollout = integrators::RolloutOnCompliantGround(model, trajectory,
-                                                    rollout_options);
-    const integrators::CompliantGroundOptions& g = rollout_options.ground;
-    std::printf(
-        "open-loop rollout on a compliant ground (k %s N/m, d %s N s/m, "
-        "v_s %s m/s, mu %s; CVODE BDF, rtol %s): %s\n",
-        Format("%.3g", g.stiffness).c_str(), Format("%.3g", g.damping).c_str(),
-        Format("%.3g", g.friction_smoothing).c_str(),
-        Format("%.3g", g.FrictionCoefficient(*model.multibody())).c_str(),
-        Format("%.3g", rollout_options.cvode.rtol).c_str(),
-        rollout->ok() ? "reached the end"
-                      : ("stopped: " + rollout->message).c_str());
-    std::printf("    diverges (1 cm / 1 deg): %s\n",
-                CrossingText(model, rollout->divergence).c_str());
-    std::printf("    max drift\n");
-    PrintMaxima(model, rollout->max_drift, rollout->max_drift_time);
-  } else {
+void PrintRollout(const DynamicsModel& model, const AnalyzeCommand& c,
+                  const std::optional<RolloutResult>& rollout) {
+  if (!rollout.has_value()) {
     std::printf("open-loop rollout: %s\n",
                 model.multibody() == nullptr
                     ? "not applicable (not a multibody model)"
                     : "skipped (--no-rollout)");
+    return;
   }
+  const integrators::CompliantGroundOptions& g = c.analysis.rollout.ground;
+  std::printf(
+      "open-loop rollout on a compliant ground (k %s N/m, d %s N s/m, "
+      "v_s %s m/s, mu %s; CVODE BDF, rtol %s): %s\n",
+      Format("%.3g", g.stiffness).c_str(), Format("%.3g", g.damping).c_str(),
+      Format("%.3g", g.friction_smoothing).c_str(),
+      Format("%.3g", g.FrictionCoefficient(*model.multibody())).c_str(),
+      Format("%.3g", c.analysis.rollout.cvode.rtol).c_str(),
+      rollout->ok() ? "reached the end"
+                    : ("stopped: " + rollout->message).c_str());
+  std::printf("    diverges (1 cm / 1 deg): %s\n",
+              CrossingText(model, rollout->divergence).c_str());
+  std::printf("    max drift\n");
+  PrintMaxima(model, rollout->max_drift, rollout->max_drift_time);
+}
 
-  WriteFileAtomically(fs::path(out) / "errors.csv",
-                      ErrorTable(model, errors, replay, defects));
-  WriteFileAtomically(fs::path(out) / "replay.csv",
-                      DriftTable(model, replay.times, replay.drift));
-  std::string written = (fs::path(out) / "errors.csv").string() + ", " +
-                        (fs::path(out) / "replay.csv").string();
-  if (rollout.has_value()) {
-    WriteFileAtomically(fs::path(out) / "rollout.csv",
-                        DriftTable(model, rollout->times, rollout->drift));
-    written += ", " + (fs::path(out) / "rollout.csv").string();
+}  // namespace
+
+int RunAnalyze(const std::string& program,
+               const std::vector<std::string>& args) {
+  AnalyzeCommand command = ParseAnalyze(program, args);
+  if (command.help) return kExitOk;
+  const SolveResult result =
+      ReadSolveResult(command.directory, command.task_file);
+  const DynamicsModel& model = *result.task.model;
+  const CollocationTrajectory& trajectory = *result.trajectory;
+  command.analysis.SetPerturbations(result.task.transcription.perturbations);
+  for (const std::string& note : result.notes) {
+    std::printf("note: %s\n", note.c_str());
+  }
+  std::printf(
+      "%s: model %s, scheme %s, %d segments, %s to %s%s\n",
+      result.task.name.c_str(), model.name().c_str(), result.scheme.c_str(),
+      trajectory.segment_count(),
+      Format("%.4g", trajectory.start_time()).c_str(),
+      Format("%.4g s", trajectory.end_time()).c_str(),
+      result.converged
+          ? ""
+          : (" (solve did not converge: " + result.status + ")").c_str());
+  const AnalysisReport report =
+      AnalyzeTrajectory(model, trajectory, command.analysis);
+  PrintErrors(model, report.errors);
+  PrintReplay(model, command, *report.replay, report.defects);
+  PrintRollout(model, command, report.rollout);
+  std::string written;
+  for (const std::string& path :
+       WriteAnalysisFiles(model, report, command.out)) {
+    written += (written.empty() ? "" : ", ") + path;
   }
   std::printf("wrote %s\n", written.c_str());
-  const bool rollout_failed =
-      rollout.has_value() && !rollout->ok() && !rollout->divergence.crossed();
-  return replay.ok() && !rollout_failed ? kExitOk : kExitSolverFailure;
+  return report.ok() ? kExitOk : kExitSolverFailure;
 }
 
 }  // namespace workbench::cli

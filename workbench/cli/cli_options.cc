@@ -11,7 +11,7 @@
 #include "meshrefine/refine_loop.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
-#include "workbench/task/result_reader.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {

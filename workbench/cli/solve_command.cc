@@ -14,6 +14,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/contact/contact_strategy.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

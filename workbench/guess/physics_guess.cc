@@ -20,6 +20,7 @@
 #include "integrators/cvode_integrator.h"
 #include "integrators/multibody_ode.h"
 #include "workbench/common/input_error.h"
+#include "workbench/common/time_window.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench {
@@ -43,7 +44,7 @@ const MultibodyModel& RequireMultibody(const TaskSpec& task) {
   return *mb;
 }
 
-// q_target of the PD posture hold (physics_guess_options.h).
+// q_target of the PD posture hold (workbench/task/guess_spec.h).
 Eigen::VectorXd PostureTarget(const TaskSpec& task,
                               const MultibodyModel& model) {
   const std::string& posture = task.guess.physics.posture;
@@ -83,7 +84,7 @@ void SimulationRhs(const MultibodyModel& model,
   const VectorX<T> u_t = u.cast<T>();
   VectorX<T> forces = GeneralizedForces<T>(model, q, qd, u_t, lambda);
   for (const Push& push : pushes) {
-    if (t < push.start || t > push.end) continue;
+    if (!InTimeWindow(t, push.start, push.end)) continue;
     forces += PointJacobian<T>(model, q, push.body, push.point).transpose() *
               Vector2<T>(FromDouble<T>(push.force.x()),
                          FromDouble<T>(push.force.y()));

@@ -10,7 +10,7 @@
 //      u = clamp(kp (q_target - q) - kd qd + u_stop, -u_max, u_max)
 //    on the actuated joints (u_max the model's effort limits), with the
 //    task's external pushes. u_stop are joint stops made by the actuators
-//    (physics_guess_options.h): the transcription has no other force that
+//    (workbench/task/guess_spec.h): the transcription has no other force that
 //    holds a joint at its position limit, so a passive fall through the
 //    limits could not be followed. Samples are taken at every point of the
 //    mesh (the control law is held constant in CVODE's Newton matrix).
@@ -46,7 +46,6 @@
 #include <string>
 #include <vector>
 
-#include "workbench/guess/physics_guess_options.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/transcription.h"
 

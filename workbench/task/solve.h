@@ -134,17 +134,6 @@ TaskSolution SolveTaskOnMesh(
     HomotopyPlan plan = HomotopyPlan::kLastStepThenAll,
     const std::function<void(const SolveStage&)>& on_stage = nullptr);
 
-// Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv
-// (the scheme's interpolant at `samples_per_segment` per segment) and
-// DIR/summary.json, each atomically, and DIR/multipliers.csv (the
-// converged stage's multipliers, MultiplierTracksCsv; summary.json
-// "multipliers_homotopy" is their epsilon or rho). Creates DIR. When the last
-// stage failed after an earlier one converged, trajectory.csv and dense.csv
-// hold that converged stage (summary.json: "result_stage") and the failed
-// stage's last iterate goes to DIR/last_iterate/.
-void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
-                   const std::string& directory, int samples_per_segment = 10);
-
 }  // namespace workbench
 
 #endif  // WORKBENCH_TASK_SOLVE_H_

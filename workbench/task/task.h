@@ -7,32 +7,13 @@
 #include <string_view>
 #include <vector>
 
-#include "workbench/guess/physics_guess_options.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/multibody_model.h"
 #include "workbench/nlp/ipopt_solver.h"
+#include "workbench/task/guess_spec.h"
 #include "workbench/transcription/transcription_options.h"
 
 namespace workbench {
-
-// How the first solve of a task is initialized (thesis §4.5, §6.2.2.1).
-enum class GuessMethod {
-  kLinear,   // linear interpolation from the initial to the final state
-  kHold,     // the initial state held over the horizon
-  kFile,     // a trajectory CSV written by `workbench solve`
-  kPhysics,  // simulated on a compliant floor, then fitted to the mesh
-             // (workbench/guess/physics_guess.h)
-};
-
-struct GuessSpec {
-  GuessMethod method = GuessMethod::kLinear;
-  // Standard deviation of the white noise added to the guessed controls
-  // (N m) and contact forces (units of the model's weight), seeded.
-  double noise = 0.0;
-  unsigned seed = 1;
-  std::string file;             // kFile: path of a trajectory.csv
-  PhysicsGuessOptions physics;  // kPhysics
-};
 
 // A state given as a box: lower == upper where fixed, +-inf where free,
 // and a nominal value inside the box for guesses.
@@ -86,9 +67,6 @@ TaskSpec ParseTask(std::string_view text, const std::string& source_name);
 TaskSpec LoadTask(const std::string& name_or_path);
 // Shipped task names (workbench/tasks/*.toml).
 std::vector<std::string> ShippedTaskNames();
-// The refinement strategies a task file may name ([refine] strategy); the
-// mesh refinement library implements exactly these.
-std::vector<std::string> RefineStrategyNames();
 
 // Models defined in C++ rather than in a model file, by name
 // ("double_integrator"); nullptr when unknown.

@@ -141,6 +141,7 @@
 #include <tuple>
 #include <utility>
 
+#include "meshrefine/refinement_strategy_names.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
@@ -1130,8 +1131,8 @@ class TaskFileParser : public toml_reader::Reader {
     tr->control_upper = upper;
   }
 
-  // [refine]: settings of `workbench refine`. The strategy names are those
-  // of meshrefine/refinement_strategy.h (a test holds the two lists equal).
+  // [refine]: settings of `workbench refine`. The strategy names are the
+  // refinement's own (meshrefine/refinement_strategy_names.h).
   void ParseRefine(const toml::table* table,
                    const std::vector<double>& homotopy,
                    RefineSpec* refine) const {
@@ -1152,7 +1153,8 @@ class TaskFileParser : public toml_reader::Reader {
       refine->tol = Positive(*n, "refine.tol", "relative eta");
     }
     if (const toml::node* n = table->get("strategy")) {
-      const std::vector<std::string> names = RefineStrategyNames();
+      const std::vector<std::string> names =
+          meshrefine::RefinementStrategyNames();
       refine->strategy = names[Choice(*n, "refine.strategy", names)];
     }
     if (const toml::node* n = table->get("max_passes")) {
@@ -1236,10 +1238,6 @@ TaskSpec LoadTask(const std::string& name_or_path) {
 
 std::vector<std::string> ShippedTaskNames() {
   return ShippedFileNames("tasks", ".toml");
-}
-
-std::vector<std::string> RefineStrategyNames() {
-  return {"uniform", "h", "hp"};
 }
 
 std::shared_ptr<const DynamicsModel> FindBuiltinModel(const std::string& name) {

@@ -1,5 +1,5 @@
-#ifndef PLOTS_CSV_TABLE_H_
-#define PLOTS_CSV_TABLE_H_
+#ifndef WORKBENCH_IO_CSV_TABLE_H_
+#define WORKBENCH_IO_CSV_TABLE_H_
 
 // Result tables as the workbench writes them (trajectory.csv, dense.csv,
 // errors.csv, replay.csv, refinement.csv): RFC 4180 CSV, one header line
@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-namespace workbench::plots {
+namespace workbench {
 
 // "q.x [m]" -> {"q.x", "m"}; "status" -> {"status", ""}.
 struct ColumnName {
@@ -38,6 +38,8 @@ class CsvTable {
 
   const std::string& source() const { return source_; }
   int rows() const { return static_cast<int>(cells_.size()); }
+  // The file line (1-based) row `row` stands on, for error messages.
+  int line(int row) const { return lines_[row]; }
   // Column names (without units) in file order.
   const std::vector<ColumnName>& columns() const { return columns_; }
   bool Has(const std::string& name) const;
@@ -69,6 +71,6 @@ class CsvTable {
   mutable std::map<std::string, std::vector<double>> numbers_;
 };
 
-}  // namespace workbench::plots
+}  // namespace workbench
 
-#endif  // PLOTS_CSV_TABLE_H_
+#endif  // WORKBENCH_IO_CSV_TABLE_H_

@@ -1,10 +1,10 @@
-#ifndef WORKBENCH_GUESS_PHYSICS_GUESS_OPTIONS_H_
-#define WORKBENCH_GUESS_PHYSICS_GUESS_OPTIONS_H_
+#ifndef WORKBENCH_TASK_GUESS_SPEC_H_
+#define WORKBENCH_TASK_GUESS_SPEC_H_
 
-// Options of the physics-first initial guess (workbench/guess/
-// physics_guess.h): the simulation on the compliant floor and the weights
-// of the least-squares fit. Plain data, set from a task file's [guess]
-// table (workbench/task/task_file.cc).
+// How a task's first solve is initialized: plain data, set from a task
+// file's [guess] table (workbench/task/task_file.cc) and used by the solve
+// (workbench/task/solve.h) and the physics-first fit
+// (workbench/guess/physics_guess.h, which implements the options below).
 
 #include <string>
 
@@ -12,6 +12,8 @@
 
 namespace workbench {
 
+// Options of the physics-first initial guess: the simulation on the
+// compliant floor and the weights of the least-squares fit.
 struct PhysicsGuessOptions {
   // Joint torques during the simulation.
   enum class Controller {
@@ -53,6 +55,25 @@ struct PhysicsGuessOptions {
   int max_iterations = 40;              // Ceres iterations, >= 1
 };
 
+// How the first solve of a task is initialized (thesis §4.5, §6.2.2.1).
+enum class GuessMethod {
+  kLinear,   // linear interpolation from the initial to the final state
+  kHold,     // the initial state held over the horizon
+  kFile,     // a trajectory CSV written by `workbench solve`
+  kPhysics,  // simulated on a compliant floor, then fitted to the mesh
+             // (workbench/guess/physics_guess.h)
+};
+
+struct GuessSpec {
+  GuessMethod method = GuessMethod::kLinear;
+  // Standard deviation of the white noise added to the guessed controls
+  // (N m) and contact forces (units of the model's weight), seeded.
+  double noise = 0.0;
+  unsigned seed = 1;
+  std::string file;             // kFile: path of a trajectory.csv
+  PhysicsGuessOptions physics;  // kPhysics
+};
+
 }  // namespace workbench
 
-#endif  // WORKBENCH_GUESS_PHYSICS_GUESS_OPTIONS_H_
+#endif  // WORKBENCH_TASK_GUESS_SPEC_H_

@@ -1,5 +1,5 @@
-#ifndef WORKBENCH_TASK_RESULT_READER_H_
-#define WORKBENCH_TASK_RESULT_READER_H_
+#ifndef WORKBENCH_TASK_RESULT_FOLDER_H_
+#define WORKBENCH_TASK_RESULT_FOLDER_H_
 
 #include <memory>
 #include <optional>
@@ -13,20 +13,26 @@
 
 namespace workbench {
 
-// A result folder written by `workbench solve` (WriteSolution in solve.h),
-// read back: the task (from the file summary.json names in "task_file"),
-// its model, and the collocation trajectory of trajectory.csv with the
-// scheme summary.json names in "scheme".
-//
-// trajectory.csv holds every point once, in time order (a knot shared by
-// two segments appears as the start of the later one). Each segment's
-// points are its rows plus the next segment's first row; its degree is the
-// one whose scheme points (CollocationScheme::Points) match that count, and
-// the rows' times must sit at the scheme's tau within 1e-9 of the segment
-// length. The state derivative of a point is (v, a) from the v and a
-// columns (mechanical models) or the xdot columns (first-order models), as
-// written; u and lambda from their columns (lambda of every contact point,
-// zero for disabled ones).
+// The result folder of a solve, writer and reader side by side:
+// summary.json (task, scheme, status, stages), trajectory.csv and dense.csv
+// (the trajectory schema of workbench/io/trajectory_file.h) and
+// multipliers.csv (MultiplierTracksCsv).
+
+// Writes DIR/trajectory.csv (every knot and collocation point), DIR/dense.csv
+// (the scheme's interpolant at `samples_per_segment` per segment) and
+// DIR/summary.json, each atomically, and DIR/multipliers.csv (the
+// converged stage's multipliers, MultiplierTracksCsv; summary.json
+// "multipliers_homotopy" is their epsilon or rho). Creates DIR. When the last
+// stage failed after an earlier one converged, trajectory.csv and dense.csv
+// hold that converged stage (summary.json: "result_stage") and the failed
+// stage's last iterate goes to DIR/last_iterate/.
+void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
+                   const std::string& directory, int samples_per_segment = 10);
+
+// A result folder written by WriteSolution, read back: the task (from the
+// file summary.json names in "task_file"), its model, and the collocation
+// trajectory of trajectory.csv (ReadTrajectoryPoints) with the scheme
+// summary.json names in "scheme".
 struct SolveResult {
   std::string directory;
   TaskSpec task;  // model and perturbations as the task file gives them
@@ -60,4 +66,4 @@ SolveResult ReadSolveResult(const std::string& directory,
 
 }  // namespace workbench
 
-#endif  // WORKBENCH_TASK_RESULT_READER_H_
+#endif  // WORKBENCH_TASK_RESULT_FOLDER_H_

@@ -1,4 +1,4 @@
-#include "plots/csv_table.h"
+#include "workbench/io/csv_table.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 
 #include "workbench/common/input_error.h"
 
-namespace workbench::plots {
+namespace workbench {
 namespace {
 
 std::string_view Trim(std::string_view s) {
@@ -211,4 +211,4 @@ std::vector<std::string> CsvTable::Text(const std::string& name) const {
   return values;
 }
 
-}  // namespace workbench::plots
+}  // namespace workbench

@@ -1,0 +1,285 @@
+#include "workbench/task/result_folder.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "workbench/collocation/collocation_scheme.h"
+#include "workbench/common/file_output.h"
+#include "workbench/common/input_error.h"
+#include "workbench/io/trajectory_file.h"
+#include "workbench/model/model_file.h"
+
+namespace workbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadWholeFile(const fs::path& path, const std::string& what) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) {
+    ThrowInputError(path.string(), 0, "",
+                    "expected " + what + " (no such file)");
+  }
+  std::ifstream in(path);
+  if (!in) ThrowInputError(path.string(), 0, "", "cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const std::string& JsonString(const nlohmann::json& summary,
+                              const std::string& path, const char* key) {
+  if (!summary.contains(key) || !summary[key].is_string()) {
+    ThrowInputError(path, 0, key, "expected a string");
+  }
+  return summary[key].get_ref<const std::string&>();
+}
+
+// summary.json's "stages" array (WriteSolution in solve.h), each entry an
+// object with the numbers and the status it writes.
+std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
+                                   const std::string& path) {
+  std::vector<SolveStage> stages;
+  if (!summary.contains("stages")) return stages;
+  if (!summary["stages"].is_array()) {
+    ThrowInputError(path, 0, "stages", "expected an array");
+  }
+  const nlohmann::json& array = summary["stages"];
+  for (size_t i = 0; i < array.size(); ++i) {
+    const nlohmann::json& j = array[i];
+    const std::string where = "stages[" + std::to_string(i) + "]";
+    auto number = [&](const char* key) {
+      if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+        ThrowInputError(path, 0, where + "." + key, "expected a number");
+      }
+      return j[key].get<double>();
+    };
+    SolveStage stage;
+    stage.knots = static_cast<int>(number("knots"));
+    stage.homotopy = number("homotopy");
+    if (!j.contains("status") || !j["status"].is_string()) {
+      ThrowInputError(path, 0, where + ".status", "expected a string");
+    }
+    stage.result.status = j["status"].get<std::string>();
+    stage.result.converged = j.value("converged", false);
+    stage.result.iterations = static_cast<int>(number("iterations"));
+    stage.result.objective = number("objective");
+    stage.result.constraint_violation = number("max_constraint_violation");
+    stage.result.wall_time = number("wall_time_s");
+    stage.complementarity.normal = number("complementarity_normal_m_N");
+    stage.complementarity.friction =
+        number("complementarity_friction_N_m_per_s");
+    stage.variables = static_cast<int>(number("variables"));
+    stage.constraints = static_cast<int>(number("constraints"));
+    stages.push_back(stage);
+  }
+  return stages;
+}
+
+const char* FormName(DynamicsForm form) {
+  return form == DynamicsForm::kExplicit ? "explicit" : "implicit";
+}
+
+}  // namespace
+
+void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
+                   const std::string& directory, int samples_per_segment) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::create_directories(directory, error);
+  if (error) {
+    ThrowInputError(directory, 0, "--out",
+                    "cannot create the directory: " + error.message());
+  }
+  const DynamicsModel& model = *task.model;
+  const int last_stage = static_cast<int>(solution.stages.size()) - 1;
+  const bool earlier_result = !solution.converged &&
+                              solution.converged_trajectory.has_value() &&
+                              solution.converged_stage < last_stage;
+  if (earlier_result) {
+    // The usable result is the last converged stage; the failed stage's
+    // iterate is kept beside it.
+    WriteTrajectoryFiles(model, *solution.converged_trajectory, directory,
+                         samples_per_segment);
+    if (solution.trajectory.has_value()) {
+      const fs::path failed = fs::path(directory) / "last_iterate";
+      fs::create_directories(failed, error);
+      if (error) {
+        ThrowInputError(failed.string(), 0, "--out",
+                        "cannot create the directory: " + error.message());
+      }
+      WriteTrajectoryFiles(model, *solution.trajectory, failed,
+                           samples_per_segment);
+    }
+  } else if (solution.trajectory.has_value()) {
+    WriteTrajectoryFiles(model, *solution.trajectory, directory,
+                         samples_per_segment);
+  }
+  // The multipliers of the stage trajectory.csv holds, when it converged
+  // (restarts primal-dual on any mesh); none from an older run stays.
+  const fs::path multipliers_file = fs::path(directory) / "multipliers.csv";
+  const bool with_multipliers = (earlier_result || solution.converged) &&
+                                solution.converged_multipliers != nullptr;
+  if (with_multipliers) {
+    WriteFileAtomically(multipliers_file,
+                        MultiplierTracksCsv(*solution.converged_multipliers));
+  } else {
+    fs::remove(multipliers_file, error);
+  }
+  nlohmann::json summary;
+  summary["task"] = task.name;
+  summary["task_file"] = task.source;
+  summary["model"] = task.model_name;
+  // The solved mesh's scheme (a refinement pass may differ from the task's).
+  summary["scheme"] = solution.transcription != nullptr
+                          ? solution.transcription->scheme().name()
+                          : task.transcription.scheme;
+  summary["dynamics_form"] = FormName(task.transcription.form);
+  summary["complementarity_strategy"] = task.transcription.contact.strategy;
+  summary["hessian"] = task.ipopt.exact_hessian ? "exact" : "limited-memory";
+  summary["converged"] = solution.converged;
+  summary["wall_time_s"] = solution.wall_time;
+  // Index into "stages" of the stage trajectory.csv holds (-1: none).
+  summary["result_stage"] = earlier_result || solution.converged
+                                ? solution.converged_stage
+                                : last_stage;
+  if (with_multipliers) {
+    // Their complementarity setting (epsilon or rho of that stage).
+    summary["multipliers_homotopy"] = solution.converged_multipliers->homotopy;
+  }
+  int iterations = 0;
+  double function_time = 0.0, linear_time = 0.0;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const SolveStage& st : solution.stages) {
+    nlohmann::json j;
+    j["knots"] = st.knots;
+    j["homotopy"] = st.homotopy;
+    j["status"] = st.result.status;
+    j["converged"] = st.result.converged;
+    j["iterations"] = st.result.iterations;
+    j["objective"] = st.result.objective;
+    j["max_constraint_violation"] = st.result.constraint_violation;
+    j["complementarity_normal_m_N"] = st.complementarity.normal;
+    j["complementarity_friction_N_m_per_s"] = st.complementarity.friction;
+    j["complementarity_max_scaled"] = st.complementarity.max_scaled;
+    if (st.complementarity.slack >= 0.0) {
+      j["complementarity_slack"] = st.complementarity.slack;
+    }
+    // The objective without the strategy's own terms (penalty, slack).
+    j["task_objective"] =
+        st.result.objective - st.complementarity.objective_term;
+    j["wall_time_s"] = st.result.wall_time;
+    j["function_time_s"] = st.result.function_time;
+    j["linear_solver_time_s"] = st.result.linear_solver_time;
+    j["variables"] = st.variables;
+    j["constraints"] = st.constraints;
+    iterations += st.result.iterations;
+    function_time += st.result.function_time;
+    linear_time += st.result.linear_solver_time;
+    stages.push_back(j);
+  }
+  summary["stages"] = stages;
+  if (solution.physics_guess.has_value()) {
+    summary["guess"] = nlohmann::json::parse(solution.physics_guess->Json());
+  }
+  summary["iterations"] = iterations;
+  summary["function_time_s"] = function_time;
+  summary["linear_solver_time_s"] = linear_time;
+  if (!solution.stages.empty()) {
+    const SolveStage& final_stage = solution.stages.back();
+    summary["status"] = final_stage.result.status;
+    summary["objective"] = final_stage.result.objective;
+    summary["task_objective"] = final_stage.result.objective -
+                                final_stage.complementarity.objective_term;
+    summary["max_constraint_violation"] =
+        final_stage.result.constraint_violation;
+    summary["complementarity_normal_m_N"] = final_stage.complementarity.normal;
+    summary["complementarity_friction_N_m_per_s"] =
+        final_stage.complementarity.friction;
+    summary["complementarity_max_scaled"] =
+        final_stage.complementarity.max_scaled;
+  }
+  WriteFileAtomically(fs::path(directory) / "summary.json",
+                      summary.dump(2) + "\n");
+}
+
+SolveResult ReadSolveResult(const std::string& directory,
+                            const std::string& task_file) {
+  std::error_code error;
+  if (!fs::is_directory(directory, error)) {
+    ThrowInputError(directory, 0, "RESULT_DIR",
+                    "expected a result directory written by workbench solve");
+  }
+  const std::string summary_path = (fs::path(directory) / "summary.json");
+  nlohmann::json summary;
+  try {
+    summary =
+        nlohmann::json::parse(ReadWholeFile(summary_path, "summary.json"));
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    ThrowInputError(summary_path, 0, "", "expected JSON (" + what + ")");
+  }
+  if (!summary.is_object()) {
+    ThrowInputError(summary_path, 0, "", "expected a JSON object");
+  }
+  SolveResult result;
+  result.directory = directory;
+  result.scheme = JsonString(summary, summary_path, "scheme");
+  if (summary.contains("status") && summary["status"].is_string()) {
+    result.status = summary["status"].get<std::string>();
+  }
+  if (summary.contains("converged") && summary["converged"].is_boolean()) {
+    result.converged = summary["converged"].get<bool>();
+  }
+  result.stages = ReadStages(summary, summary_path);
+  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
+    result.wall_time = summary["wall_time_s"].get<double>();
+  }
+  auto scheme = FindScheme(result.scheme);
+  if (scheme == nullptr) {
+    ThrowInputError(summary_path, 0, "scheme",
+                    "unknown scheme '" + result.scheme + "'");
+  }
+  const std::string task_path =
+      task_file.empty() ? JsonString(summary, summary_path, "task_file")
+                        : task_file;
+  if (!task_file.empty() || fs::is_regular_file(task_path, error)) {
+    result.task = LoadTask(task_path);
+  } else {
+    const std::string& model = JsonString(summary, summary_path, "model");
+    result.task.name = summary.value("task", "");
+    result.task.model_name = model;
+    result.task.model = FindBuiltinModel(model);
+    if (result.task.model == nullptr) {
+      result.task.model =
+          std::make_shared<const MultibodyDynamics>(LoadModel(model));
+    }
+    result.notes.push_back("task file '" + task_path + "' not found: model '" +
+                           model +
+                           "' loaded by name, without the task's pushes");
+  }
+  result.task.transcription.scheme = result.scheme;
+  const std::string csv_path = (fs::path(directory) / "trajectory.csv");
+  result.trajectory.emplace(
+      ReadTrajectoryPoints(csv_path, *result.task.model, scheme));
+  const fs::path multipliers_path = fs::path(directory) / "multipliers.csv";
+  if (fs::is_regular_file(multipliers_path, error)) {
+    auto tracks = std::make_shared<MultiplierTracks>(ParseMultiplierTracksCsv(
+        ReadWholeFile(multipliers_path, "multipliers.csv"),
+        multipliers_path.string()));
+    if (!summary.contains("multipliers_homotopy") ||
+        !summary["multipliers_homotopy"].is_number()) {
+      ThrowInputError(summary_path, 0, "multipliers_homotopy",
+                      "expected a number beside multipliers.csv");
+    }
+    tracks->homotopy = summary["multipliers_homotopy"].get<double>();
+    result.multipliers = std::move(tracks);
+  }
+  return result;
+}
+
+}  // namespace workbench
