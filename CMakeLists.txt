@@ -37,9 +37,31 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-# Shipped model and task files, located at run time relative to this directory
-# unless WORKBENCH_DATA_DIR says otherwise.
+include(GNUInstallDirs)
+
+# Shipped model and task files, located at run time in this source tree, or
+# once installed in <prefix>/share/workbench, unless WORKBENCH_DATA_DIR says
+# otherwise (DataDirectory in workbench/model/model_file.h).
 set(WORKBENCH_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+set(WORKBENCH_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/workbench")
+
+# Every header has a workbench/... include path: workbench/ is the core's
+# folder; the other top-level folders appear as workbench/<folder> through
+# links in the build tree, as they are installed (include/workbench/...).
+set(WORKBENCH_BUILD_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
+file(MAKE_DIRECTORY "${WORKBENCH_BUILD_INCLUDE_DIR}/workbench")
+foreach(folder integrators meshrefine studies plots)
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${folder}"
+       "${WORKBENCH_BUILD_INCLUDE_DIR}/workbench/${folder}" SYMBOLIC)
+endforeach()
+
+# workbench_include_directories(TARGET): the include paths of a library.
+function(workbench_include_directories target)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${WORKBENCH_BUILD_INCLUDE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endfunction()
 
 add_subdirectory(workbench)
 add_subdirectory(integrators)
@@ -47,6 +69,8 @@ add_subdirectory(meshrefine)
 add_subdirectory(studies)
 add_subdirectory(plots)
 add_subdirectory(workbench/cli)
+
+include(cmake/install.cmake)
 
 if(WORKBENCH_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ add_library(workbench_integrators STATIC
   rollout.cc
 )
 add_library(workbench::integrators ALIAS workbench_integrators)
+set_target_properties(workbench_integrators PROPERTIES EXPORT_NAME integrators)
 target_link_libraries(workbench_integrators
   PUBLIC workbench_core
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

@@ -1,12 +1,12 @@
-#include "integrators/collocation_error.h"
+#include "workbench/integrators/collocation_error.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "integrators/quadrature.h"
 #include "workbench/common/time_window.h"
+#include "workbench/integrators/quadrature.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {

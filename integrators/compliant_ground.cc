@@ -1,11 +1,11 @@
-#include "integrators/compliant_ground.h"
+#include "workbench/integrators/compliant_ground.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include "integrators/multibody_ode.h"
+#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {

@@ -45,8 +45,8 @@
 #include <optional>
 #include <string>
 
-#include "integrators/cvode_integrator.h"
 #include "workbench/autodiff/scalar_types.h"
+#include "workbench/integrators/cvode_integrator.h"
 #include "workbench/model/multibody_model.h"
 
 namespace workbench::integrators {

@@ -1,4 +1,4 @@
-#include "integrators/cvode_integrator.h"
+#include "workbench/integrators/cvode_integrator.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>

@@ -1,4 +1,4 @@
-#include "integrators/multibody_ode.h"
+#include "workbench/integrators/multibody_ode.h"
 
 #include <algorithm>
 #include <limits>

@@ -15,8 +15,8 @@
 #include <functional>
 #include <memory>
 
-#include "integrators/cvode_integrator.h"
 #include "workbench/autodiff/scalar_types.h"
+#include "workbench/integrators/cvode_integrator.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/multibody_model.h"
 

@@ -1,4 +1,4 @@
-#include "integrators/quadrature.h"
+#include "workbench/integrators/quadrature.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

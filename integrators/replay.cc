@@ -1,10 +1,10 @@
-#include "integrators/replay.h"
+#include "workbench/integrators/replay.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "integrators/collocation_error.h"
-#include "integrators/multibody_ode.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/integrators/multibody_ode.h"
 
 namespace workbench::integrators {
 

@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "integrators/cvode_integrator.h"
+#include "workbench/integrators/cvode_integrator.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/transcription/trajectory.h"
 #include "workbench/transcription/transcription_options.h"

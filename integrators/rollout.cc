@@ -1,9 +1,9 @@
-#include "integrators/rollout.h"
+#include "workbench/integrators/rollout.h"
 
 #include <memory>
 #include <stdexcept>
 
-#include "integrators/collocation_error.h"
+#include "workbench/integrators/collocation_error.h"
 
 namespace workbench::integrators {
 

@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "integrators/compliant_ground.h"
-#include "integrators/cvode_integrator.h"
-#include "integrators/replay.h"
+#include "workbench/integrators/compliant_ground.h"
+#include "workbench/integrators/cvode_integrator.h"
+#include "workbench/integrators/replay.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/transcription/trajectory.h"
 #include "workbench/transcription/transcription_options.h"

@@ -1,9 +1,9 @@
-#include "integrators/trajectory_csv.h"
+#include "workbench/integrators/trajectory_csv.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "integrators/multibody_ode.h"
+#include "workbench/integrators/multibody_ode.h"
 
 namespace workbench::integrators {
 namespace {

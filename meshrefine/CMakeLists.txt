@@ -5,6 +5,7 @@ add_library(workbench_meshrefine STATIC
   refine_loop.cc
 )
 add_library(workbench::meshrefine ALIAS workbench_meshrefine)
+set_target_properties(workbench_meshrefine PROPERTIES EXPORT_NAME meshrefine)
 target_link_libraries(workbench_meshrefine
   PUBLIC workbench_task
   PRIVATE workbench_warnings)

@@ -1,4 +1,4 @@
-#include "meshrefine/refine_loop.h"
+#include "workbench/meshrefine/refine_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,10 +9,10 @@
 #include <system_error>
 #include <utility>
 
-#include "integrators/replay.h"
 #include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/integrators/replay.h"
 #include "workbench/task/result_folder.h"
 
 namespace workbench::meshrefine {
@@ -71,8 +71,7 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   analysis.segment_replay = false;
   analysis.rollout_enabled = false;
   analysis.SetPerturbations(task.transcription.perturbations);
-  const AnalysisReport report =
-      AnalyzeTrajectory(model, trajectory, analysis);
+  const AnalysisReport report = AnalyzeTrajectory(model, trajectory, analysis);
   const int nx = model.state_size();
   record->max_eta = Eigen::VectorXd::Zero(nx);
   record->max_relative_eta_per_row = Eigen::VectorXd::Zero(nx);

@@ -38,8 +38,8 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "meshrefine/refinement_strategy.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/meshrefine/refinement_strategy.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

@@ -1,10 +1,9 @@
-#include "meshrefine/refinement_strategy.h"
+#include "workbench/meshrefine/refinement_strategy.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
-
 
 namespace workbench::meshrefine {
 namespace {

@@ -77,8 +77,8 @@
 #include <string>
 #include <vector>
 
-#include "meshrefine/refinement_strategy_names.h"
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/task/solve.h"
 
 namespace workbench::meshrefine {

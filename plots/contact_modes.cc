@@ -1,4 +1,4 @@
-#include "plots/contact_modes.h"
+#include "workbench/plots/contact_modes.h"
 
 #include <cmath>
 #include <stdexcept>

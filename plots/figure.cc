@@ -1,4 +1,4 @@
-#include "plots/figure.h"
+#include "workbench/plots/figure.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "plots/gnuplot_runner.h"
+#include "workbench/plots/gnuplot_runner.h"
 
 #include <gnuplot-iostream.h>
 #include <unistd.h>

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "plots/figure.h"
+#include "workbench/plots/figure.h"
 
 namespace workbench::plots {
 

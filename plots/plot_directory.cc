@@ -1,12 +1,12 @@
-#include "plots/plot_directory.h"
+#include "workbench/plots/plot_directory.h"
 
 #include <system_error>
 
-#include "workbench/io/csv_table.h"
-#include "plots/gnuplot_runner.h"
-#include "plots/result_data.h"
-#include "plots/study_figures.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
+#include "workbench/plots/gnuplot_runner.h"
+#include "workbench/plots/result_data.h"
+#include "workbench/plots/study_figures.h"
 
 namespace workbench::plots {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "plots/figure.h"
-#include "plots/result_figures.h"
+#include "workbench/plots/figure.h"
+#include "workbench/plots/result_figures.h"
 
 namespace workbench::plots {
 

@@ -1,4 +1,4 @@
-#include "plots/result_data.h"
+#include "workbench/plots/result_data.h"
 
 #include <cmath>
 #include <fstream>
@@ -6,9 +6,9 @@
 #include <sstream>
 #include <system_error>
 
-#include "plots/stick_figure.h"
 #include "workbench/common/input_error.h"
 #include "workbench/model/model_file.h"
+#include "workbench/plots/stick_figure.h"
 #include "workbench/task/task.h"
 
 namespace workbench::plots {

@@ -1,4 +1,4 @@
-#include "plots/result_figures.h"
+#include "workbench/plots/result_figures.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <map>
 #include <utility>
 
-#include "plots/stick_figure.h"
+#include "workbench/plots/stick_figure.h"
 
 namespace workbench::plots {
 namespace {

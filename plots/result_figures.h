@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "plots/contact_modes.h"
-#include "plots/figure.h"
-#include "plots/result_data.h"
+#include "workbench/plots/contact_modes.h"
+#include "workbench/plots/figure.h"
+#include "workbench/plots/result_data.h"
 
 namespace workbench::plots {
 

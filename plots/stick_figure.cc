@@ -1,4 +1,4 @@
-#include "plots/stick_figure.h"
+#include "workbench/plots/stick_figure.h"
 
 #include <algorithm>
 #include <limits>

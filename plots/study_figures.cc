@@ -1,4 +1,4 @@
-#include "plots/study_figures.h"
+#include "workbench/plots/study_figures.h"
 
 #include <algorithm>
 #include <cctype>

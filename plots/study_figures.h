@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "workbench/io/csv_table.h"
-#include "plots/figure.h"
+#include "workbench/plots/figure.h"
 
 namespace workbench::plots {
 

@@ -1,6 +1,6 @@
 # Scripted accuracy studies.
 add_library(workbench_studies study.cc)
-target_include_directories(workbench_studies PUBLIC ${PROJECT_SOURCE_DIR})
+workbench_include_directories(workbench_studies)
 target_link_libraries(workbench_studies PUBLIC workbench_task
   PRIVATE nlohmann_json::nlohmann_json workbench_warnings)
 

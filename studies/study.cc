@@ -1,4 +1,4 @@
-#include "studies/study.h"
+#include "workbench/studies/study.h"
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -21,7 +21,6 @@
 #include <thread>
 #include <tuple>
 
-#include "meshrefine/refinement_strategy_names.h"
 #include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
@@ -29,6 +28,7 @@
 #include "workbench/common/toml_reader.h"
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
+#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/task/task.h"
 
@@ -265,8 +265,7 @@ StudySpec LoadStudy(const std::string& path) {
   }
   const std::vector<std::string> refines =
       StringList(reader, root, "refine", {"none"});
-  std::vector<std::string> refine_names =
-      meshrefine::RefinementStrategyNames();
+  std::vector<std::string> refine_names = meshrefine::RefinementStrategyNames();
   for (const std::string& r : refines) {
     if (r != "none" && std::find(refine_names.begin(), refine_names.end(), r) ==
                            refine_names.end()) {
@@ -614,8 +613,8 @@ void AnalyzeCase(const fs::path& dir) {
     AnalysisOptions options;
     options.rollout_enabled = false;
     options.SetPerturbations(result.task.transcription.perturbations);
-    const AnalysisReport report = AnalyzeTrajectory(
-        *result.task.model, *result.trajectory, options);
+    const AnalysisReport report =
+        AnalyzeTrajectory(*result.task.model, *result.trajectory, options);
     for (const std::string& path :
          WriteAnalysisFiles(*result.task.model, report, dir)) {
       log += "wrote " + path + "\n";
@@ -757,8 +756,8 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
                                ": not a row of this study");
     }
     table += lines[1] + "\n";
-    const std::vector<std::string> cells = SplitCsvRecord(
-        lines[1], (cases_dir / c.id / "case.csv").string(), 2);
+    const std::vector<std::string> cells =
+        SplitCsvRecord(lines[1], (cases_dir / c.id / "case.csv").string(), 2);
     if (cells.at(converged_column) != "true") ++summary.failed;
   }
   WriteFileAtomically(options.out / "study.csv", table);

@@ -14,7 +14,8 @@ function(workbench_add_test name)
 endfunction()
 
 add_library(workbench_test_support INTERFACE)
-target_include_directories(workbench_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(workbench_test_support INTERFACE ${PROJECT_SOURCE_DIR}
+                           ${WORKBENCH_BUILD_INCLUDE_DIR})
 target_compile_definitions(workbench_test_support INTERFACE
   WORKBENCH_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WORKBENCH_BINARY="$<TARGET_FILE:workbench>")

@@ -33,13 +33,15 @@ add_library(workbench_core
   nlp/ipopt_solver.cc
 )
 add_library(workbench::core ALIAS workbench_core)
-target_include_directories(workbench_core PUBLIC ${PROJECT_SOURCE_DIR})
+set_target_properties(workbench_core PROPERTIES EXPORT_NAME core)
+workbench_include_directories(workbench_core)
 target_link_libraries(workbench_core
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE nlohmann_json::nlohmann_json
   PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT)
-target_compile_definitions(workbench_core PUBLIC
-  WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}")
+target_compile_definitions(workbench_core PRIVATE
+  WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}"
+  WORKBENCH_INSTALL_DATA_DIR="${WORKBENCH_INSTALL_DATA_DIR}")
 
 # Tasks: task files, guesses, staged solves and result folders. Above the
 # core and the integrators (physics-based guesses and error measurements
@@ -50,8 +52,10 @@ add_library(workbench_task
   guess/physics_guess.cc
   task/result_folder.cc
   analysis/trajectory_analysis.cc
+  solver/solver.cc
 )
 add_library(workbench::task ALIAS workbench_task)
+set_target_properties(workbench_task PROPERTIES EXPORT_NAME task)
 target_link_libraries(workbench_task
   PUBLIC workbench_core workbench_integrators
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
 #include "tests/support/command_runner.h"
+#include "workbench/integrators/collocation_error.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"

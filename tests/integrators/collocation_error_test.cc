@@ -15,7 +15,7 @@
 //  * A solved pendulum swing-up: eps at every collocated point is the
 //    dynamics constraint's residual, zero to the solver's tolerance.
 
-#include "integrators/collocation_error.h"
+#include "workbench/integrators/collocation_error.h"
 
 #include <gtest/gtest.h>
 
@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "integrators/quadrature.h"
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/integrators/quadrature.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"

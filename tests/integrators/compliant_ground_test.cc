@@ -5,7 +5,7 @@
 // Jacobian (no code shared with the Jet evaluation), and the mechanical
 // energy T + V + elastic energy, which damping and friction can only lower.
 
-#include "integrators/compliant_ground.h"
+#include "workbench/integrators/compliant_ground.h"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "integrators/multibody_ode.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
 #include "tests/support/test_models.h"
+#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 

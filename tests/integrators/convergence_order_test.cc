@@ -51,8 +51,8 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "integrators/replay.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/integrators/replay.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

@@ -1,7 +1,7 @@
 // CVODE wrapper: accuracy against closed-form solutions, failure reporting,
 // option checks, Jacobian paths and thread safety.
 
-#include "integrators/cvode_integrator.h"
+#include "workbench/integrators/cvode_integrator.h"
 
 #include <gtest/gtest.h>
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "integrators/cvode_integrator.h"
-#include "integrators/multibody_ode.h"
 #include "tests/support/cvode_options.h"
 #include "tests/support/test_models.h"
+#include "workbench/integrators/cvode_integrator.h"
+#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 

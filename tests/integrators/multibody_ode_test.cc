@@ -4,7 +4,7 @@
 // with the Jet evaluation; and, for a generic functor, the hand-derived
 // Jacobian.
 
-#include "integrators/multibody_ode.h"
+#include "workbench/integrators/multibody_ode.h"
 
 #include <gtest/gtest.h>
 

@@ -19,7 +19,7 @@
 //  * A push of F N at the tip of the 1 kg, 1 m pendulum hanging at rest:
 //    thetadd = F L / (m L^2 / 3) = 3 F rad/s^2 while it acts.
 
-#include "integrators/replay.h"
+#include "workbench/integrators/replay.h"
 
 #include <gtest/gtest.h>
 
@@ -29,11 +29,11 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "integrators/rollout.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/test_models.h"
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/integrators/rollout.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "integrators/cvode_integrator.h"
-#include "integrators/multibody_ode.h"
 #include "tests/support/command_runner.h"
+#include "workbench/integrators/cvode_integrator.h"
+#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/model_file.h"
 
 namespace workbench::integrators {

@@ -1,7 +1,7 @@
 // Trajectory CSV files: header with units, exact round trip of the numbers,
 // energies consistent with multibody_algorithms.h, atomic writes.
 
-#include "integrators/trajectory_csv.h"
+#include "workbench/integrators/trajectory_csv.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -12,7 +12,7 @@
 // this code (`workbench refine bryson_denham --scheme trapezoidal --tol
 // 1e-6 --strategy uniform|hp`, and so on) and are asserted as such.
 
-#include "meshrefine/refine_loop.h"
+#include "workbench/meshrefine/refine_loop.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

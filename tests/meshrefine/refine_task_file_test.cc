@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include "meshrefine/refine_loop.h"
 #include "workbench/common/input_error.h"
+#include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/task.h"
 
 namespace workbench {

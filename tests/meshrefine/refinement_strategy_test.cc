@@ -3,7 +3,7 @@
 // uniform doubling, the hp scheme change, merging and the registry. The
 // references are the formulas evaluated by hand in each test's comment.
 
-#include "meshrefine/refinement_strategy.h"
+#include "workbench/meshrefine/refinement_strategy.h"
 
 #include <gtest/gtest.h>
 

@@ -660,7 +660,7 @@ TEST(ModelFileTest, ResolvesShippedNamesInTheDataDirectory) {
     ::unsetenv("WORKBENCH_DATA_DIR");
   }
   EXPECT_EQ(DataDirectory(),
-            old != nullptr ? saved : WORKBENCH_SOURCE_DATA_DIR);
+            old != nullptr ? saved : WORKBENCH_TEST_SOURCE_DIR);
 }
 
 TEST(ModelFileTest, EveryShippedModelLoads) {

@@ -16,16 +16,16 @@
 #include <string>
 #include <vector>
 
-#include "plots/contact_modes.h"
-#include "workbench/io/csv_table.h"
-#include "plots/figure.h"
-#include "plots/result_data.h"
-#include "plots/result_figures.h"
-#include "plots/stick_figure.h"
-#include "plots/study_figures.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
+#include "workbench/plots/contact_modes.h"
+#include "workbench/plots/figure.h"
+#include "workbench/plots/result_data.h"
+#include "workbench/plots/result_figures.h"
+#include "workbench/plots/stick_figure.h"
+#include "workbench/plots/study_figures.h"
 
 namespace workbench::plots {
 namespace {

@@ -4,16 +4,16 @@
 // cases left out. References: the tables below, written by hand, so every
 // expected name, label and point is read off the table text.
 
-#include "plots/study_figures.h"
+#include "workbench/plots/study_figures.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "workbench/io/csv_table.h"
-#include "plots/figure.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
+#include "workbench/plots/figure.h"
 
 namespace workbench::plots {
 namespace {

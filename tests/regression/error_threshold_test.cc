@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
+#include "workbench/integrators/collocation_error.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

@@ -3,7 +3,7 @@
 // compared with an independent path: a full uninterrupted run of the same
 // study (wall times excluded), and the closed form of block_move.
 
-#include "studies/study.h"
+#include "workbench/studies/study.h"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -21,9 +21,9 @@
 #include <thread>
 #include <vector>
 
-#include "workbench/io/csv_table.h"
 #include "tests/support/command_runner.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
 
 namespace workbench::studies {
 namespace {
@@ -195,8 +195,8 @@ TEST_F(StudyFigureTableTest, RefinementTablesKeepTheVariablesAxis) {
        {std::vector<std::string>{"max_eta.m"},
         std::vector<std::string>{"max_eta.m", "variables"}}) {
     spec.figure_columns = figures;
-    const CsvTable table = CsvTable::Read(
-        FigureTableDirectory(spec, dir_ / "ref") / "study.csv");
+    const CsvTable table =
+        CsvTable::Read(FigureTableDirectory(spec, dir_ / "ref") / "study.csv");
     std::vector<std::string> names;
     for (const ColumnName& c : table.columns()) names.push_back(c.name);
     EXPECT_EQ(names, (std::vector<std::string>{
@@ -266,8 +266,7 @@ TEST_F(StudyCommandTest, FullRunShardsMergeAndResumeAgree) {
   spec.figure_columns = {"max_eta.m", "solve_time"};
   const fs::path selected = FigureTableDirectory(spec, full);
   EXPECT_EQ(selected, full / "selected");
-  const CsvTable figure_table =
-      CsvTable::Read(selected / "study.csv");
+  const CsvTable figure_table = CsvTable::Read(selected / "study.csv");
   std::vector<std::string> names;
   for (const ColumnName& c : figure_table.columns()) {
     names.push_back(c.name);

@@ -1,7 +1,7 @@
 #ifndef WORKBENCH_TESTS_SUPPORT_CVODE_OPTIONS_H_
 #define WORKBENCH_TESTS_SUPPORT_CVODE_OPTIONS_H_
 
-#include "integrators/cvode_integrator.h"
+#include "workbench/integrators/cvode_integrator.h"
 
 namespace workbench::testing {
 

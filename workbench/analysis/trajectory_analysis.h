@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "integrators/replay.h"
-#include "integrators/rollout.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/integrators/replay.h"
+#include "workbench/integrators/rollout.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/transcription/trajectory.h"
 
@@ -30,8 +30,8 @@ struct AnalysisOptions {
   integrators::CollocationErrorOptions errors;
   integrators::ReplayOptions replay;
   integrators::RolloutOptions rollout;
-  bool whole_replay = true;    // replay over the whole horizon
-  bool segment_replay = true;  // replay restarted at every knot
+  bool whole_replay = true;     // replay over the whole horizon
+  bool segment_replay = true;   // replay restarted at every knot
   bool rollout_enabled = true;  // multibody models only
 
   // The task's external pushes, for all three measures.

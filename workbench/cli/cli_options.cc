@@ -8,9 +8,9 @@
 #include <memory>
 #include <sstream>
 
-#include "meshrefine/refine_loop.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
+#include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/transcription/transcription.h"
 

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "plots/gnuplot_runner.h"
-#include "plots/plot_directory.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/input_error.h"
+#include "workbench/plots/gnuplot_runner.h"
+#include "workbench/plots/plot_directory.h"
 
 namespace workbench::cli {
 

@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "integrators/collocation_error.h"
-#include "meshrefine/refine_loop.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/integrators/collocation_error.h"
+#include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 

@@ -17,13 +17,13 @@
 #include <system_error>
 #include <vector>
 
-#include "integrators/cvode_integrator.h"
-#include "integrators/multibody_ode.h"
-#include "integrators/trajectory_csv.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/integrators/cvode_integrator.h"
+#include "workbench/integrators/multibody_ode.h"
+#include "workbench/integrators/trajectory_csv.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_model.h"
 

@@ -9,10 +9,10 @@
 #include <thread>
 #include <vector>
 
-#include "studies/study.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
 #include "workbench/common/input_error.h"
+#include "workbench/studies/study.h"
 
 namespace workbench::cli {
 namespace {

@@ -16,11 +16,11 @@
 #include <tuple>
 #include <utility>
 
-#include "integrators/compliant_ground.h"
-#include "integrators/cvode_integrator.h"
-#include "integrators/multibody_ode.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/time_window.h"
+#include "workbench/integrators/compliant_ground.h"
+#include "workbench/integrators/cvode_integrator.h"
+#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench {

@@ -569,7 +569,13 @@ std::shared_ptr<const MultibodyModel> LoadModel(
 std::string DataDirectory() {
   const char* env = std::getenv("WORKBENCH_DATA_DIR");
   if (env != nullptr && *env != '\0') return env;
-  return WORKBENCH_SOURCE_DATA_DIR;
+  std::error_code error;
+  if (fs::is_directory(
+          fs::path(WORKBENCH_SOURCE_DATA_DIR) / "workbench" / "models",
+          error)) {
+    return WORKBENCH_SOURCE_DATA_DIR;
+  }
+  return WORKBENCH_INSTALL_DATA_DIR;
 }
 
 std::vector<std::string> ShippedFileNames(const std::string& subdir,

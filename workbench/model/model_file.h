@@ -108,8 +108,10 @@ std::shared_ptr<const MultibodyModel> LoadModel(
 // Names (without extension) of the shipped models, sorted.
 std::vector<std::string> ShippedModelNames();
 
-// The directory holding the shipped data: $WORKBENCH_DATA_DIR if set and
-// non-empty, else the source tree this was built from.
+// The directory holding the shipped data (workbench/models/,
+// workbench/tasks/): $WORKBENCH_DATA_DIR if set and non-empty, else the
+// source tree this was built from while it holds them, else the installed
+// copy (<prefix>/share/workbench).
 std::string DataDirectory();
 
 // Names (file names without `extension`) of the regular files ending in

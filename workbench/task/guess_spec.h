@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "integrators/compliant_ground.h"
+#include "workbench/integrators/compliant_ground.h"
 
 namespace workbench {
 

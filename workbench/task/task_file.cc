@@ -141,11 +141,11 @@
 #include <tuple>
 #include <utility>
 
-#include "meshrefine/refinement_strategy_names.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
 #include "workbench/contact/contact_strategy.h"
+#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/task.h"
