@@ -309,28 +309,127 @@ bool CvodeOptions::IsValid(std::string* why) const {
 }
 
 const char* StatusName(IntegrationResult::Status status) {
-  switch (status) {
-    case IntegrationResult::kSuccess:
-      return "success";
-    case IntegrationResult::kInvalidInput:
-      return "invalid input";
-    case IntegrationResult::kTooMuchWork:
-      return "too much work";
-    case IntegrationResult::kTooMuchAccuracy:
-      return "too much accuracy requested";
-    case IntegrationResult::kConvergenceFailure:
-      return "nonlinear convergence failure";
-    case IntegrationResult::kErrorTestFailure:
-      return "error test failure";
-    case IntegrationResult::kLinearSolverFailure:
-      return "linear solver failure";
-    case IntegrationResult::kRhsFailure:
-      return "right-hand side failure";
-    case IntegrationResult::kOther:
-      return "other failure";
-  }
-  return "unknown";
+  using R = IntegrationResult;
+  static const NameTable<R::Status> names(
+      {{R::kSuccess, "success"},
+       {R::kInvalidInput, "invalid input"},
+       {R::kTooMuchWork, "too much work"},
+       {R::kTooMuchAccuracy, "too much accuracy requested"},
+       {R::kConvergenceFailure, "nonlinear convergence failure"},
+       {R::kErrorTestFailure, "error test failure"},
+       {R::kLinearSolverFailure, "linear solver failure"},
+       {R::kRhsFailure, "right-hand side failure"},
+       {R::kOther, "other failure"}});
+  return names.Name(status);
 }
+
+const NameTable<CvodeOptions::Method>& MethodNames() {
+  static const NameTable<CvodeOptions::Method> names(
+      {{CvodeOptions::kBdf, "bdf"}, {CvodeOptions::kAdams, "adams"}});
+  return names;
+}
+
+namespace {
+
+// The CVODE settings of `options`, the right-hand side and the error
+// handler on `mem`; false (with `result` saying why) when one is refused.
+bool ConfigureCvode(void* mem, double t0, N_Vector y, double stop_time,
+                    const CvodeOptions& options, CallbackData* data,
+                    IntegrationResult* result) {
+  return SetupOk(CVodeSetErrHandlerFn(mem, ErrorHandler, data),
+                 "CVodeSetErrHandlerFn", *data, result) &&
+         SetupOk(CVodeInit(mem, RhsCallback, t0, y), "CVodeInit", *data,
+                 result) &&
+         SetupOk(CVodeSetUserData(mem, data), "CVodeSetUserData", *data,
+                 result) &&
+         SetupOk(CVodeSStolerances(mem, options.rtol, options.atol),
+                 "CVodeSStolerances", *data, result) &&
+         SetupOk(CVodeSetMaxNumSteps(mem, options.max_steps),
+                 "CVodeSetMaxNumSteps", *data, result) &&
+         SetupOk(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep",
+                 *data, result) &&
+         SetupOk(CVodeSetInitStep(mem, options.initial_step),
+                 "CVodeSetInitStep", *data, result) &&
+         // Never step past the last output time, where f may be undefined.
+         SetupOk(CVodeSetStopTime(mem, stop_time), "CVodeSetStopTime", *data,
+                 result);
+}
+
+// The Newton iteration's dense linear solver (with the system's Jacobian
+// when it has one) or the fixed-point iteration, owned by the pointers.
+bool AttachSolver(void* mem, const OdeSystem& system, N_Vector y,
+                  SUNContext context, const CvodeOptions& options,
+                  CallbackData* data, MatrixPtr* matrix,
+                  LinearSolverPtr* linear_solver,
+                  NonlinearSolverPtr* nonlinear_solver,
+                  IntegrationResult* result) {
+  const int n = system.size;
+  if (options.iteration == CvodeOptions::kNewton) {
+    matrix->reset(SUNDenseMatrix(n, n, context));
+    if (*matrix != nullptr) {
+      linear_solver->reset(SUNLinSol_Dense(y, matrix->get(), context));
+    }
+    if (*linear_solver == nullptr) {
+      result->status = IntegrationResult::kOther;
+      result->message = "SUNDenseMatrix or SUNLinSol_Dense failed";
+      return false;
+    }
+    if (!SetupOk(CVodeSetLinearSolver(mem, linear_solver->get(), matrix->get()),
+                 "CVodeSetLinearSolver", *data, result) ||
+        (system.jacobian && !SetupOk(CVodeSetJacFn(mem, JacobianCallback),
+                                     "CVodeSetJacFn", *data, result))) {
+      return false;
+    }
+  } else {
+    nonlinear_solver->reset(SUNNonlinSol_FixedPoint(y, 0, context));
+    if (*nonlinear_solver == nullptr) {
+      result->status = IntegrationResult::kOther;
+      result->message = "SUNNonlinSol_FixedPoint failed";
+      return false;
+    }
+    if (!SetupOk(CVodeSetNonlinearSolver(mem, nonlinear_solver->get()),
+                 "CVodeSetNonlinearSolver", *data, result)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Steps, error-test and convergence failures, Jacobian and f evaluations.
+void RecordStatistics(void* mem, const CvodeOptions& options,
+                      const CallbackData& data, IntegrationResult* result) {
+  long value = 0;
+  if (CVodeGetNumSteps(mem, &value) == CV_SUCCESS) result->steps = value;
+  if (CVodeGetNumErrTestFails(mem, &value) == CV_SUCCESS) {
+    result->error_test_failures = value;
+  }
+  if (CVodeGetNumNonlinSolvConvFails(mem, &value) == CV_SUCCESS) {
+    result->convergence_failures = value;
+  }
+  if (options.iteration == CvodeOptions::kNewton &&
+      CVodeGetNumJacEvals(mem, &value) == CV_SUCCESS) {
+    result->jacobian_evaluations = value;
+  }
+  result->rhs_evaluations = data.rhs_calls;
+}
+
+// The status and a one-line message of a failed CVode call.
+void RecordFailure(int flag, const CallbackData& data,
+                   IntegrationResult* result) {
+  // A failing f or Jacobian may surface as another flag (a difference-
+  // quotient Jacobian failing reports CV_LSETUP_FAIL); report the cause.
+  result->status =
+      data.rhs_failed ? IntegrationResult::kRhsFailure : StatusFromFlag(flag);
+  result->message =
+      FlagName(flag) + " at t = " + FormatNumber(result->reached_time) + " s";
+  if (data.rhs_failed) result->message += ": " + data.rhs_error;
+  if (!data.cvode_error.empty()) result->message += "; " + data.cvode_error;
+  for (char& c : result->message) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+}
+
+}  // namespace
 
 IntegrationResult Integrate(const OdeSystem& system, const Eigen::VectorXd& x0,
                             const std::vector<double>& output_times,
@@ -386,54 +485,14 @@ IntegrationResult Integrate(const OdeSystem& system, const Eigen::VectorXd& x0,
     return result;
   }
   void* mem = cvode.get();
-  if (!SetupOk(CVodeSetErrHandlerFn(mem, ErrorHandler, &data),
-               "CVodeSetErrHandlerFn", data, &result) ||
-      !SetupOk(CVodeInit(mem, RhsCallback, t0, y.get()), "CVodeInit", data,
-               &result) ||
-      !SetupOk(CVodeSetUserData(mem, &data), "CVodeSetUserData", data,
-               &result) ||
-      !SetupOk(CVodeSStolerances(mem, options.rtol, options.atol),
-               "CVodeSStolerances", data, &result) ||
-      !SetupOk(CVodeSetMaxNumSteps(mem, options.max_steps),
-               "CVodeSetMaxNumSteps", data, &result) ||
-      !SetupOk(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep", data,
-               &result) ||
-      !SetupOk(CVodeSetInitStep(mem, options.initial_step), "CVodeSetInitStep",
-               data, &result) ||
-      // Never step past the last output time, where f may be undefined.
-      !SetupOk(CVodeSetStopTime(mem, output_times.back()), "CVodeSetStopTime",
-               data, &result)) {
+  if (!ConfigureCvode(mem, t0, y.get(), output_times.back(), options, &data,
+                      &result)) {
     result.rhs_evaluations = data.rhs_calls;
     return result;
   }
-  if (options.iteration == CvodeOptions::kNewton) {
-    matrix.reset(SUNDenseMatrix(n, n, context.get()));
-    if (matrix != nullptr) {
-      linear_solver.reset(
-          SUNLinSol_Dense(y.get(), matrix.get(), context.get()));
-    }
-    if (linear_solver == nullptr) {
-      result.status = IntegrationResult::kOther;
-      result.message = "SUNDenseMatrix or SUNLinSol_Dense failed";
-      return result;
-    }
-    if (!SetupOk(CVodeSetLinearSolver(mem, linear_solver.get(), matrix.get()),
-                 "CVodeSetLinearSolver", data, &result) ||
-        (system.jacobian && !SetupOk(CVodeSetJacFn(mem, JacobianCallback),
-                                     "CVodeSetJacFn", data, &result))) {
-      return result;
-    }
-  } else {
-    nonlinear_solver.reset(SUNNonlinSol_FixedPoint(y.get(), 0, context.get()));
-    if (nonlinear_solver == nullptr) {
-      result.status = IntegrationResult::kOther;
-      result.message = "SUNNonlinSol_FixedPoint failed";
-      return result;
-    }
-    if (!SetupOk(CVodeSetNonlinearSolver(mem, nonlinear_solver.get()),
-                 "CVodeSetNonlinearSolver", data, &result)) {
-      return result;
-    }
+  if (!AttachSolver(mem, system, y.get(), context.get(), options, &data,
+                    &matrix, &linear_solver, &nonlinear_solver, &result)) {
+    return result;
   }
 
   result.times.reserve(output_times.size());
@@ -449,35 +508,13 @@ IntegrationResult Integrate(const OdeSystem& system, const Eigen::VectorXd& x0,
         Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y.get()), n)));
   }
 
-  long value = 0;
-  if (CVodeGetNumSteps(mem, &value) == CV_SUCCESS) result.steps = value;
-  if (CVodeGetNumErrTestFails(mem, &value) == CV_SUCCESS) {
-    result.error_test_failures = value;
-  }
-  if (CVodeGetNumNonlinSolvConvFails(mem, &value) == CV_SUCCESS) {
-    result.convergence_failures = value;
-  }
-  if (options.iteration == CvodeOptions::kNewton &&
-      CVodeGetNumJacEvals(mem, &value) == CV_SUCCESS) {
-    result.jacobian_evaluations = value;
-  }
-  result.rhs_evaluations = data.rhs_calls;
+  RecordStatistics(mem, options, data, &result);
 
   if (flag >= 0) {
     result.status = IntegrationResult::kSuccess;
     return result;
   }
-  // A failing f or Jacobian may surface as another flag (a difference-
-  // quotient Jacobian failing reports CV_LSETUP_FAIL); report the cause.
-  result.status =
-      data.rhs_failed ? IntegrationResult::kRhsFailure : StatusFromFlag(flag);
-  result.message =
-      FlagName(flag) + " at t = " + FormatNumber(result.reached_time) + " s";
-  if (data.rhs_failed) result.message += ": " + data.rhs_error;
-  if (!data.cvode_error.empty()) result.message += "; " + data.cvode_error;
-  for (char& c : result.message) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
+  RecordFailure(flag, data, &result);
   return result;
 }
 

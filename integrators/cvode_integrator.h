@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "workbench/common/name_table.h"
+
 namespace workbench::integrators {
 
 // xdot = f(t, x), x of dimension `size`.
@@ -86,6 +88,9 @@ struct IntegrationResult {
 
 // Name of a status, e.g. "success", "too much work".
 const char* StatusName(IntegrationResult::Status status);
+
+// The integration methods by their command-line names (bdf, adams).
+const NameTable<CvodeOptions::Method>& MethodNames();
 
 // Integrates from x(output_times[0]) = x0 and returns the states at every
 // output time (strictly increasing, finite; the first is t0). Failures are

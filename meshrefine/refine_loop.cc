@@ -12,6 +12,7 @@
 #include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/common/name_table.h"
 #include "workbench/integrators/replay.h"
 #include "workbench/task/result_folder.h"
 
@@ -183,23 +184,15 @@ bool RefineOptions::IsValid(std::string* why) const {
 }
 
 const char* RefineStopName(RefineStop stop) {
-  switch (stop) {
-    case RefineStop::kTolerance:
-      return "tolerance reached";
-    case RefineStop::kMaxPasses:
-      return "pass budget used up";
-    case RefineStop::kMaxKnots:
-      return "knot budget exceeded";
-    case RefineStop::kMaxWallTime:
-      return "wall-time budget used up";
-    case RefineStop::kSolverFailure:
-      return "solver failure";
-    case RefineStop::kNoProgress:
-      return "no refinement possible";
-    case RefineStop::kErrorFailure:
-      return "error not computable";
-  }
-  return "unknown";
+  static const NameTable<RefineStop> names(
+      {{RefineStop::kTolerance, "tolerance reached"},
+       {RefineStop::kMaxPasses, "pass budget used up"},
+       {RefineStop::kMaxKnots, "knot budget exceeded"},
+       {RefineStop::kMaxWallTime, "wall-time budget used up"},
+       {RefineStop::kSolverFailure, "solver failure"},
+       {RefineStop::kNoProgress, "no refinement possible"},
+       {RefineStop::kErrorFailure, "error not computable"}});
+  return names.Name(stop);
 }
 
 std::string RefinePass::DegreeDistribution() const {

@@ -3,18 +3,16 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "workbench/common/name_table.h"
+
 namespace workbench::plots {
 
 const char* ContactModeName(ContactMode mode) {
-  switch (mode) {
-    case ContactMode::kFlight:
-      return "in flight";
-    case ContactMode::kSticking:
-      return "in contact (sticking)";
-    case ContactMode::kSliding:
-      return "sliding";
-  }
-  return "in flight";
+  static const NameTable<ContactMode> names(
+      {{ContactMode::kFlight, "in flight"},
+       {ContactMode::kSticking, "in contact (sticking)"},
+       {ContactMode::kSliding, "sliding"}});
+  return names.Name(mode, "in flight");
 }
 
 ContactMode ClassifyContactMode(double gap, double normal_force, double slip,

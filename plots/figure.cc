@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "workbench/common/name_table.h"
+
 namespace workbench::plots {
 namespace {
 
@@ -279,26 +281,25 @@ void WritePanel(const Panel& panel, int panel_index, const PanelBox& box,
 
 }  // namespace
 
+namespace {
+
+// The formats by their file extensions.
+const NameTable<OutputFormat>& FormatNames() {
+  static const NameTable<OutputFormat> names({{OutputFormat::kPng, "png"},
+                                              {OutputFormat::kPdf, "pdf"},
+                                              {OutputFormat::kSvg, "svg"},
+                                              {OutputFormat::kGif, "gif"}});
+  return names;
+}
+
+}  // namespace
+
 std::optional<OutputFormat> ParseOutputFormat(const std::string& name) {
-  if (name == "png") return OutputFormat::kPng;
-  if (name == "pdf") return OutputFormat::kPdf;
-  if (name == "svg") return OutputFormat::kSvg;
-  if (name == "gif") return OutputFormat::kGif;
-  return std::nullopt;
+  return FormatNames().Find(name);
 }
 
 const char* FormatExtension(OutputFormat format) {
-  switch (format) {
-    case OutputFormat::kPng:
-      return "png";
-    case OutputFormat::kPdf:
-      return "pdf";
-    case OutputFormat::kSvg:
-      return "svg";
-    case OutputFormat::kGif:
-      return "gif";
-  }
-  return "png";
+  return FormatNames().Name(format, "png");
 }
 
 std::string CycleColor(int index) {

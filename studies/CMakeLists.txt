@@ -1,5 +1,5 @@
 # Scripted accuracy studies.
-add_library(workbench_studies study.cc)
+add_library(workbench_studies study.cc study_file.cc)
 workbench_include_directories(workbench_studies)
 target_link_libraries(workbench_studies PUBLIC workbench_task
   PRIVATE nlohmann_json::nlohmann_json workbench_warnings)

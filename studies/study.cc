@@ -3,15 +3,12 @@
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
-#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <chrono>
 #include <csignal>
-#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -22,13 +19,9 @@
 #include <tuple>
 
 #include "workbench/analysis/trajectory_analysis.h"
-#include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
-#include "workbench/common/toml_reader.h"
-#include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
-#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/task/task.h"
 
@@ -36,9 +29,6 @@ namespace workbench::studies {
 namespace {
 
 namespace fs = std::filesystem;
-using toml_reader::Join;
-using toml_reader::LineOf;
-using toml_reader::Reader;
 
 // State units of the coordinate groups reported per case (positions and
 // velocities of translational and rotational coordinates).
@@ -62,126 +52,6 @@ std::string UnitToken(const std::string& unit) {
   return token;
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The TOML text of a value and how a table cell shows it.
-OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
-  OverrideValue o;
-  o.key = key;
-  std::ostringstream toml_text;
-  if (const auto* s = value.as_string()) {
-    toml_text << toml::value<std::string>(s->get());
-    o.display = s->get();
-  } else if (value.is_array()) {
-    toml_text << *value.as_array();
-  } else if (value.is_table()) {
-    toml_text << *value.as_table();
-  } else {
-    value.visit([&](const auto& v) { toml_text << v; });
-  }
-  o.toml = toml_text.str();
-  if (o.display.empty()) o.display = o.toml;
-  return o;
-}
-
-// Sets a dotted key ("ipopt.max_iter") of `root` to the parsed TOML value.
-void SetDottedKey(toml::table& root, const std::string& key,
-                  const std::string& toml_value) {
-  toml::table* table = &root;
-  std::string rest = key;
-  for (size_t dot = rest.find('.'); dot != std::string::npos;
-       dot = rest.find('.')) {
-    const std::string part = rest.substr(0, dot);
-    rest = rest.substr(dot + 1);
-    toml::node* child = table->get(part);
-    if (child == nullptr || !child->is_table()) {
-      table->insert_or_assign(part, toml::table{});
-      child = table->get(part);
-    }
-    table = child->as_table();
-  }
-  const toml::table parsed = toml::parse("v = " + toml_value);
-  table->insert_or_assign(rest, *parsed.get("v"));
-}
-
-// The task file text with the case's overrides applied.
-std::string TaskText(const StudyCase& c) {
-  const std::string original = ReadText(c.task_file);
-  if (c.overrides.empty()) return original;
-  toml::table root = toml::parse(original);
-  for (const OverrideValue& o : c.overrides) SetDottedKey(root, o.key, o.toml);
-  std::ostringstream text;
-  text << root;
-  return text.str() + "\n";
-}
-
-std::vector<std::string> StringList(const Reader& reader,
-                                    const toml::table& root,
-                                    const std::string& key,
-                                    const std::vector<std::string>& fallback) {
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return fallback;
-  const toml::array* array = node->as_array();
-  if (array == nullptr || array->empty()) {
-    reader.Fail(LineOf(*node), key, "a non-empty array of strings");
-  }
-  std::vector<std::string> values;
-  for (const toml::node& item : *array) {
-    if (!item.is_string() || item.as_string()->get().empty()) {
-      reader.Fail(LineOf(item), key, "a non-empty array of strings");
-    }
-    values.push_back(item.as_string()->get());
-  }
-  return values;
-}
-
-std::vector<int> IntList(const Reader& reader, const toml::node& node,
-                         const std::string& key, int minimum) {
-  std::vector<int> values;
-  auto take = [&](const toml::node& item) {
-    const auto* i = item.as_integer();
-    if (i == nullptr || i->get() < minimum || i->get() > 100000) {
-      reader.Fail(LineOf(item), key, "integers >= " + std::to_string(minimum));
-    }
-    values.push_back(static_cast<int>(i->get()));
-  };
-  if (const toml::array* array = node.as_array()) {
-    if (array->empty()) reader.Fail(LineOf(node), key, "a non-empty array");
-    for (const toml::node& item : *array) take(item);
-    return values;
-  }
-  if (const toml::table* range = node.as_table()) {
-    reader.CheckKeys(*range, key, LineOf(node), {"from", "to", "step"});
-    std::vector<int> bounds;
-    for (const char* part : {"from", "to", "step"}) {
-      const toml::node* p = range->get(part);
-      if (p == nullptr) {
-        reader.Fail(LineOf(node), key + "." + part, "an integer");
-      }
-      const auto* i = p->as_integer();
-      if (i == nullptr || i->get() < 1) {
-        reader.Fail(LineOf(*p), key + "." + part, "an integer >= 1");
-      }
-      bounds.push_back(static_cast<int>(i->get()));
-    }
-    if (bounds[0] < minimum || bounds[1] < bounds[0]) {
-      reader.Fail(LineOf(node), key,
-                  "from >= " + std::to_string(minimum) + " and to >= from");
-    }
-    for (int k = bounds[0]; k <= bounds[1]; k += bounds[2]) {
-      values.push_back(k);
-    }
-    return values;
-  }
-  reader.Fail(LineOf(node), key,
-              "an array of integers or a table {from, to, step}");
-}
-
 std::string RefineName(const std::string& r) { return r.empty() ? "none" : r; }
 
 std::vector<std::string> SplitLines(const std::string& text) {
@@ -194,255 +64,6 @@ std::vector<std::string> SplitLines(const std::string& text) {
 }
 
 }  // namespace
-
-std::string CaseId(const StudyCase& c) {
-  std::string canonical = "task=" + c.task + ";scheme=" + c.scheme +
-                          ";degree=" + std::to_string(c.degree) +
-                          ";knots=" + std::to_string(c.knots) +
-                          ";strategy=" + c.strategy + ";refine=" + c.refine;
-  for (const OverrideValue& o : c.overrides) {
-    canonical += ";" + o.key + "=" + o.toml;
-  }
-  uint32_t hash = 2166136261u;  // FNV-1a, 32 bit
-  for (unsigned char ch : canonical) {
-    hash = (hash ^ ch) * 16777619u;
-  }
-  char hex[16];
-  std::snprintf(hex, sizeof(hex), "%08x", hash);
-  std::string stem = fs::path(c.task).stem().string();
-  std::string id = stem + "_" + c.scheme +
-                   (c.degree > 0 ? "_d" + std::to_string(c.degree) : "") +
-                   "_n" + std::to_string(c.knots) + "_" +
-                   (c.strategy.empty() ? "task" : c.strategy) + "_" + c.refine +
-                   "_" + hex;
-  for (char& ch : id) {
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' &&
-        ch != '-') {
-      ch = '-';
-    }
-  }
-  return id;
-}
-
-StudySpec LoadStudy(const std::string& path) {
-  const std::string text = toml_reader::ReadDocumentFile(path, "study file");
-  const Reader reader(text, path);
-  const toml::table root = reader.ParseDocument();
-  reader.CheckKeys(
-      root, "", 1,
-      {"name", "description", "tasks", "schemes", "degrees", "knots",
-       "strategies", "refine", "figures", "overrides", "reference"});
-  StudySpec spec;
-  spec.source = path;
-  spec.name = reader.RequireString(root, "name", "", 1, "a study name");
-  const std::vector<std::string> tasks = StringList(reader, root, "tasks", {});
-  if (tasks.empty()) reader.Fail(1, "tasks", "an array of task names or files");
-  const std::vector<std::string> schemes =
-      StringList(reader, root, "schemes", {"task"});
-  for (const std::string& s : schemes) {
-    if (s != "task" && FindScheme(s) == nullptr) {
-      reader.Fail(LineOf(*root.get("schemes")), "schemes",
-                  "scheme names (" + Join(SchemeNames()) +
-                      ") or \"task\", got '" + s + "'");
-    }
-  }
-  std::vector<int> degrees;
-  if (const toml::node* d = root.get("degrees")) {
-    degrees = IntList(reader, *d, "degrees", 1);
-  }
-  const toml::node* knots_node = root.get("knots");
-  if (knots_node == nullptr) {
-    reader.Fail(1, "knots", "an array of knot counts or {from, to, step}");
-  }
-  const std::vector<int> knots = IntList(reader, *knots_node, "knots", 2);
-  const std::vector<std::string> strategies =
-      StringList(reader, root, "strategies", {"task"});
-  for (const std::string& s : strategies) {
-    if (s != "task" && FindContactStrategy(s) == nullptr) {
-      reader.Fail(LineOf(*root.get("strategies")), "strategies",
-                  ContactStrategyList() + " or task, got '" + s + "'");
-    }
-  }
-  const std::vector<std::string> refines =
-      StringList(reader, root, "refine", {"none"});
-  std::vector<std::string> refine_names = meshrefine::RefinementStrategyNames();
-  for (const std::string& r : refines) {
-    if (r != "none" && std::find(refine_names.begin(), refine_names.end(), r) ==
-                           refine_names.end()) {
-      reader.Fail(LineOf(*root.get("refine")), "refine",
-                  "none or " + Join(refine_names) + ", got '" + r + "'");
-    }
-  }
-  const toml::node* figures_node = root.get("figures");
-  if (figures_node != nullptr && !figures_node->is_array()) {
-    spec.figures = reader.Bool(*figures_node, "figures");
-  }
-  // Override axes: each key a dotted task key, each value an array.
-  std::vector<std::vector<OverrideValue>> axes;
-  std::vector<int> axis_lines;
-  if (const toml::node* o = root.get("overrides")) {
-    const toml::table* table = o->as_table();
-    if (table == nullptr) reader.Fail(LineOf(*o), "overrides", "a table");
-    for (const auto& [key, value] : *table) {
-      const std::string name = "overrides." + std::string(key.str());
-      const toml::array* array = value.as_array();
-      if (array == nullptr || array->empty()) {
-        reader.Fail(LineOf(value), name, "a non-empty array of values");
-      }
-      spec.override_keys.push_back(std::string(key.str()));
-      axes.emplace_back();
-      axis_lines.push_back(LineOf(value));
-      for (const toml::node& item : *array) {
-        axes.back().push_back(MakeOverride(std::string(key.str()), item));
-      }
-    }
-  }
-  if (const toml::node* r = root.get("reference")) {
-    const toml::table* table = r->as_table();
-    if (table == nullptr) reader.Fail(LineOf(*r), "reference", "a table");
-    const toml::node* k = table->get("knots");
-    if (k == nullptr) reader.Fail(LineOf(*r), "reference.knots", "an array");
-    const std::vector<int> ref_knots =
-        IntList(reader, *k, "reference.knots", 2);
-    for (const auto& [key, value] : *table) {
-      if (key.str() == "knots") continue;
-      const std::string name = "reference." + std::string(key.str());
-      const toml::array* array = value.as_array();
-      if (array == nullptr || array->size() != ref_knots.size()) {
-        reader.Fail(LineOf(value), name,
-                    "an array of " + std::to_string(ref_knots.size()) +
-                        " numbers, one per reference.knots");
-      }
-      ReferenceColumn column;
-      column.header = std::string(key.str());
-      if (column.header.find('[') == std::string::npos) {
-        reader.Fail(LineOf(value), name,
-                    "a name with its unit, \"NAME [UNIT]\"");
-      }
-      for (size_t i = 0; i < array->size(); ++i) {
-        column.by_knots[ref_knots[i]] = reader.Real(
-            *array->get(i), name, toml_reader::Quantity{"", false, false});
-      }
-      spec.references.push_back(column);
-    }
-  }
-
-  if (figures_node != nullptr && figures_node->is_array()) {
-    spec.figure_columns = StringList(reader, root, "figures", {});
-    spec.figures = true;
-    std::set<std::string> names;
-    for (const std::string& h : StudyHeader(spec)) {
-      names.insert(h.substr(0, h.find(" [")));
-    }
-    for (const std::string& c : spec.figure_columns) {
-      if (!names.count(c) || c == "scheme" || c == "degree" || c == "knots") {
-        reader.Fail(LineOf(*figures_node), "figures",
-                    "true, false or measure columns of study.csv (e.g. "
-                    "max_eta.rad, solve_time), got '" +
-                        c + "'");
-      }
-    }
-  }
-
-  // Expand the grid in a fixed order: tasks, schemes, degrees, knots,
-  // strategies, refine, then the override axes sorted by key.
-  const int tasks_line = LineOf(*root.get("tasks"));
-  const fs::path base = fs::path(path).parent_path();
-  for (const std::string& task_name : tasks) {
-    std::string file = task_name;
-    if (task_name.find('/') != std::string::npos ||
-        task_name.ends_with(".toml")) {
-      if (fs::path(task_name).is_relative() && fs::exists(base / task_name)) {
-        file = (base / task_name).string();
-      }
-    }
-    TaskSpec task;
-    try {
-      task = LoadTask(file);
-    } catch (const InputError& e) {
-      reader.Fail(tasks_line, "tasks",
-                  "a shipped task name or task file, got '" + task_name +
-                      "' (" + e.what() + ")");
-    }
-    for (const std::string& scheme_name : schemes) {
-      const std::string scheme =
-          scheme_name == "task" ? task.transcription.scheme : scheme_name;
-      const auto found = FindScheme(scheme);
-      std::vector<int> case_degrees = {0};
-      if (found->max_degree() > 1) {
-        case_degrees =
-            degrees.empty()
-                ? std::vector<int>{std::max(task.transcription.degree, 1)}
-                : degrees;
-        for (int d : case_degrees) {
-          if (d < found->min_degree() || d > found->max_degree()) {
-            reader.Fail(root.get("degrees") ? LineOf(*root.get("degrees")) : 1,
-                        "degrees",
-                        "degrees of " + scheme + " in " +
-                            std::to_string(found->min_degree()) + ".." +
-                            std::to_string(found->max_degree()));
-          }
-        }
-      }
-      for (int degree : case_degrees) {
-        for (int k : knots) {
-          for (const std::string& strategy : strategies) {
-            for (const std::string& refine : refines) {
-              // The override axes' cartesian product.
-              std::vector<size_t> pick(axes.size(), 0);
-              while (true) {
-                StudyCase c;
-                c.task = task_name;
-                c.task_file = task.source;
-                c.scheme = scheme;
-                c.degree = degree;
-                c.knots = k;
-                c.strategy = strategy == "task" ? "" : strategy;
-                c.refine = refine;
-                for (size_t a = 0; a < axes.size(); ++a) {
-                  c.overrides.push_back(axes[a][pick[a]]);
-                }
-                c.index = static_cast<int>(spec.cases.size());
-                c.id = CaseId(c);
-                spec.cases.push_back(c);
-                size_t a = 0;
-                while (a < axes.size() && ++pick[a] == axes[a].size()) {
-                  pick[a++] = 0;
-                }
-                if (a == axes.size()) break;
-              }
-            }
-          }
-        }
-      }
-    }
-  }
-  // Every override value must be one the task file accepts: check each
-  // task once per value, so a bad key fails before any solve.
-  std::set<std::string> checked;
-  for (const StudyCase& c : spec.cases) {
-    for (size_t a = 0; a < c.overrides.size(); ++a) {
-      const std::string token =
-          c.task_file + "|" + c.overrides[a].key + "=" + c.overrides[a].toml;
-      if (!checked.insert(token).second) continue;
-      StudyCase one = c;
-      one.overrides = {c.overrides[a]};
-      try {
-        ParseTask(TaskText(one), c.task_file);
-      } catch (const std::exception& e) {
-        reader.Fail(axis_lines[a], "overrides." + c.overrides[a].key,
-                    "a value task " + c.task + " accepts (" + e.what() + ")");
-      }
-    }
-  }
-  std::set<std::string> ids;
-  for (const StudyCase& c : spec.cases) {
-    if (!ids.insert(c.id).second) {
-      reader.Fail(1, "tasks", "distinct grid values, case " + c.id + " twice");
-    }
-  }
-  return spec;
-}
 
 Shard ParseShard(const std::string& source, const std::string& text) {
   Shard shard;
@@ -548,7 +169,7 @@ CaseRow MeasureCase(const StudySpec& spec, const StudyCase& c,
               friction = nan, knots_final = nan, variables = nan;
   try {
     const nlohmann::json s =
-        nlohmann::json::parse(ReadText(dir / "summary.json"));
+        nlohmann::json::parse(ReadFileOrEmpty(dir / "summary.json"));
     status = s.at("status").get<std::string>();
     converged = s.at("converged").get<bool>();
     iterations = std::to_string(s.at("iterations").get<int>());
@@ -750,7 +371,7 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
       std::find(columns.begin(), columns.end(), "converged") - columns.begin();
   for (const StudyCase& c : cases) {
     const std::vector<std::string> lines =
-        SplitLines(ReadText(cases_dir / c.id / "case.csv"));
+        SplitLines(ReadFileOrEmpty(cases_dir / c.id / "case.csv"));
     if (lines.size() != 2 || lines[0] + "\n" != header) {
       throw std::runtime_error((cases_dir / c.id / "case.csv").string() +
                                ": not a row of this study");
@@ -839,7 +460,7 @@ bool SameTree(const fs::path& a, const fs::path& b) {
   for (const auto& [relative, is_directory] : listing) {
     if (is_directory) continue;
     if (fs::file_size(a / relative) != fs::file_size(b / relative) ||
-        ReadText(a / relative) != ReadText(b / relative)) {
+        ReadFileOrEmpty(a / relative) != ReadFileOrEmpty(b / relative)) {
       return false;
     }
   }
@@ -889,7 +510,7 @@ int MergeStudies(const std::vector<fs::path>& directories,
                       "a study folder written by workbench study");
     }
     const CsvTable table = CsvTable::Read(file);
-    const std::vector<std::string> lines = SplitLines(ReadText(file));
+    const std::vector<std::string> lines = SplitLines(ReadFileOrEmpty(file));
     if (header.empty()) header = lines[0];
     if (lines[0] != header) {
       ThrowInputError(

@@ -58,6 +58,10 @@ struct StudySpec {
 // strategy or a task override the task file rejects.
 StudySpec LoadStudy(const std::string& path);
 
+// The text of the case's task file with its overrides applied (the file as
+// it is when there are none).
+std::string TaskText(const StudyCase& c);
+
 // "<task>_<scheme>[_d<degree>]_n<knots>_<strategy>_<refine>_<hash>", the
 // hash (FNV-1a, 32 bit, hex) over every grid value including overrides.
 std::string CaseId(const StudyCase& c);

@@ -49,7 +49,10 @@ target_compile_definitions(workbench_core PRIVATE
 add_library(workbench_task
   task/solve.cc
   task/task_file.cc
+  task/task_file_sections.cc
   guess/physics_guess.cc
+  guess/physics_simulation.cc
+  guess/physics_guess_report.cc
   task/result_folder.cc
   analysis/trajectory_analysis.cc
   solver/solver.cc

@@ -25,8 +25,8 @@ AnalysisReport AnalyzeTrajectory(const DynamicsModel& model,
   report.errors =
       integrators::ComputeCollocationErrors(model, trajectory, options.errors);
   if (options.whole_replay) {
-    report.replay = integrators::ReplayPrescribedForces(model, trajectory,
-                                                        options.replay);
+    report.replay =
+        integrators::ReplayPrescribedForces(model, trajectory, options.replay);
   }
   if (options.segment_replay) {
     report.defects =

@@ -62,8 +62,8 @@ po::typed_value<T>* Defaulted(T* target) {
 
 CvodeOptions::Method ParseMethod(const std::string& program,
                                  const std::string& method) {
-  if (method == "bdf") return CvodeOptions::kBdf;
-  if (method == "adams") return CvodeOptions::kAdams;
+  const auto found = integrators::MethodNames().Find(method);
+  if (found.has_value()) return *found;
   ThrowInputError(program, 0, "--method",
                   "expected bdf or adams, got '" + method + "'");
 }
@@ -175,8 +175,7 @@ void CheckAnalyzeOptions(const std::string& program, AnalyzeCommand* c) {
     ThrowInputError(program, 0, "--quadrature-points",
                     "expected an integer from 1 to 64");
   }
-  RequireNumber(program, "--ground-stiffness", rollout.ground.stiffness,
-                false);
+  RequireNumber(program, "--ground-stiffness", rollout.ground.stiffness, false);
   RequireNumber(program, "--ground-damping", rollout.ground.damping, true);
   RequireNumber(program, "--friction-smoothing",
                 rollout.ground.friction_smoothing, false);

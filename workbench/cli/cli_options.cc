@@ -136,6 +136,19 @@ void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,
   if (vm.count("knots")) task->knots = ParseKnots(program, knots);
 }
 
+TaskSpec LoadTaskArgument(const std::string& program,
+                          const boost::program_options::variables_map& vm,
+                          const std::string& task_name,
+                          const std::string& scheme, int degree,
+                          const std::string& knots) {
+  if (task_name.empty()) {
+    ThrowInputError(program, 0, "TASK", "expected a task file or name");
+  }
+  TaskSpec task = LoadTask(task_name);
+  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
+  return task;
+}
+
 void CheckFirstTranscription(const TaskSpec& task) {
   TranscriptionOptions check = task.transcription;
   check.knots = task.knots.front();

@@ -51,6 +51,14 @@ void ApplyMeshOptions(const std::string& program,
                       const std::string& scheme, int degree,
                       const std::string& knots, TaskSpec* task);
 
+// The task named by the TASK argument (a task file or shipped name) with
+// the mesh options applied; throws InputError when TASK is missing.
+TaskSpec LoadTaskArgument(const std::string& program,
+                          const boost::program_options::variables_map& vm,
+                          const std::string& task_name,
+                          const std::string& scheme, int degree,
+                          const std::string& knots);
+
 // Builds the task's first transcription, so that a bad mesh or box fails
 // with InputError (exit 2, nothing written) before any long solve.
 void CheckFirstTranscription(const TaskSpec& task);

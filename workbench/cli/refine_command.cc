@@ -72,26 +72,27 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
   }
 }
 
-}  // namespace
-
-int RunRefine(const std::string& program,
-              const std::vector<std::string>& args) {
-  po::options_description options("options");
+// The flags of `refine`, bound to their option names.
+struct RefineFlags {
   std::string strategy, scheme, knots, out, warm_start, from;
   double tol = 0.0, max_time = 0.0, reentry = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
+};
+
+po::options_description RefineFlagDescription(RefineFlags* f) {
+  po::options_description options("options");
   options.add_options()("help,h", "show this help")(
-      "tol", po::value(&tol),
+      "tol", po::value(&f->tol),
       "tolerance on the max relative eta (default: the task's [refine] tol, "
-      "else 1e-3)")("strategy", po::value(&strategy),
+      "else 1e-3)")("strategy", po::value(&f->strategy),
                     ("refinement strategy: " +
                      JoinNames(meshrefine::RefinementStrategyNames()))
-                        .c_str())("max-passes", po::value(&max_passes),
+                        .c_str())("max-passes", po::value(&f->max_passes),
                                   "solves, the first one included")(
-      "max-knots", po::value(&max_knots), "largest mesh a pass may have")(
-      "max-degree", po::value(&max_degree), "Radau degree limit (hp), 1..9")(
-      "max-time", po::value(&max_time), "wall-time budget in s (0 = none)")(
-      "reentry", po::value(&reentry),
+      "max-knots", po::value(&f->max_knots), "largest mesh a pass may have")(
+      "max-degree", po::value(&f->max_degree), "Radau degree limit (hp), 1..9")(
+      "max-time", po::value(&f->max_time), "wall-time budget in s (0 = none)")(
+      "reentry", po::value(&f->reentry),
       "refined passes solve the task's homotopy from this value (one of "
       "its values) down, the first step primal-dual (default: the task's "
       "[refine] reentry, else the last value first)")(
@@ -100,18 +101,55 @@ int RunRefine(const std::string& program,
       "primal-warm-start",
       "start each refined pass from the last pass's primal point only "
       "(default: its multipliers too, carried to the new mesh; a --from "
-      "result has none)")("scheme", po::value(&scheme),
+      "result has none)")("scheme", po::value(&f->scheme),
                           "initial collocation scheme")(
-      "degree", po::value(&degree), "initial Radau degree 1..9")(
-      "knots", po::value(&knots), "knot counts of the first solve, e.g. 4,49")(
-      "from", po::value(&from),
+      "degree", po::value(&f->degree), "initial Radau degree 1..9")(
+      "knots", po::value(&f->knots),
+      "knot counts of the first solve, e.g. 4,49")(
+      "from", po::value(&f->from),
       "pass 0 is this converged result (same model and horizon), measured "
       "and refined without solving it again")(
-      "warm-start", po::value(&warm_start),
+      "warm-start", po::value(&f->warm_start),
       "pass 0 from this result (a solve or refine output of the same "
       "model): the task's last mesh warm-started from it, last homotopy "
-      "value first")("out", po::value(&out),
+      "value first")("out", po::value(&f->out),
                      "result directory (default results/<task>_refined)");
+  return options;
+}
+
+// --tol, --strategy, --max-passes, --max-knots, --max-degree and --reentry
+// over the task's [refine] settings.
+void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
+                      const RefineFlags& f, TaskSpec* task) {
+  if (vm.count("tol")) {
+    if (!std::isfinite(f.tol) || !(f.tol > 0.0)) {
+      ThrowInputError(program, 0, "--tol",
+                      "expected a finite tolerance > 0 (relative eta), got " +
+                          FormatCsvNumber(f.tol));
+    }
+    task->refine.tol = f.tol;
+  }
+  if (vm.count("strategy")) task->refine.strategy = f.strategy;
+  if (vm.count("max-passes")) task->refine.max_passes = f.max_passes;
+  if (vm.count("max-knots")) task->refine.max_knots = f.max_knots;
+  if (vm.count("max-degree")) task->refine.max_degree = f.max_degree;
+  if (vm.count("reentry")) {
+    // Checked here too, so a bad value stops before pass 0 is solved.
+    if (!IsHomotopyValue(task->homotopy, f.reentry)) {
+      ThrowInputError(program, 0, "--reentry",
+                      "expected one of the task's homotopy values, got " +
+                          FormatCsvNumber(f.reentry));
+    }
+    task->refine.reentry = f.reentry;
+  }
+}
+
+}  // namespace
+
+int RunRefine(const std::string& program,
+              const std::vector<std::string>& args) {
+  RefineFlags f;
+  const po::options_description options = RefineFlagDescription(&f);
   std::string task_name;
   const po::variables_map vm = ParseCommandLine(program, args, options, "task",
                                                 po::value(&task_name), "");
@@ -126,34 +164,11 @@ int RunRefine(const std::string& program,
               options);
     return kExitOk;
   }
-  if (task_name.empty()) {
-    ThrowInputError(program, 0, "TASK", "expected a task file or name");
-  }
-  TaskSpec task = LoadTask(task_name);
-  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
-  if (vm.count("tol")) {
-    if (!std::isfinite(tol) || !(tol > 0.0)) {
-      ThrowInputError(program, 0, "--tol",
-                      "expected a finite tolerance > 0 (relative eta), got " +
-                          FormatCsvNumber(tol));
-    }
-    task.refine.tol = tol;
-  }
-  if (vm.count("strategy")) task.refine.strategy = strategy;
-  if (vm.count("max-passes")) task.refine.max_passes = max_passes;
-  if (vm.count("max-knots")) task.refine.max_knots = max_knots;
-  if (vm.count("max-degree")) task.refine.max_degree = max_degree;
-  if (vm.count("reentry")) {
-    // Checked here too, so a bad value stops before pass 0 is solved.
-    if (!IsHomotopyValue(task.homotopy, reentry)) {
-      ThrowInputError(program, 0, "--reentry",
-                      "expected one of the task's homotopy values, got " +
-                          FormatCsvNumber(reentry));
-    }
-    task.refine.reentry = reentry;
-  }
+  TaskSpec task =
+      LoadTaskArgument(program, vm, task_name, f.scheme, f.degree, f.knots);
+  ApplyRefineFlags(program, vm, f, &task);
   RefineOptions refine = RefineOptions::FromTask(task);
-  if (vm.count("max-time")) refine.max_wall_time = max_time;
+  if (vm.count("max-time")) refine.max_wall_time = f.max_time;
   refine.settings.merge = vm.count("merge") > 0;
   refine.replay = vm.count("no-replay") == 0;
   refine.transfer_multipliers = vm.count("primal-warm-start") == 0;
@@ -164,6 +179,7 @@ int RunRefine(const std::string& program,
                           : "--strategy";
     ThrowInputError(program, 0, key, "expected " + why);
   }
+  std::string out = f.out;
   if (out.empty()) out = "results/" + task.name + "_refined";
   CheckFirstTranscription(task);
   if (vm.count("from") && vm.count("warm-start")) {
@@ -172,10 +188,10 @@ int RunRefine(const std::string& program,
   }
   std::optional<MeshWarmStart> warm;
   if (vm.count("warm-start")) {
-    warm = ReadWarmStart(program, "--warm-start", warm_start, task);
+    warm = ReadWarmStart(program, "--warm-start", f.warm_start, task);
   }
   std::optional<TaskSolution> given;
-  if (vm.count("from")) given = ReadSolution(program, "--from", from, task);
+  if (vm.count("from")) given = ReadSolution(program, "--from", f.from, task);
 
   std::printf(
       "%s: refining to max relative eta <= %.3g with strategy %s, "

@@ -168,10 +168,16 @@ Energies TrajectoryEnergies(const MultibodyModel& model,
   return e;
 }
 
-}  // namespace
+// The checked command line of `simulate`.
+struct SimulateRequest {
+  fs::path out_dir;
+  double duration = 0.0;  // s
+  double rate = 0.0;      // Hz
+  std::string method;     // bdf | adams
+  CvodeOptions options;
+};
 
-int RunSimulate(const std::string& program,
-                const std::vector<std::string>& args) {
+po::options_description SimulateFlags() {
   po::options_description visible("options");
   po::options_description_easy_init add = visible.add_options();
   add("out", po::value<std::string>(),
@@ -191,6 +197,132 @@ int RunSimulate(const std::string& program,
   add("atol", po::value<std::string>()->default_value("1e-10"),
       "absolute tolerance (rad, m, rad/s, m/s), > 0");
   add("help,h", "print this help and exit");
+  return visible;
+}
+
+// Every option checked, before anything is written.
+SimulateRequest CheckSimulateOptions(const std::string& program,
+                                     const po::variables_map& vm) {
+  // Everything is checked before anything is written.
+  if (!vm.count("model")) {
+    ThrowInputError(program, 0, "FILE_OR_NAME",
+                    "missing argument, expected: " + program +
+                        " FILE_OR_NAME --out DIR [options]");
+  }
+  if (!vm.count("out") || vm["out"].as<std::string>().empty()) {
+    ThrowInputError(program, 0, "--out",
+                    "missing option, expected --out DIR (output directory)");
+  }
+  SimulateRequest r;
+  r.out_dir = vm["out"].as<std::string>();
+  r.duration = ParseNumber(program, "--time", vm["time"].as<std::string>(),
+                           "a positive duration in s");
+  if (!(r.duration > 0.0)) {
+    ThrowInputError(program, 0, "--time",
+                    "expected a positive duration in s, got " +
+                        vm["time"].as<std::string>());
+  }
+  r.rate = ParseNumber(program, "--rate", vm["rate"].as<std::string>(),
+                       "a positive sample rate in Hz");
+  if (!(r.rate > 0.0)) {
+    ThrowInputError(program, 0, "--rate",
+                    "expected a positive sample rate in Hz, got " +
+                        vm["rate"].as<std::string>());
+  }
+  if (r.duration * r.rate > kMaxSamples) {
+    ThrowInputError(program, 0, "--rate",
+                    "expected at most " + Number(kMaxSamples) +
+                        " samples in total (--time * --rate), got " +
+                        Number(r.duration * r.rate));
+  }
+  r.method = vm["method"].as<std::string>();
+  const auto found = integrators::MethodNames().Find(r.method);
+  if (!found.has_value()) {
+    ThrowInputError(program, 0, "--method",
+                    "expected bdf or adams, got '" + r.method + "'");
+  }
+  r.options.method = *found;
+  r.options.rtol = ParseNumber(program, "--rtol", vm["rtol"].as<std::string>(),
+                               "a relative tolerance in (0, 1)");
+  if (!(r.options.rtol > 0.0 && r.options.rtol < 1.0)) {
+    ThrowInputError(program, 0, "--rtol",
+                    "expected a relative tolerance in (0, 1), got " +
+                        vm["rtol"].as<std::string>());
+  }
+  r.options.atol = ParseNumber(program, "--atol", vm["atol"].as<std::string>(),
+                               "a positive absolute tolerance");
+  if (!(r.options.atol > 0.0)) {
+    ThrowInputError(program, 0, "--atol",
+                    "expected a positive absolute tolerance, got " +
+                        vm["atol"].as<std::string>());
+  }
+  std::string why;
+  if (!r.options.IsValid(&why)) ThrowInputError(program, 0, "", why);
+
+  return r;
+}
+
+// The model's first pose (else zeros), then every --init item in order;
+// returns how the state was made, for summary.txt.
+std::string InitialState(const std::string& program,
+                         const MultibodyModel& model,
+                         const po::variables_map& vm, Eigen::VectorXd* q,
+                         Eigen::VectorXd* qd) {
+  *q = Eigen::VectorXd::Zero(model.dof());
+  *qd = Eigen::VectorXd::Zero(model.dof());
+  std::string init_description = "zeros";
+  if (!model.poses().empty()) {
+    *q = model.poses().front().q;
+    *qd = model.poses().front().qd;
+    init_description = "pose " + model.poses().front().name;
+  }
+  if (vm.count("init")) {
+    init_description += " then";
+    for (const std::string& spec : vm["init"].as<std::vector<std::string>>()) {
+      ApplyInit(program, model, spec, q, qd);
+      init_description += " [" + spec + "]";
+    }
+  }
+  return init_description;
+}
+
+// summary.txt: the settings, CVODE's statistics and the energy drift.
+std::string SummaryText(const MultibodyModel& model, const SimulateRequest& r,
+                        const std::string& init_description,
+                        size_t requested_samples,
+                        const IntegrationResult& result, const Energies& energy,
+                        double drift) {
+  std::ostringstream summary;
+  summary << "model = " << model.name() << "\n"
+          << "source = " << model.source() << "\n"
+          << "initial state = " << init_description << "\n"
+          << "method = " << r.method << "\n"
+          << "rtol [-] = " << Number(r.options.rtol) << "\n"
+          << "atol [rad, m, rad/s, m/s] = " << Number(r.options.atol) << "\n"
+          << "duration [s] = " << Number(r.duration) << "\n"
+          << "rate [Hz] = " << Number(r.rate) << "\n"
+          << "samples = " << result.times.size() << "\n"
+          << "requested samples = " << requested_samples << "\n"
+          << "reached time [s] = " << Number(result.reached_time) << "\n"
+          << "cvode status = " << integrators::StatusName(result.status)
+          << "\n";
+  if (!result.ok()) summary << "cvode message = " << result.message << "\n";
+  summary << "steps = " << result.steps << "\n"
+          << "rhs evaluations = " << result.rhs_evaluations << "\n"
+          << "jacobian evaluations = " << result.jacobian_evaluations << "\n"
+          << "initial total energy [J] = " << Number(energy.initial) << "\n"
+          << "final total energy [J] = " << Number(energy.last) << "\n"
+          << "max energy deviation [J] = " << Number(energy.max_deviation)
+          << "\n"
+          << "relative energy drift [-] = " << Number(drift) << "\n";
+  return summary.str();
+}
+
+}  // namespace
+
+int RunSimulate(const std::string& program,
+                const std::vector<std::string>& args) {
+  const po::options_description visible = SimulateFlags();
   const po::variables_map vm = ParseCommandLine(
       program, args, visible, "model", po::value<std::string>(),
       program + " FILE_OR_NAME --out DIR [options] (see --help)");
@@ -209,136 +341,44 @@ int RunSimulate(const std::string& program,
     return kExitOk;
   }
 
-  // Everything is checked before anything is written.
-  if (!vm.count("model")) {
-    ThrowInputError(program, 0, "FILE_OR_NAME",
-                    "missing argument, expected: " + program +
-                        " FILE_OR_NAME --out DIR [options]");
-  }
-  if (!vm.count("out") || vm["out"].as<std::string>().empty()) {
-    ThrowInputError(program, 0, "--out",
-                    "missing option, expected --out DIR (output directory)");
-  }
-  const fs::path out_dir = vm["out"].as<std::string>();
-  const double duration =
-      ParseNumber(program, "--time", vm["time"].as<std::string>(),
-                  "a positive duration in s");
-  if (!(duration > 0.0)) {
-    ThrowInputError(program, 0, "--time",
-                    "expected a positive duration in s, got " +
-                        vm["time"].as<std::string>());
-  }
-  const double rate =
-      ParseNumber(program, "--rate", vm["rate"].as<std::string>(),
-                  "a positive sample rate in Hz");
-  if (!(rate > 0.0)) {
-    ThrowInputError(program, 0, "--rate",
-                    "expected a positive sample rate in Hz, got " +
-                        vm["rate"].as<std::string>());
-  }
-  if (duration * rate > kMaxSamples) {
-    ThrowInputError(program, 0, "--rate",
-                    "expected at most " + Number(kMaxSamples) +
-                        " samples in total (--time * --rate), got " +
-                        Number(duration * rate));
-  }
-  CvodeOptions options;
-  const std::string method = vm["method"].as<std::string>();
-  if (method == "bdf") {
-    options.method = CvodeOptions::kBdf;
-  } else if (method == "adams") {
-    options.method = CvodeOptions::kAdams;
-  } else {
-    ThrowInputError(program, 0, "--method",
-                    "expected bdf or adams, got '" + method + "'");
-  }
-  options.rtol = ParseNumber(program, "--rtol", vm["rtol"].as<std::string>(),
-                             "a relative tolerance in (0, 1)");
-  if (!(options.rtol > 0.0 && options.rtol < 1.0)) {
-    ThrowInputError(program, 0, "--rtol",
-                    "expected a relative tolerance in (0, 1), got " +
-                        vm["rtol"].as<std::string>());
-  }
-  options.atol = ParseNumber(program, "--atol", vm["atol"].as<std::string>(),
-                             "a positive absolute tolerance");
-  if (!(options.atol > 0.0)) {
-    ThrowInputError(program, 0, "--atol",
-                    "expected a positive absolute tolerance, got " +
-                        vm["atol"].as<std::string>());
-  }
-  std::string why;
-  if (!options.IsValid(&why)) ThrowInputError(program, 0, "", why);
-
+  const SimulateRequest r = CheckSimulateOptions(program, vm);
   const std::shared_ptr<const MultibodyModel> model =
       LoadModel(vm["model"].as<std::string>());
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model->dof());
-  Eigen::VectorXd qd = Eigen::VectorXd::Zero(model->dof());
-  std::string init_description = "zeros";
-  if (!model->poses().empty()) {
-    q = model->poses().front().q;
-    qd = model->poses().front().qd;
-    init_description = "pose " + model->poses().front().name;
-  }
-  if (vm.count("init")) {
-    init_description += " then";
-    for (const std::string& spec : vm["init"].as<std::vector<std::string>>()) {
-      ApplyInit(program, *model, spec, &q, &qd);
-      init_description += " [" + spec + "]";
-    }
-  }
+  Eigen::VectorXd q, qd;
+  const std::string init_description =
+      InitialState(program, *model, vm, &q, &qd);
   std::error_code error;
-  if (fs::exists(out_dir, error) && !fs::is_directory(out_dir, error)) {
+  if (fs::exists(r.out_dir, error) && !fs::is_directory(r.out_dir, error)) {
     ThrowInputError(
         program, 0, "--out",
-        "expected a directory, got the file '" + out_dir.string() + "'");
+        "expected a directory, got the file '" + r.out_dir.string() + "'");
   }
 
   // Integrate.
   const std::vector<double> times =
-      integrators::UniformOutputTimes(0.0, duration, rate);
+      integrators::UniformOutputTimes(0.0, r.duration, r.rate);
   const integrators::OdeSystem system = integrators::MakeMultibodyOde(model);
   const IntegrationResult result = integrators::Integrate(
-      system, integrators::MultibodyState(q, qd), times, options);
+      system, integrators::MultibodyState(q, qd), times, r.options);
 
   // Write.
-  fs::create_directories(out_dir, error);
+  fs::create_directories(r.out_dir, error);
   if (error) {
     ThrowInputError(program, 0, "--out",
-                    "cannot create directory '" + out_dir.string() +
+                    "cannot create directory '" + r.out_dir.string() +
                         "': " + error.message());
   }
-  const fs::path csv_path = out_dir / "states.csv";
-  const fs::path summary_path = out_dir / "summary.txt";
+  const fs::path csv_path = r.out_dir / "states.csv";
+  const fs::path summary_path = r.out_dir / "summary.txt";
   integrators::WriteMultibodyTrajectoryCsv(csv_path, *model, result.times,
                                            result.states);
   const Energies energy = TrajectoryEnergies(*model, result);
   const double drift = energy.initial != 0.0
                            ? energy.max_deviation / std::abs(energy.initial)
                            : std::nan("");
-  std::ostringstream summary;
-  summary << "model = " << model->name() << "\n"
-          << "source = " << model->source() << "\n"
-          << "initial state = " << init_description << "\n"
-          << "method = " << method << "\n"
-          << "rtol [-] = " << Number(options.rtol) << "\n"
-          << "atol [rad, m, rad/s, m/s] = " << Number(options.atol) << "\n"
-          << "duration [s] = " << Number(duration) << "\n"
-          << "rate [Hz] = " << Number(rate) << "\n"
-          << "samples = " << result.times.size() << "\n"
-          << "requested samples = " << times.size() << "\n"
-          << "reached time [s] = " << Number(result.reached_time) << "\n"
-          << "cvode status = " << integrators::StatusName(result.status)
-          << "\n";
-  if (!result.ok()) summary << "cvode message = " << result.message << "\n";
-  summary << "steps = " << result.steps << "\n"
-          << "rhs evaluations = " << result.rhs_evaluations << "\n"
-          << "jacobian evaluations = " << result.jacobian_evaluations << "\n"
-          << "initial total energy [J] = " << Number(energy.initial) << "\n"
-          << "final total energy [J] = " << Number(energy.last) << "\n"
-          << "max energy deviation [J] = " << Number(energy.max_deviation)
-          << "\n"
-          << "relative energy drift [-] = " << Number(drift) << "\n";
-  WriteFileAtomically(summary_path, summary.str());
+  WriteFileAtomically(summary_path,
+                      SummaryText(*model, r, init_description, times.size(),
+                                  result, energy, drift));
 
   std::cout << model->name() << ": " << result.times.size() << " samples over "
             << Number(result.reached_time) << " s, CVODE "

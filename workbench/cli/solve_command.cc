@@ -57,11 +57,8 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
               options);
     return kExitOk;
   }
-  if (task_name.empty()) {
-    ThrowInputError(program, 0, "TASK", "expected a task file or name");
-  }
-  TaskSpec task = LoadTask(task_name);
-  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
+  TaskSpec task =
+      LoadTaskArgument(program, vm, task_name, scheme, degree, knots);
   if (vm.count("strategy")) {
     task.transcription.contact.strategy = strategy;
     const ContactStrategy& chosen =
@@ -70,14 +67,12 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     if (task.homotopy.empty()) task.homotopy = chosen.DefaultHomotopy();
   }
   if (vm.count("form")) {
-    if (form == "explicit") {
-      task.transcription.form = DynamicsForm::kExplicit;
-    } else if (form == "implicit") {
-      task.transcription.form = DynamicsForm::kImplicit;
-    } else {
+    const auto found = DynamicsFormNames().Find(form);
+    if (!found.has_value()) {
       ThrowInputError(program, 0, "--form",
                       "expected explicit or implicit, got '" + form + "'");
     }
+    task.transcription.form = *found;
   }
   if (vm.count("hessian")) {
     if (hessian != "exact" && hessian != "limited-memory") {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "workbench/common/input_error.h"
@@ -65,6 +66,13 @@ void WriteFileAtomically(const std::filesystem::path& path,
     throw std::runtime_error("renaming " + temporary.string() + " to " +
                              path.string() + " failed: " + error.message());
   }
+}
+
+std::string ReadFileOrEmpty(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace workbench

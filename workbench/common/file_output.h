@@ -21,6 +21,10 @@ std::string CsvLine(const std::vector<std::string>& fields);
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::string& contents);
 
+// The whole text of a file; empty when it cannot be read (callers that
+// need the difference check the file first).
+std::string ReadFileOrEmpty(const std::filesystem::path& path);
+
 }  // namespace workbench
 
 #endif  // WORKBENCH_COMMON_FILE_OUTPUT_H_

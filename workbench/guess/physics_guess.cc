@@ -2,14 +2,11 @@
 
 #include <ceres/ceres.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -17,10 +14,6 @@
 #include <utility>
 
 #include "workbench/common/input_error.h"
-#include "workbench/common/time_window.h"
-#include "workbench/integrators/compliant_ground.h"
-#include "workbench/integrators/cvode_integrator.h"
-#include "workbench/integrators/multibody_ode.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench {
@@ -31,165 +24,6 @@ using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
-const MultibodyModel& RequireMultibody(const TaskSpec& task) {
-  const MultibodyModel* mb =
-      task.model == nullptr ? nullptr : task.model->multibody();
-  if (mb == nullptr) {
-    ThrowInputError(task.source, 0, "guess.method",
-                    "expected a multibody model for method = \"physics\" "
-                    "(it simulates contacts), got model '" +
-                        task.model_name + "'");
-  }
-  return *mb;
-}
-
-// q_target of the PD posture hold (workbench/task/guess_spec.h).
-Eigen::VectorXd PostureTarget(const TaskSpec& task,
-                              const MultibodyModel& model) {
-  const std::string& posture = task.guess.physics.posture;
-  if (posture == "initial") {
-    return task.initial.nominal.head(model.dof());
-  }
-  const MultibodyModel::Pose* pose = model.FindPose(posture);
-  if (pose == nullptr) {
-    std::string names;
-    for (const auto& p : model.poses()) names += ", " + p.name;
-    ThrowInputError(task.source, 0, "guess.posture",
-                    "expected \"initial\" or a pose of model '" + model.name() +
-                        "' (" + names.substr(2) + "), got '" + posture + "'");
-  }
-  return pose->q;
-}
-
-// A push of the task: J_p^T F while start <= t <= end (N, N m).
-struct Push {
-  int body;
-  Eigen::Vector2d point, force;
-  double start, end;
-};
-
-// xdot = (qd, M^-1 (B u + J^T lambda_compliant - C qd - g + sum J_p^T F)).
-template <typename T>
-void SimulationRhs(const MultibodyModel& model,
-                   const integrators::CompliantGroundOptions& ground,
-                   const std::vector<Push>& pushes, double t,
-                   const Eigen::VectorXd& u, const VectorX<T>& x,
-                   VectorX<T>* xdot) {
-  const int n = model.dof();
-  const VectorX<T> q = x.head(n);
-  const VectorX<T> qd = x.tail(n);
-  const VectorX<T> lambda =
-      integrators::CompliantContactForces<T>(model, q, qd, ground);
-  const VectorX<T> u_t = u.cast<T>();
-  VectorX<T> forces = GeneralizedForces<T>(model, q, qd, u_t, lambda);
-  for (const Push& push : pushes) {
-    if (!InTimeWindow(t, push.start, push.end)) continue;
-    forces += PointJacobian<T>(model, q, push.body, push.point).transpose() *
-              Vector2<T>(FromDouble<T>(push.force.x()),
-                         FromDouble<T>(push.force.y()));
-  }
-  xdot->head(n) = qd;
-  xdot->tail(n) = MassMatrix<T>(model, q).llt().solve(forces);
-}
-
-// Everything the simulation needs, shared by its right-hand sides.
-struct Simulation {
-  std::shared_ptr<const MultibodyModel> model;
-  integrators::CompliantGroundOptions ground;
-  std::vector<Push> pushes;
-  bool pd = false;
-  double kp = 0.0, kd = 0.0;
-  Eigen::VectorXd target, u_lower, u_upper;
-
-  double stop_stiffness = 0.0, stop_damping = 0.0, stop_margin = 0.0;
-  Eigen::VectorXd q_lower, q_upper;
-
-  // PD posture hold (or zero) plus the joint stops, clamped to the limits.
-  Eigen::VectorXd Control(const Eigen::VectorXd& x) const {
-    const int nu = model->actuated_count();
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
-    const int n = model->dof();
-    const std::vector<int>& actuated = model->actuated_coordinates();
-    for (int j = 0; j < nu; ++j) {
-      const int i = actuated[j];
-      double torque = pd ? kp * (target[i] - x[i]) - kd * x[n + i] : 0.0;
-      const double low = q_lower[i] + stop_margin;
-      const double high = q_upper[i] - stop_margin;
-      if (x[i] < low) {
-        torque += stop_stiffness * (low - x[i]) - stop_damping * x[n + i];
-      } else if (x[i] > high) {
-        torque += stop_stiffness * (high - x[i]) - stop_damping * x[n + i];
-      }
-      u[j] = std::clamp(torque, u_lower[j], u_upper[j]);
-    }
-    return u;
-  }
-};
-
-Simulation MakeSimulation(const TaskSpec& task) {
-  const MultibodyModel& mb = RequireMultibody(task);
-  const PhysicsGuessOptions& options = task.guess.physics;
-  Simulation sim;
-  // The model lives as long as the task's DynamicsModel: share its owner.
-  sim.model = std::shared_ptr<const MultibodyModel>(task.model, &mb);
-  sim.ground = options.ground;
-  std::string why;
-  if (!sim.ground.IsValid(&why)) {
-    ThrowInputError(task.source, 0, "guess.ground", "expected " + why);
-  }
-  for (const Perturbation& p : task.transcription.perturbations) {
-    const int body = mb.FindBody(p.body);
-    if (body < 0) {
-      ThrowInputError(task.source, 0, "perturbation.body",
-                      "unknown body '" + p.body + "'");
-    }
-    sim.pushes.push_back({body, p.point, p.force, p.start, p.end});
-  }
-  const TranscriptionOptions& tr = task.transcription;
-  sim.pd = options.controller == PhysicsGuessOptions::Controller::kPd;
-  sim.kp = options.kp;
-  sim.kd = options.kd;
-  sim.target = PostureTarget(task, mb);
-  sim.stop_stiffness = options.joint_stop_stiffness;
-  sim.stop_damping = options.joint_stop_damping;
-  sim.stop_margin = options.joint_stop_margin;
-  const int n = mb.dof();
-  const Eigen::VectorXd x_lower = tr.state_lower.size() == 2 * n
-                                      ? tr.state_lower
-                                      : task.model->StateLower();
-  const Eigen::VectorXd x_upper = tr.state_upper.size() == 2 * n
-                                      ? tr.state_upper
-                                      : task.model->StateUpper();
-  sim.q_lower = x_lower.head(n);
-  sim.q_upper = x_upper.head(n);
-  const int nu = mb.actuated_count();
-  sim.u_lower = tr.control_lower.size() == nu ? tr.control_lower
-                                              : task.model->ControlLower();
-  sim.u_upper = tr.control_upper.size() == nu ? tr.control_upper
-                                              : task.model->ControlUpper();
-  return sim;
-}
-
-integrators::OdeSystem MakeSimulationOde(
-    std::shared_ptr<const Simulation> sim) {
-  using integrators::OdeJet;
-  return integrators::MakeAutodiffOde(
-      sim->model->state_size(),
-      [sim](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
-        SimulationRhs<double>(*sim->model, sim->ground, sim->pushes, t,
-                              sim->Control(x), x, xdot);
-      },
-      [sim](double t, const VectorX<OdeJet>& x, VectorX<OdeJet>* xdot) {
-        // The control law is held constant in the Newton matrix.
-        Eigen::VectorXd values(x.size());
-        for (int i = 0; i < x.size(); ++i) values[i] = x[i].a;
-        SimulationRhs<OdeJet>(*sim->model, sim->ground, sim->pushes, t,
-                              sim->Control(values), x, xdot);
-      });
-}
-
-// ---- The fit ---------------------------------------------------------------
 
 // Ceres parameter blocks: maximal runs of consecutive NLP variables that
 // belong to one point (or to the free horizon).
@@ -533,55 +367,6 @@ Transcription::Sampler SampleLookup(
 
 }  // namespace
 
-std::vector<TrajectorySample> SimulatePhysics(const TaskSpec& task,
-                                              const std::vector<double>& times,
-                                              PhysicsGuessReport* report) {
-  const auto start = Clock::now();
-  auto sim = std::make_shared<const Simulation>(MakeSimulation(task));
-  const MultibodyModel& model = *sim->model;
-  const int nx = model.state_size();
-  const integrators::OdeSystem ode = MakeSimulationOde(sim);
-  Eigen::VectorXd x0 = task.initial.nominal.size() == nx
-                           ? task.initial.nominal
-                           : Eigen::VectorXd::Zero(nx);
-  integrators::CvodeOptions cvode;
-  cvode.rtol = 1e-6;
-  cvode.atol = 1e-8;
-  cvode.max_steps = 200000;
-  const integrators::IntegrationResult result =
-      integrators::Integrate(ode, x0, times, cvode);
-  PhysicsGuessReport local;
-  PhysicsGuessReport* out = report != nullptr ? report : &local;
-  out->simulation_status = integrators::StatusName(result.status);
-  out->simulation_message = result.message;
-  out->simulated_duration = result.reached_time;
-  out->simulation_steps = result.steps;
-  std::vector<TrajectorySample> samples;
-  const int n = model.dof();
-  for (size_t k = 0; k < times.size(); ++k) {
-    TrajectorySample s;
-    if (k < result.states.size()) {
-      s.x = result.states[k];
-    } else {
-      s.x = samples.empty() ? x0 : samples.back().x;  // held after a failure
-    }
-    s.u = sim->Control(s.x);
-    const Eigen::VectorXd q = s.x.head(n), qd = s.x.tail(n);
-    s.lambda =
-        integrators::CompliantContactForces<double>(model, q, qd, sim->ground);
-    s.xdot.resize(nx);
-    try {
-      ode.rhs(times[k], s.x, &s.xdot);
-    } catch (const std::exception&) {
-      s.xdot.setZero();
-    }
-    if (!s.xdot.allFinite()) s.xdot.setZero();
-    samples.push_back(std::move(s));
-  }
-  out->simulation_time = SecondsSince(start);
-  return samples;
-}
-
 TranscriptionOptions FirstSolveOptions(const TaskSpec& task) {
   TranscriptionOptions options = task.transcription;
   options.knots = task.knots.empty() ? options.knots : task.knots.front();
@@ -737,46 +522,34 @@ ceres::Solver::Summary SolveRound(const FitResiduals& residuals,
 
 }  // namespace
 
-PhysicsGuess FitPhysicsGuess(const TaskSpec& task,
-                             const Transcription& transcription) {
-  const PhysicsGuessOptions& options = task.guess.physics;
-  const SparseNlp& nlp = transcription.nlp();
-  const DynamicsModel& model = transcription.model();
+namespace {
+
+// The distinct times (s) of the transcription's points, increasing.
+std::vector<double> PointTimes(const Transcription& transcription) {
   const double duration = transcription.options().duration;
-  PhysicsGuess guess;
-  PhysicsGuessReport& report = guess.report;
-
-  // 1. Simulate at every point's time.
-  auto times = std::make_shared<std::vector<double>>();
+  std::vector<double> times;
   for (const Transcription::PointLayout& p : transcription.points()) {
-    times->push_back(p.fraction * duration);
+    times.push_back(p.fraction * duration);
   }
-  std::sort(times->begin(), times->end());
-  times->erase(
-      std::unique(times->begin(), times->end(),
+  std::sort(times.begin(), times.end());
+  times.erase(
+      std::unique(times.begin(), times.end(),
                   [](double a, double b) { return std::abs(a - b) < 1e-12; }),
-      times->end());
-  auto samples = std::make_shared<const std::vector<TrajectorySample>>(
-      SimulatePhysics(task, *times, &report));
-  const Eigen::VectorXd z_sim =
-      transcription.Pack(SampleLookup(times, samples, duration), duration);
+      times.end());
+  return times;
+}
 
-  // 2. The residuals on the NLP's variables.
-  const auto fit_start = Clock::now();
-  guess.z = z_sim;
-  Eigen::VectorXd& z = guess.z;
-  const VariableLayout layout = BuildLayout(transcription);
-  const Eigen::VectorXd& lower = nlp.variable_lower();
-  const Eigen::VectorXd& upper = nlp.variable_upper();
-  FitResiduals residuals;
-  // Sample mismatch, per point.
+// r_sample per point: W (z - z_sim) over q, v, u and the contact variables.
+void AddSampleResiduals(const Transcription& transcription,
+                        const PhysicsGuessOptions& options,
+                        const Eigen::VectorXd& z_sim,
+                        const VariableLayout& layout, FitResiduals* residuals) {
+  const DynamicsModel& model = transcription.model();
   const int nx = model.state_size();
   const int nq = model.position_size();
   const int nu = model.control_size();
   const int width = transcription.contact_variables_per_point();
-  const std::vector<Transcription::PointLayout>& points =
-      transcription.points();
-  for (const Transcription::PointLayout& p : points) {
+  for (const Transcription::PointLayout& p : transcription.points()) {
     std::vector<AffineEntry> entries;
     if (p.x >= 0) {
       for (int i = 0; i < nx; ++i) {
@@ -796,10 +569,21 @@ PhysicsGuess FitPhysicsGuess(const TaskSpec& task,
       }
     }
     if (!entries.empty())
-      residuals.Add("sample", new AffineCost(entries, layout));
+      residuals->Add("sample", new AffineCost(entries, layout));
   }
-  // Smoothness between neighbouring points.
+}
+
+// r_smooth between neighbouring points: controls (per 100 N m), forces and
+// gamma.
+void AddSmoothnessResiduals(const Transcription& transcription,
+                            const PhysicsGuessOptions& options,
+                            const VariableLayout& layout,
+                            FitResiduals* residuals) {
   constexpr double kControlScale = 100.0;  // N m (or N) per unit step
+  const int nu = transcription.model().control_size();
+  const int width = transcription.contact_variables_per_point();
+  const std::vector<Transcription::PointLayout>& points =
+      transcription.points();
   for (size_t k = 0; k + 1 < points.size(); ++k) {
     const Transcription::PointLayout& a = points[k];
     const Transcription::PointLayout& b = points[k + 1];
@@ -815,22 +599,119 @@ PhysicsGuess FitPhysicsGuess(const TaskSpec& task,
       }
     }
     if (!entries.empty()) {
-      residuals.Add("smoothness", new AffineCost(entries, layout));
+      residuals->Add("smoothness", new AffineCost(entries, layout));
     }
   }
-  // The NLP's constraint rows.
+}
+
+// r_defect and r_contact: the NLP's constraint rows, cluster by cluster.
+void AddConstraintResiduals(const SparseNlp& nlp,
+                            const PhysicsGuessOptions& options,
+                            const VariableLayout& layout,
+                            FitResiduals* residuals) {
   for (const RowCluster& cluster : BuildClusters(nlp)) {
     const bool collocation = IsCollocationGroup(cluster.group);
     const double weight =
         collocation ? options.defect_weight : options.contact_weight;
     if (weight <= 0.0) continue;
-    residuals.Add(collocation ? "defect" : "contact",
-                  new ConstraintCost(nlp, cluster, weight, layout));
+    residuals->Add(collocation ? "defect" : "contact",
+                   new ConstraintCost(nlp, cluster, weight, layout));
   }
+}
+
+// Bounded Levenberg-Marquardt in active-set rounds of at most
+// kRoundIterations iterations: Ceres clips each step to the bounds, which
+// stalls (trust-region ratio ~0.2, shrinking radius) on variables that
+// press against their bound; after each round those (at a bound, with the
+// gradient pointing out) are held, and held ones whose gradient points
+// back in are freed. The fit ends when a round converges with the active
+// set unchanged, or after max_iterations in all.
+void RunActiveSetRounds(const Transcription& transcription,
+                        const PhysicsGuessOptions& options,
+                        const FitResiduals& residuals,
+                        const VariableLayout& layout, FitEvaluator* evaluator,
+                        Eigen::VectorXd* z, PhysicsGuessReport* report) {
+  const SparseNlp& nlp = transcription.nlp();
+  const Eigen::VectorXd& lower = nlp.variable_lower();
+  const Eigen::VectorXd& upper = nlp.variable_upper();
+  const int n = static_cast<int>(z->size());
+  std::vector<bool> fixed(n, false);
+  for (int v = 0; v < n; ++v) {
+    fixed[v] = lower[v] == upper[v] || v == transcription.duration_variable();
+  }
+  std::vector<bool> active(n, false);
+  constexpr int kRoundIterations = 10;
+  constexpr int kMaxRounds = 1000;  // a bound on 0-iteration rounds
+  report->fit_iterations = 0;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    std::vector<bool> held = fixed;
+    for (int v = 0; v < n; ++v) held[v] = held[v] || active[v];
+    const int remaining = options.max_iterations - report->fit_iterations;
+    if (remaining <= 0) break;
+    const ceres::Solver::Summary summary = SolveRound(
+        residuals, layout, nlp, held, std::min(remaining, kRoundIterations), z);
+    report->fit_iterations +=
+        std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+    report->fit_termination =
+        std::string(ceres::TerminationTypeToString(summary.termination_type)) +
+        ": " + summary.message;
+    ++report->fit_rounds;
+    const Eigen::VectorXd gradient = evaluator->Gradient();
+    bool changed = false;
+    for (int v = 0; v < n; ++v) {
+      if (fixed[v]) continue;
+      const bool presses = ((*z)[v] <= lower[v] && gradient[v] > 0.0) ||
+                           ((*z)[v] >= upper[v] && gradient[v] < 0.0);
+      if (presses != active[v]) {
+        active[v] = presses;
+        changed = true;
+      }
+    }
+    if (!changed && summary.termination_type != ceres::NO_CONVERGENCE) break;
+  }
+}
+
+// The largest violation of the defect, dynamics and contact rows at `z`.
+void RecordViolations(const SparseNlp& nlp, const Eigen::VectorXd& z,
+                      PhysicsGuessReport* report) {
+  const std::vector<std::string> groups = RowGroups(nlp);
+  const Eigen::VectorXd violation = RowViolations(nlp, z);
+  for (int r = 0; r < violation.size(); ++r) {
+    double* target = groups[r] == "defect"     ? &report->max_defect
+                     : groups[r] == "dynamics" ? &report->max_dynamics
+                                               : &report->max_contact;
+    *target = std::max(*target, violation[r]);
+  }
+}
+
+}  // namespace
+
+PhysicsGuess FitPhysicsGuess(const TaskSpec& task,
+                             const Transcription& transcription) {
+  const PhysicsGuessOptions& options = task.guess.physics;
+  const SparseNlp& nlp = transcription.nlp();
+  const double duration = transcription.options().duration;
+  PhysicsGuess guess;
+  PhysicsGuessReport& report = guess.report;
+
+  // 1. Simulate at every point's time.
+  auto times = std::make_shared<std::vector<double>>(PointTimes(transcription));
+  auto samples = std::make_shared<const std::vector<TrajectorySample>>(
+      SimulatePhysics(task, *times, &report));
+  const Eigen::VectorXd z_sim =
+      transcription.Pack(SampleLookup(times, samples, duration), duration);
+
+  // 2. The residuals on the NLP's variables.
+  const auto fit_start = Clock::now();
+  guess.z = z_sim;
+  Eigen::VectorXd& z = guess.z;
+  const VariableLayout layout = BuildLayout(transcription);
+  FitResiduals residuals;
+  AddSampleResiduals(transcription, options, z_sim, layout, &residuals);
+  AddSmoothnessResiduals(transcription, options, layout, &residuals);
+  AddConstraintResiduals(nlp, options, layout, &residuals);
   FitEvaluator evaluator(residuals, layout, &z);
-  const std::vector<std::string> term_names = {"sample", "defect", "contact",
-                                               "smoothness"};
-  for (const std::string& name : term_names) {
+  for (const char* name : {"sample", "defect", "contact", "smoothness"}) {
     PhysicsGuessReport::Term term;
     term.name = name;
     term.residuals = residuals.residual_count[name];
@@ -839,119 +720,17 @@ PhysicsGuess FitPhysicsGuess(const TaskSpec& task,
   }
   report.initial_collocation_norm = CollocationResidualNorm(transcription, z);
 
-  // 3. Bounded Levenberg-Marquardt in active-set rounds of at most
-  // kRoundIterations iterations: Ceres clips each step to the bounds, which
-  // stalls (trust-region ratio ~0.2, shrinking radius) on variables that
-  // press against their bound; after each round those (at a bound, with the
-  // gradient pointing out) are held, and held ones whose gradient points
-  // back in are freed. The fit ends when a round converges with the active
-  // set unchanged, or after max_iterations in all.
-  std::vector<bool> fixed(z.size(), false);
-  for (int v = 0; v < z.size(); ++v) {
-    fixed[v] = lower[v] == upper[v] || v == transcription.duration_variable();
-  }
-  std::vector<bool> active(z.size(), false);
-  constexpr int kRoundIterations = 10;
-  constexpr int kMaxRounds = 1000;  // a bound on 0-iteration rounds
-  report.fit_iterations = 0;
-  for (int round = 0; round < kMaxRounds; ++round) {
-    std::vector<bool> held = fixed;
-    for (int v = 0; v < z.size(); ++v) held[v] = held[v] || active[v];
-    const int remaining = options.max_iterations - report.fit_iterations;
-    if (remaining <= 0) break;
-    const ceres::Solver::Summary summary =
-        SolveRound(residuals, layout, nlp, held,
-                   std::min(remaining, kRoundIterations), &z);
-    report.fit_iterations +=
-        std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-    report.fit_termination =
-        std::string(ceres::TerminationTypeToString(summary.termination_type)) +
-        ": " + summary.message;
-    ++report.fit_rounds;
-    const Eigen::VectorXd gradient = evaluator.Gradient();
-    bool changed = false;
-    for (int v = 0; v < z.size(); ++v) {
-      if (fixed[v]) continue;
-      const bool presses = (z[v] <= lower[v] && gradient[v] > 0.0) ||
-                           (z[v] >= upper[v] && gradient[v] < 0.0);
-      if (presses != active[v]) {
-        active[v] = presses;
-        changed = true;
-      }
-    }
-    if (!changed && summary.termination_type != ceres::NO_CONVERGENCE) break;
-  }
+  // 3. The fit.
+  RunActiveSetRounds(transcription, options, residuals, layout, &evaluator, &z,
+                     &report);
   for (PhysicsGuessReport::Term& term : report.terms) {
     term.final_cost = evaluator.TermCost(term.name);
   }
-  z = z.cwiseMax(lower).cwiseMin(upper);
+  z = z.cwiseMax(nlp.variable_lower()).cwiseMin(nlp.variable_upper());
   report.fit_time = SecondsSince(fit_start);
   report.final_collocation_norm = CollocationResidualNorm(transcription, z);
-  const std::vector<std::string> groups = RowGroups(nlp);
-  const Eigen::VectorXd violation = RowViolations(nlp, z);
-  for (int r = 0; r < violation.size(); ++r) {
-    double* target = groups[r] == "defect"     ? &report.max_defect
-                     : groups[r] == "dynamics" ? &report.max_dynamics
-                                               : &report.max_contact;
-    *target = std::max(*target, violation[r]);
-  }
+  RecordViolations(nlp, z, &report);
   return guess;
-}
-
-std::string PhysicsGuessReport::Format() const {
-  char line[512];
-  std::string text;
-  std::snprintf(line, sizeof(line),
-                "physics guess: simulation %s, %.3g s simulated in %ld steps, "
-                "%.3g s wall\n",
-                simulation_status.c_str(), simulated_duration, simulation_steps,
-                simulation_time);
-  text += line;
-  if (!simulation_message.empty()) text += "  " + simulation_message + "\n";
-  for (const Term& term : terms) {
-    std::snprintf(line, sizeof(line),
-                  "  fit term %-10s 1/2|r|^2 %.3e -> %.3e (%d residuals, "
-                  "dimensionless)\n",
-                  term.name.c_str(), term.initial_cost, term.final_cost,
-                  term.residuals);
-    text += line;
-  }
-  std::snprintf(line, sizeof(line),
-                "  fit: %d Ceres iterations, %.3g s wall; defect and dynamics "
-                "2-norm %.3e -> %.3e (row units); max defect %.3e (m, rad, "
-                "m/s, rad/s), max dynamics %.3e (%s), max contact %.3e\n",
-                fit_iterations, fit_time, initial_collocation_norm,
-                final_collocation_norm, max_defect, max_dynamics,
-                "N, N m or m/s^2, rad/s^2", max_contact);
-  text += line;
-  text += "  " + fit_termination + "\n";
-  return text;
-}
-
-std::string PhysicsGuessReport::Json() const {
-  nlohmann::json j;
-  j["method"] = "physics";
-  j["simulation_status"] = simulation_status;
-  j["simulation_message"] = simulation_message;
-  j["simulated_duration_s"] = simulated_duration;
-  j["simulation_steps"] = simulation_steps;
-  j["simulation_time_s"] = simulation_time;
-  nlohmann::json terms_json = nlohmann::json::object();
-  for (const Term& term : terms) {
-    terms_json[term.name] = {{"residuals", term.residuals},
-                             {"initial_half_squared_norm", term.initial_cost},
-                             {"final_half_squared_norm", term.final_cost}};
-  }
-  j["fit_terms_dimensionless"] = terms_json;
-  j["fit_iterations"] = fit_iterations;
-  j["fit_termination"] = fit_termination;
-  j["fit_time_s"] = fit_time;
-  j["max_defect_row_units"] = max_defect;
-  j["max_dynamics_row_units"] = max_dynamics;
-  j["max_contact_row_units"] = max_contact;
-  j["initial_collocation_norm_row_units"] = initial_collocation_norm;
-  j["final_collocation_norm_row_units"] = final_collocation_norm;
-  return j.dump();
 }
 
 }  // namespace workbench

@@ -68,8 +68,7 @@ class ColumnGroup {
   ColumnGroup(const CsvTable& table, const std::vector<std::string>& names,
               bool finite) {
     for (const std::string& n : names) {
-      columns_.push_back(finite ? &table.FiniteNumbers(n)
-                                : &table.Numbers(n));
+      columns_.push_back(finite ? &table.FiniteNumbers(n) : &table.Numbers(n));
     }
   }
   Eigen::VectorXd Row(int row) const {
@@ -116,7 +115,8 @@ std::vector<CsvPoint> ReadPoints(const CsvTable& table,
   const std::vector<std::string> states = model.StateNames();
   const std::vector<std::string> rates = RateColumnNames(model);
   const std::vector<std::string> controls = model.ControlNames();
-  const std::vector<std::string> normal = ContactColumnNames(model, "lambda_n.");
+  const std::vector<std::string> normal =
+      ContactColumnNames(model, "lambda_n.");
   const std::vector<std::string> tangent =
       ContactColumnNames(model, "lambda_t.");
   const std::vector<std::string> gamma = ContactColumnNames(model, "gamma.");
@@ -137,9 +137,9 @@ std::vector<CsvPoint> ReadPoints(const CsvTable& table,
     const int line = table.line(row);
     CsvPoint p;
     if (kinds[row] != "knot" && kinds[row] != "collocation") {
-      ThrowInputError(path, line, "point",
-                      "expected 'knot' or 'collocation', got '" + kinds[row] +
-                          "'");
+      ThrowInputError(
+          path, line, "point",
+          "expected 'knot' or 'collocation', got '" + kinds[row] + "'");
     }
     p.point.is_knot = kinds[row] == "knot";
     if (segments[row] < 0 || segments[row] != std::floor(segments[row])) {
@@ -361,7 +361,8 @@ KnotSamples ReadKnotSamples(const std::string& path, const DynamicsModel& model,
   const CsvTable table = ReadTable(path, key);
   const std::vector<std::string> states = model.StateNames();
   const std::vector<std::string> controls = model.ControlNames();
-  const std::vector<std::string> normal = ContactColumnNames(model, "lambda_n.");
+  const std::vector<std::string> normal =
+      ContactColumnNames(model, "lambda_n.");
   const std::vector<std::string> tangent =
       ContactColumnNames(model, "lambda_t.");
   for (const auto* group : {&states, &controls, &normal, &tangent}) {

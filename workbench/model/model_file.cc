@@ -179,7 +179,7 @@ class ModelFileParser : public toml_reader::Reader {
     JointSpec& joint = body.joint;
     const std::string type =
         RequireString(*table, "type", prefix, line,
-                      "the joint type: floating, revolute, prismatic or fixed");
+                      "the joint type: " + JointTypeNames().Joined());
     const toml::node& type_node = *table->get("type");
     std::vector<std::string> allowed = {"type", "name", "offset",
                                         "angle_offset"};
@@ -570,9 +570,9 @@ std::string DataDirectory() {
   const char* env = std::getenv("WORKBENCH_DATA_DIR");
   if (env != nullptr && *env != '\0') return env;
   std::error_code error;
-  if (fs::is_directory(
-          fs::path(WORKBENCH_SOURCE_DATA_DIR) / "workbench" / "models",
-          error)) {
+  if (fs::is_directory(fs::path(WORKBENCH_SOURCE_DATA_DIR) / "workbench" /
+                           "models",
+                       error)) {
     return WORKBENCH_SOURCE_DATA_DIR;
   }
   return WORKBENCH_INSTALL_DATA_DIR;

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "workbench/common/name_table.h"
+
 namespace workbench {
 
 // Plain description of a planar rigid-body tree, as a model file states it.
@@ -22,6 +24,8 @@ enum class JointType {
   kFixed,      // welded, no coordinate
 };
 
+// The joint types by their model-file names.
+const NameTable<JointType>& JointTypeNames();
 const char* JointTypeName(JointType type);
 
 // One generalized coordinate with its limits.

@@ -14,18 +14,16 @@
 
 namespace workbench {
 
+const NameTable<JointType>& JointTypeNames() {
+  static const NameTable<JointType> table({{JointType::kFloating, "floating"},
+                                           {JointType::kRevolute, "revolute"},
+                                           {JointType::kPrismatic, "prismatic"},
+                                           {JointType::kFixed, "fixed"}});
+  return table;
+}
+
 const char* JointTypeName(JointType type) {
-  switch (type) {
-    case JointType::kFloating:
-      return "floating";
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kFixed:
-      return "fixed";
-  }
-  return "unknown";
+  return JointTypeNames().Name(type);
 }
 
 namespace {
@@ -74,29 +72,31 @@ void CheckCoordinate(const std::string& file, int line,
 
 }  // namespace
 
-MultibodyModel::MultibodyModel(const ModelSpec& spec)
-    : name_(spec.name),
-      description_(spec.description),
-      source_(spec.source),
-      gravity_(spec.gravity),
-      friction_(spec.friction),
-      floor_(spec.floor) {
+namespace {
+
+// gravity, friction, the floor and at least one body.
+void CheckModelScalars(const ModelSpec& spec) {
   const std::string& file = spec.source;
-  CheckFinite(file, 0, "gravity", gravity_, "gravity in m/s^2");
-  if (!std::isfinite(friction_) || friction_ < 0.0) {
+  CheckFinite(file, 0, "gravity", spec.gravity, "gravity in m/s^2");
+  if (!std::isfinite(spec.friction) || spec.friction < 0.0) {
     ThrowInputError(file, 0, "friction",
                     "expected a finite non-negative friction coefficient");
   }
-  CheckFinite(file, 0, "floor.height", floor_.height, "floor height in m");
-  if (!std::isfinite(floor_.slope) || std::abs(floor_.slope) >= M_PI / 2) {
+  CheckFinite(file, 0, "floor.height", spec.floor.height, "floor height in m");
+  if (!std::isfinite(spec.floor.slope) ||
+      std::abs(spec.floor.slope) >= M_PI / 2) {
     ThrowInputError(file, 0, "floor.slope",
                     "expected a slope in (-pi/2, pi/2) rad");
   }
   if (spec.bodies.empty()) {
     ThrowInputError(file, 0, "body", "expected at least one [[body]]");
   }
+}
 
-  // Index the bodies by name, then order them parents-first.
+// The bodies' indices in `spec`, parents first; throws for an empty or
+// duplicate name, an unknown parent or a cycle.
+std::vector<int> ParentsFirstOrder(const ModelSpec& spec) {
+  const std::string& file = spec.source;
   std::map<std::string, int> spec_index;
   for (int b = 0; b < static_cast<int>(spec.bodies.size()); ++b) {
     const BodySpec& body = spec.bodies[b];
@@ -134,88 +134,128 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
   };
   for (int b = 0; b < static_cast<int>(spec.bodies.size()); ++b) visit(b);
 
+  return order;
+}
+
+// The checks of one body and its joint; returns the joint's name (the
+// body's when the joint has none), unique in `joint_names`.
+std::string CheckBody(const std::string& file, const BodySpec& s,
+                      std::set<std::string>* joint_names) {
+  const std::string prefix = "body." + s.name;
+  if (!std::isfinite(s.mass) || s.mass < 0.0) {
+    ThrowInputError(file, s.line, prefix + ".mass",
+                    "expected a finite non-negative mass in kg");
+  }
+  if (!std::isfinite(s.inertia) || s.inertia < 0.0) {
+    ThrowInputError(file, s.line, prefix + ".inertia",
+                    "expected a finite non-negative inertia in kg m^2");
+  }
+  if (!s.com.allFinite()) {
+    ThrowInputError(file, s.line, prefix + ".com",
+                    "expected finite CoM coordinates in m");
+  }
+  const JointSpec& j = s.joint;
+  if (!j.offset.allFinite() || !std::isfinite(j.angle_offset)) {
+    ThrowInputError(file, s.line, prefix + ".joint",
+                    "expected a finite joint offset and angle offset");
+  }
+  if (j.type == JointType::kFloating && s.parent != "world") {
+    ThrowInputError(file, s.line, prefix + ".joint.type",
+                    "a floating joint must have parent 'world'");
+  }
+  if (j.type == JointType::kPrismatic &&
+      (!j.axis.allFinite() || j.axis.norm() < 1e-12)) {
+    ThrowInputError(file, s.line, prefix + ".joint.axis",
+                    "expected a non-zero prismatic axis");
+  }
+  if (static_cast<int>(j.coordinates.size()) !=
+      ExpectedCoordinateCount(j.type)) {
+    ThrowInputError(
+        file, s.line, prefix + ".joint",
+        std::string("a ") + JointTypeName(j.type) + " joint expects " +
+            std::to_string(ExpectedCoordinateCount(j.type)) + " coordinate(s)");
+  }
+  const std::string joint_name = j.name.empty() ? s.name : j.name;
+  if (!joint_names->insert(joint_name).second) {
+    ThrowInputError(file, s.line, prefix + ".joint.name",
+                    "duplicate joint name '" + joint_name + "'");
+  }
+
+  return joint_name;
+}
+
+}  // namespace
+
+MultibodyModel::MultibodyModel(const ModelSpec& spec)
+    : name_(spec.name),
+      description_(spec.description),
+      source_(spec.source),
+      gravity_(spec.gravity),
+      friction_(spec.friction),
+      floor_(spec.floor) {
+  CheckModelScalars(spec);
   std::map<std::string, int> body_index;
   std::set<std::string> joint_names;
   std::map<std::string, int> coordinate_index;
-  for (int b : order) {
+  for (int b : ParentsFirstOrder(spec)) {
     const BodySpec& s = spec.bodies[b];
-    const std::string prefix = "body." + s.name;
-    if (!std::isfinite(s.mass) || s.mass < 0.0) {
-      ThrowInputError(file, s.line, prefix + ".mass",
-                      "expected a finite non-negative mass in kg");
-    }
-    if (!std::isfinite(s.inertia) || s.inertia < 0.0) {
-      ThrowInputError(file, s.line, prefix + ".inertia",
-                      "expected a finite non-negative inertia in kg m^2");
-    }
-    if (!s.com.allFinite()) {
-      ThrowInputError(file, s.line, prefix + ".com",
-                      "expected finite CoM coordinates in m");
-    }
-    const JointSpec& j = s.joint;
-    if (!j.offset.allFinite() || !std::isfinite(j.angle_offset)) {
-      ThrowInputError(file, s.line, prefix + ".joint",
-                      "expected a finite joint offset and angle offset");
-    }
-    if (j.type == JointType::kFloating && s.parent != "world") {
-      ThrowInputError(file, s.line, prefix + ".joint.type",
-                      "a floating joint must have parent 'world'");
-    }
-    if (j.type == JointType::kPrismatic &&
-        (!j.axis.allFinite() || j.axis.norm() < 1e-12)) {
-      ThrowInputError(file, s.line, prefix + ".joint.axis",
-                      "expected a non-zero prismatic axis");
-    }
-    if (static_cast<int>(j.coordinates.size()) !=
-        ExpectedCoordinateCount(j.type)) {
-      ThrowInputError(file, s.line, prefix + ".joint",
-                      std::string("a ") + JointTypeName(j.type) +
-                          " joint expects " +
-                          std::to_string(ExpectedCoordinateCount(j.type)) +
-                          " coordinate(s)");
-    }
-    const std::string joint_name = j.name.empty() ? s.name : j.name;
-    if (!joint_names.insert(joint_name).second) {
-      ThrowInputError(file, s.line, prefix + ".joint.name",
-                      "duplicate joint name '" + joint_name + "'");
-    }
-
-    Body body;
-    body.name = s.name;
-    body.parent = s.parent == "world" ? -1 : body_index.at(s.parent);
-    body.joint_type = j.type;
-    body.joint_name = joint_name;
-    body.joint_offset = j.offset;
-    body.angle_offset = j.angle_offset;
-    body.axis = j.axis.normalized();
-    body.mass = s.mass;
-    body.inertia = s.inertia;
-    body.com = s.com;
-    body.first_coordinate =
-        j.coordinates.empty() ? -1 : static_cast<int>(coordinates_.size());
-    const int body_id = static_cast<int>(bodies_.size());
-    for (size_t c = 0; c < j.coordinates.size(); ++c) {
-      const CoordinateSpec& coordinate = j.coordinates[c];
-      CheckCoordinate(file, s.line, prefix + ".joint", coordinate);
-      if (!coordinate_index
-               .emplace(coordinate.name, static_cast<int>(coordinates_.size()))
-               .second) {
-        ThrowInputError(file, s.line, prefix + ".joint",
-                        "duplicate coordinate name '" + coordinate.name + "'");
-      }
-      if (coordinate.actuated) {
-        actuated_.push_back(static_cast<int>(coordinates_.size()));
-      }
-      coordinates_.push_back(coordinate);
-      coordinate_body_.push_back(body_id);
-      const bool rotates = j.type == JointType::kRevolute ||
-                           (j.type == JointType::kFloating && c == 2);
-      coordinate_rotates_.push_back(rotates);
-      coordinates_.back().angular = rotates;
-    }
-    body_index.emplace(s.name, body_id);
-    bodies_.push_back(body);
+    const std::string joint_name = CheckBody(spec.source, s, &joint_names);
+    AddBody(spec.source, s, joint_name, &coordinate_index, &body_index);
   }
+  BuildChains();
+  if (coordinates_.empty()) {
+    ThrowInputError(spec.source, 0, "body",
+                    "expected at least one moving joint (all are fixed)");
+  }
+  AddContacts(spec, body_index);
+  AddPoses(spec);
+  CheckMassMatrix();
+}
+
+void MultibodyModel::AddBody(const std::string& file, const BodySpec& s,
+                             const std::string& joint_name,
+                             std::map<std::string, int>* coordinate_index,
+                             std::map<std::string, int>* body_index) {
+  const std::string prefix = "body." + s.name;
+  const JointSpec& j = s.joint;
+  Body body;
+  body.name = s.name;
+  body.parent = s.parent == "world" ? -1 : body_index->at(s.parent);
+  body.joint_type = j.type;
+  body.joint_name = joint_name;
+  body.joint_offset = j.offset;
+  body.angle_offset = j.angle_offset;
+  body.axis = j.axis.normalized();
+  body.mass = s.mass;
+  body.inertia = s.inertia;
+  body.com = s.com;
+  body.first_coordinate =
+      j.coordinates.empty() ? -1 : static_cast<int>(coordinates_.size());
+  const int body_id = static_cast<int>(bodies_.size());
+  for (size_t c = 0; c < j.coordinates.size(); ++c) {
+    const CoordinateSpec& coordinate = j.coordinates[c];
+    CheckCoordinate(file, s.line, prefix + ".joint", coordinate);
+    if (!coordinate_index
+             ->emplace(coordinate.name, static_cast<int>(coordinates_.size()))
+             .second) {
+      ThrowInputError(file, s.line, prefix + ".joint",
+                      "duplicate coordinate name '" + coordinate.name + "'");
+    }
+    if (coordinate.actuated) {
+      actuated_.push_back(static_cast<int>(coordinates_.size()));
+    }
+    coordinates_.push_back(coordinate);
+    coordinate_body_.push_back(body_id);
+    const bool rotates = j.type == JointType::kRevolute ||
+                         (j.type == JointType::kFloating && c == 2);
+    coordinate_rotates_.push_back(rotates);
+    coordinates_.back().angular = rotates;
+  }
+  body_index->emplace(s.name, body_id);
+  bodies_.push_back(body);
+}
+
+void MultibodyModel::BuildChains() {
   for (int b = 0; b < static_cast<int>(bodies_.size()); ++b) {
     std::vector<int> chain;
     std::vector<int> coordinates;
@@ -231,11 +271,11 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
     chains_.push_back(chain);
     chain_coordinates_.push_back(coordinates);
   }
-  if (coordinates_.empty()) {
-    ThrowInputError(file, 0, "body",
-                    "expected at least one moving joint (all are fixed)");
-  }
+}
 
+void MultibodyModel::AddContacts(const ModelSpec& spec,
+                                 const std::map<std::string, int>& body_index) {
+  const std::string& file = spec.source;
   std::set<std::string> contact_names;
   for (const ContactPointSpec& s : spec.contacts) {
     if (s.name.empty() || !contact_names.insert(s.name).second) {
@@ -254,7 +294,10 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
     }
     contacts_.push_back(ContactPoint{s.name, it->second, s.position});
   }
+}
 
+void MultibodyModel::AddPoses(const ModelSpec& spec) {
+  const std::string& file = spec.source;
   for (const PoseSpec& s : spec.poses) {
     Pose pose{s.name, Eigen::VectorXd::Zero(dof()),
               Eigen::VectorXd::Zero(dof())};
@@ -281,7 +324,10 @@ MultibodyModel::MultibodyModel(const ModelSpec& spec)
     }
     poses_.push_back(pose);
   }
+}
 
+void MultibodyModel::CheckMassMatrix() const {
+  const std::string& file = source_;
   // A singular mass matrix means a coordinate moves no mass (a massless
   // chain end); the dynamics would be undefined.
   const Eigen::VectorXd q0 =

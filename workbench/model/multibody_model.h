@@ -2,6 +2,7 @@
 #define WORKBENCH_MODEL_MULTIBODY_MODEL_H_
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -120,6 +121,19 @@ class MultibodyModel {
   std::string EffortUnit(int control) const;
 
  private:
+  // The constructor's steps: one body (its coordinates, actuators), the
+  // chains to the root, the contact points, the poses, and the mass
+  // matrix at the first pose (throws when singular).
+  void AddBody(const std::string& file, const BodySpec& s,
+               const std::string& joint_name,
+               std::map<std::string, int>* coordinate_index,
+               std::map<std::string, int>* body_index);
+  void BuildChains();
+  void AddContacts(const ModelSpec& spec,
+                   const std::map<std::string, int>& body_index);
+  void AddPoses(const ModelSpec& spec);
+  void CheckMassMatrix() const;
+
   std::string name_;
   std::string description_;
   std::string source_;

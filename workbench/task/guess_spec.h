@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "workbench/common/name_table.h"
 #include "workbench/integrators/compliant_ground.h"
 
 namespace workbench {
@@ -73,6 +74,11 @@ struct GuessSpec {
   std::string file;             // kFile: path of a trajectory.csv
   PhysicsGuessOptions physics;  // kPhysics
 };
+
+// The guess methods and controllers by their task-file names ([guess]
+// method, controller).
+const NameTable<GuessMethod>& GuessMethodNames();
+const NameTable<PhysicsGuessOptions::Controller>& GuessControllerNames();
 
 }  // namespace workbench
 

@@ -80,10 +80,6 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
   return stages;
 }
 
-const char* FormName(DynamicsForm form) {
-  return form == DynamicsForm::kExplicit ? "explicit" : "implicit";
-}
-
 }  // namespace
 
 void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
@@ -138,7 +134,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["scheme"] = solution.transcription != nullptr
                           ? solution.transcription->scheme().name()
                           : task.transcription.scheme;
-  summary["dynamics_form"] = FormName(task.transcription.form);
+  summary["dynamics_form"] = DynamicsFormNames().Name(task.transcription.form);
   summary["complementarity_strategy"] = task.transcription.contact.strategy;
   summary["hessian"] = task.ipopt.exact_hessian ? "exact" : "limited-memory";
   summary["converged"] = solution.converged;

@@ -39,6 +39,9 @@ struct RefineSpec {
 // reentry).
 bool IsHomotopyValue(const std::vector<double>& homotopy, double value);
 
+// The dynamics forms by their task-file names ([mesh] form, --form).
+const NameTable<DynamicsForm>& DynamicsFormNames();
+
 // Everything needed to solve one trajectory-optimization problem.
 struct TaskSpec {
   std::string name;
