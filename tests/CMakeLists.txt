@@ -87,3 +87,16 @@ workbench_add_test(transcription_derivatives_test transcription/transcription_de
 workbench_add_test(study_test studies/study_test.cc LIBS workbench_studies workbench_plots)
 add_dependencies(study_test workbench)
 workbench_add_test(error_threshold_test regression/error_threshold_test.cc LIBS workbench_integrators)
+
+# I/O layer, enum names and the library entry point
+workbench_add_test(trajectory_file_test io/trajectory_file_test.cc)
+workbench_add_test(name_table_test common/name_table_test.cc)
+workbench_add_test(solver_test solver/solver_test.cc)
+
+# The results page script (docs/results.md)
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME results_page_test
+           COMMAND ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/tests/scripts/results_page_test.py)
+endif()
