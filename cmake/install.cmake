@@ -23,7 +23,8 @@ install(TARGETS workbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 install(DIRECTORY workbench/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/workbench
         FILES_MATCHING PATTERN "*.h"
-        PATTERN "cli" EXCLUDE PATTERN "models" EXCLUDE PATTERN "tasks" EXCLUDE)
+        PATTERN "cli" EXCLUDE PATTERN "models" EXCLUDE PATTERN "tasks" EXCLUDE
+        PATTERN "task_file_parser.h" EXCLUDE)
 foreach(folder integrators meshrefine)
   install(DIRECTORY ${folder}/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/workbench/${folder}
