@@ -642,30 +642,28 @@ std::vector<Figure> ErrorTableFigures(const ResultData& r) {
   return figures;
 }
 
-Figure ReplayDriftFigure(const ResultData& r) {
-  const CsvTable& table = *r.replay;
+// The drift per state row over time of replay.csv or rollout.csv.
+Figure DriftFigure(const ResultData& r, const CsvTable& table,
+                   const std::string& name, const std::string& what) {
   Figure figure;
-  figure.name = "replay_drift";
-  figure.title = Caption(r) +
-                 ": replay drift, dynamics integrated with the plan's u and "
-                 "lambda (replay.csv)";
+  figure.name = name;
+  figure.title = Caption(r) + ": " + what;
   figure.panel_height = 280;
   AddGroupedPanels(table, NumericColumnsExcept(table, {"t"}),
                    table.FiniteNumbers("t"), nullptr, "t [s]", &figure);
   return figure;
 }
 
+Figure ReplayDriftFigure(const ResultData& r) {
+  return DriftFigure(r, *r.replay, "replay_drift",
+                     "replay drift, dynamics integrated with the plan's u and "
+                     "lambda (replay.csv)");
+}
+
 Figure RolloutDriftFigure(const ResultData& r) {
-  const CsvTable& table = *r.rollout;
-  Figure figure;
-  figure.name = "rollout_drift";
-  figure.title = Caption(r) +
-                 ": open-loop rollout drift, the plan's u on a compliant "
-                 "ground (rollout.csv)";
-  figure.panel_height = 280;
-  AddGroupedPanels(table, NumericColumnsExcept(table, {"t"}),
-                   table.FiniteNumbers("t"), nullptr, "t [s]", &figure);
-  return figure;
+  return DriftFigure(r, *r.rollout, "rollout_drift",
+                     "open-loop rollout drift, the plan's u on a compliant "
+                     "ground (rollout.csv)");
 }
 
 Figure RefinementFigure(const ResultData& r) {

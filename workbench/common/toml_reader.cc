@@ -10,33 +10,24 @@
 #include <utility>
 
 #include "workbench/common/input_error.h"
+#include "workbench/common/name_table.h"
 #include "workbench/common/pi_expression.h"
 
 namespace workbench::toml_reader {
 
 const char* TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
+  using toml::node_type;
+  static const NameTable<node_type> names(
+      {{node_type::table, "a table"},
+       {node_type::array, "an array"},
+       {node_type::string, "a string"},
+       {node_type::integer, "an integer"},
+       {node_type::floating_point, "a float"},
+       {node_type::boolean, "a boolean"},
+       {node_type::date, "a date"},
+       {node_type::time, "a time"},
+       {node_type::date_time, "a date-time"}});
+  return names.Name(node.type(), "nothing");
 }
 
 int LineOf(const toml::node& node) {
