@@ -128,9 +128,9 @@ def generated_text(directories):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--page", default=os.path.join(
+    parser.add_argument("--page", default=os.path.normpath(os.path.join(
         os.path.dirname(os.path.abspath(__file__)), "..", "docs",
-        "results.md"))
+        "results.md")))
     parser.add_argument("directories", nargs="*")
     args = parser.parse_args()
     try:
