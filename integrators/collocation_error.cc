@@ -1,11 +1,12 @@
-#include "integrators/collocation_error.h"
+#include "workbench/integrators/collocation_error.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "integrators/quadrature.h"
+#include "workbench/common/time_window.h"
+#include "workbench/integrators/quadrature.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {
@@ -18,7 +19,7 @@ VectorX<T> PerturbationAcceleration(
   VectorX<T> force = VectorX<T>::Zero(n);
   bool active = false;
   for (const Perturbation& push : perturbations) {
-    if (t < push.start || t > push.end) continue;
+    if (!InTimeWindow(t, push.start, push.end)) continue;
     const int body = model.FindBody(push.body);
     if (body < 0) {
       throw std::invalid_argument("perturbation on unknown body '" + push.body +

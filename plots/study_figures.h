@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "plots/csv_table.h"
-#include "plots/figure.h"
+#include "workbench/io/csv_table.h"
+#include "workbench/plots/figure.h"
 
 namespace workbench::plots {
 

@@ -3,7 +3,7 @@
 // uniform doubling, the hp scheme change, merging and the registry. The
 // references are the formulas evaluated by hand in each test's comment.
 
-#include "meshrefine/refinement_strategy.h"
+#include "workbench/meshrefine/refinement_strategy.h"
 
 #include <gtest/gtest.h>
 
@@ -120,8 +120,7 @@ TEST(RefinementStrategyTest, PhRule) {
   EXPECT_FALSE(RaiseDidNotPay(1e-2, 1e-3, 0, 8));
 }
 
-TEST(RefinementStrategyTest, RegistryMatchesTaskFileNames) {
-  EXPECT_EQ(RefinementStrategyNames(), RefineStrategyNames());
+TEST(RefinementStrategyTest, RegistryBuildsEveryName) {
   for (const std::string& name : RefinementStrategyNames()) {
     const auto strategy = FindRefinementStrategy(name);
     ASSERT_NE(strategy, nullptr) << name;

@@ -8,10 +8,10 @@
 #include <memory>
 #include <sstream>
 
-#include "meshrefine/refine_loop.h"
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
-#include "workbench/task/result_reader.h"
+#include "workbench/meshrefine/refine_loop.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench::cli {
@@ -134,6 +134,19 @@ void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,
     task->transcription.degree = degree;
   }
   if (vm.count("knots")) task->knots = ParseKnots(program, knots);
+}
+
+TaskSpec LoadTaskArgument(const std::string& program,
+                          const boost::program_options::variables_map& vm,
+                          const std::string& task_name,
+                          const std::string& scheme, int degree,
+                          const std::string& knots) {
+  if (task_name.empty()) {
+    ThrowInputError(program, 0, "TASK", "expected a task file or name");
+  }
+  TaskSpec task = LoadTask(task_name);
+  ApplyMeshOptions(program, vm, scheme, degree, knots, &task);
+  return task;
 }
 
 void CheckFirstTranscription(const TaskSpec& task) {
