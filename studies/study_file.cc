@@ -33,7 +33,7 @@ OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
   o.key = key;
   std::ostringstream toml_text;
   if (const auto* s = value.as_string()) {
-    toml_text << toml::value<std::string>(s->get());
+    toml_text << *s;
     o.display = s->get();
   } else if (value.is_array()) {
     toml_text << *value.as_array();

@@ -19,6 +19,7 @@ add_library(workbench_core
   io/csv_table.cc
   io/trajectory_file.cc
   transcription/multiplier_tracks.cc
+  transcription/transcription_options.cc
   transcription/transcription.cc
   transcription/dynamics_blocks.cc
   transcription/defect_blocks.cc

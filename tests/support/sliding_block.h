@@ -68,6 +68,9 @@ inline TaskSpec SlidingBlockTask(const std::string& scheme, int knots,
   } else if (const ContactStrategy* s = FindContactStrategy(strategy)) {
     task.homotopy = s->DefaultHomotopy();
   }
+  // Products down to 1e-8, as the relaxed schedule's last epsilon (the
+  // elastic strategies' target).
+  options.contact.complementarity_tolerance = 1e-8;
   options.objective.force_weight = 1e-2;
   options.objective.control_weight = 0.0;
   Eigen::VectorXd x0(6);

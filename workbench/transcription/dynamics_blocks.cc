@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <tuple>
 
-#include "workbench/common/input_error.h"
 #include "workbench/contact/contact_constraints.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/transcription/block_terms.h"
@@ -12,7 +11,6 @@
 namespace workbench {
 using transcription_internal::Append;
 using transcription_internal::DistinctBlocks;
-using transcription_internal::kOptions;
 using transcription_internal::Localize;
 using transcription_internal::LocalTerm;
 using transcription_internal::Range;
@@ -286,11 +284,7 @@ void Transcription::AddDynamics() {
       const double t = p.fraction * options_.duration;
       for (const Perturbation& push : options_.perturbations) {
         if (mb == nullptr) continue;
-        const int body = mb->FindBody(push.body);
-        if (body < 0) {
-          ThrowInputError(kOptions, 0, "perturbation.body",
-                          "unknown body '" + push.body + "'");
-        }
+        const int body = mb->FindBody(push.body);  // checked up front
         if (t >= push.start && t <= push.end) {
           f.pushes.push_back({body, push.point, push.force});
         }
@@ -317,11 +311,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const int r = static_cast<int>(body.coordinates.size());
   const double t = p.fraction * options_.duration;
   for (const Perturbation& push : options_.perturbations) {
-    const int b = mb->FindBody(push.body);
-    if (b < 0) {
-      ThrowInputError(kOptions, 0, "perturbation.body",
-                      "unknown body '" + push.body + "'");
-    }
+    const int b = mb->FindBody(push.body);  // checked up front
     if (t >= push.start && t <= push.end) {
       body.pushes.push_back({b, push.point, push.force});
     }

@@ -1,12 +1,10 @@
 #include <cmath>
 
-#include "workbench/common/input_error.h"
 #include "workbench/transcription/block_terms.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench {
 using transcription_internal::Append;
-using transcription_internal::kOptions;
 using transcription_internal::Range;
 using transcription_internal::SegmentLength;
 using transcription_internal::Wrap;
@@ -79,14 +77,8 @@ void Transcription::AddObjective() {
   for (int e = 0; e < ne; ++e) {
     const int c = enabled_[e];
     double we = 1.0;
-    if (!obj.contact_weights.empty()) {
-      if (static_cast<int>(obj.contact_weights.size()) !=
-          model_->contact_count()) {
-        ThrowInputError(kOptions, 0, "objective.contact_weights",
-                        "expected one weight per contact point");
-      }
-      we = obj.contact_weights[c];
-    }
+    // One weight per contact point (checked up front).
+    if (!obj.contact_weights.empty()) we = obj.contact_weights[c];
     for (int k = 0; k < force_vars; ++k) {
       force_weights[k * ne + e] =
           obj.force_weight * we * force_scale_ * force_scale_;
@@ -137,10 +129,6 @@ void Transcription::AddObjective() {
     }
   }
   if (obj.final_state_weight > 0.0) {
-    if (obj.final_state_target.size() != nx_) {
-      ThrowInputError(kOptions, 0, "objective.final_state_target",
-                      "expected " + std::to_string(nx_) + " entries");
-    }
     FinalStateFunctor f;
     f.weight = obj.final_state_weight;
     std::vector<int> vars;

@@ -15,89 +15,27 @@ using transcription_internal::kOptions;
 Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
                              const TranscriptionOptions& options)
     : model_(std::move(model)), options_(options) {
-  scheme_ = FindScheme(options_.scheme);
-  if (scheme_ == nullptr) {
-    std::string names;
-    for (const std::string& n : SchemeNames())
-      names += (names.empty() ? "" : ", ") + n;
-    ThrowInputError(
-        kOptions, 0, "scheme",
-        "unknown scheme '" + options_.scheme + "', expected one of: " + names);
+  if (const std::optional<OptionsProblem> problem =
+          FindOptionsProblem(options_, *model_)) {
+    ThrowInputError(kOptions, 0, problem->key, problem->message);
   }
-  strategy_ = &ContactStrategyOf(options_.contact, kOptions);
+  scheme_ = FindScheme(options_.scheme);
+  strategy_ = FindContactStrategy(options_.contact.strategy);
   nx_ = model_->state_size();
   nq_ = model_->position_size();
   nu_ = model_->control_size();
   na_ = nq_ > 0 ? nq_ : nx_;
-  if (scheme_->second_order() && nq_ == 0) {
-    ThrowInputError(kOptions, 0, "scheme",
-                    "scheme '" + scheme_->name() +
-                        "' needs a second-order model x = (q, v)");
-  }
-  if (!(options_.duration > 0.0) || !std::isfinite(options_.duration)) {
-    ThrowInputError(kOptions, 0, "duration",
-                    "expected a positive horizon in s");
-  }
-  if (options_.free_final_time &&
-      !(options_.min_duration > 0.0 &&
-        options_.min_duration <= options_.duration &&
-        options_.duration <= options_.max_duration)) {
-    ThrowInputError(kOptions, 0, "free_final_time",
-                    "expected 0 < min_duration <= duration <= max_duration");
-  }
   if (options_.form == DynamicsForm::kImplicit &&
       model_->multibody() == nullptr) {
     // A functor model has no inverse dynamics: its implicit form is xdot - f.
     options_.form = DynamicsForm::kExplicit;
   }
-  // Mesh.
-  mesh_ = options_.mesh;
-  if (mesh_.empty()) {
-    if (options_.knots < 2) {
-      ThrowInputError(kOptions, 0, "knots", "expected at least 2 knots");
-    }
-    for (int k = 0; k < options_.knots; ++k) {
-      mesh_.push_back(static_cast<double>(k) / (options_.knots - 1));
-    }
-  }
-  if (mesh_.size() < 2 || mesh_.front() != 0.0 || mesh_.back() != 1.0) {
-    ThrowInputError(kOptions, 0, "mesh",
-                    "expected at least 2 knot fractions from 0 to 1");
-  }
-  for (size_t k = 1; k < mesh_.size(); ++k) {
-    if (!(mesh_[k] > mesh_[k - 1])) {
-      ThrowInputError(kOptions, 0, "mesh",
-                      "expected increasing knot fractions");
-    }
-  }
-  const int segments = static_cast<int>(mesh_.size()) - 1;
-  degrees_ = options_.degrees;
-  if (degrees_.empty()) {
-    const int d = scheme_->max_degree() > 1 ? options_.degree : 1;
-    degrees_.assign(segments, d);
-  }
-  if (static_cast<int>(degrees_.size()) != segments) {
-    ThrowInputError(kOptions, 0, "degrees", "expected one degree per segment");
-  }
-  for (int d : degrees_) {
-    if (d < scheme_->min_degree() || d > scheme_->max_degree()) {
-      ThrowInputError(kOptions, 0, "degree",
-                      "degree " + std::to_string(d) + " outside " +
-                          std::to_string(scheme_->min_degree()) + ".." +
-                          std::to_string(scheme_->max_degree()) +
-                          " of scheme '" + scheme_->name() + "'");
-    }
-  }
+  mesh_ = EffectiveMesh(options_);
+  degrees_ = EffectiveDegrees(options_, *scheme_);
   // Contacts.
   if (const MultibodyModel* mb = model_->multibody()) {
-    std::set<std::string> disabled(options_.contact.disabled.begin(),
-                                   options_.contact.disabled.end());
-    for (const std::string& name : disabled) {
-      if (mb->FindContact(name) < 0) {
-        ThrowInputError(kOptions, 0, "contact.disabled",
-                        "unknown contact point '" + name + "'");
-      }
-    }
+    const std::set<std::string> disabled(options_.contact.disabled.begin(),
+                                         options_.contact.disabled.end());
     for (int c = 0; c < mb->contact_count(); ++c) {
       if (!disabled.count(mb->contacts()[c].name)) enabled_.push_back(c);
     }
@@ -190,16 +128,6 @@ void Transcription::ApplyBoundsAndBoxes() {
   const Eigen::VectorXd u_upper = options_.control_upper.size() == nu_
                                       ? options_.control_upper
                                       : model_->ControlUpper();
-  auto check_box = [&](const Eigen::VectorXd& box, const char* key) {
-    if (box.size() != 0 && box.size() != nx_) {
-      ThrowInputError(kOptions, 0, key,
-                      "expected " + std::to_string(nx_) + " entries");
-    }
-  };
-  check_box(options_.initial_lower, "initial.lower");
-  check_box(options_.initial_upper, "initial.upper");
-  check_box(options_.final_lower, "final.lower");
-  check_box(options_.final_upper, "final.upper");
   const std::vector<std::string> names = model_->StateNames();
   for (size_t p = 0; p < points_.size(); ++p) {
     const PointLayout& pt = points_[p];

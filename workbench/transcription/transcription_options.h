@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace workbench {
@@ -71,6 +72,9 @@ struct Perturbation {
   double end = 0.0;                                 // s
 };
 
+class DynamicsModel;
+class CollocationScheme;
+
 struct TranscriptionOptions {
   std::string scheme = "trapezoidal";
   DynamicsForm form = DynamicsForm::kExplicit;
@@ -94,7 +98,31 @@ struct TranscriptionOptions {
   Eigen::VectorXd state_lower, state_upper;
   Eigen::VectorXd control_lower, control_upper;
   std::vector<Perturbation> perturbations;
+
+  // Checks every option against the model up front, Ceres-style: false,
+  // with "key: what was expected" in `why`, for an unknown scheme or
+  // strategy, a second-order scheme on a first-order model, a bad horizon,
+  // mesh or degree list, boxes of the wrong size, unknown disabled contacts
+  // or pushed bodies, contact weights or a final-state target of the wrong
+  // size. Transcription's constructor throws InputError for the same.
+  bool IsValid(const DynamicsModel& model, std::string* why) const;
 };
+
+// The first problem FindOptionsProblem finds: the option's key and what
+// was expected.
+struct OptionsProblem {
+  std::string key;
+  std::string message;
+};
+std::optional<OptionsProblem> FindOptionsProblem(
+    const TranscriptionOptions& options, const DynamicsModel& model);
+
+// Knot fractions of the options (`mesh`, or `knots` uniform ones) and the
+// degree of each segment (`degrees`, or `degree` where the scheme has
+// degrees, else 1).
+std::vector<double> EffectiveMesh(const TranscriptionOptions& options);
+std::vector<int> EffectiveDegrees(const TranscriptionOptions& options,
+                                  const CollocationScheme& scheme);
 
 }  // namespace workbench
 
