@@ -80,6 +80,43 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
   return stages;
 }
 
+// summary.json's "stages": one object per Ipopt solve (knots, homotopy,
+// status, iterations, objective, violations, complementarity, times [s],
+// NLP size).
+nlohmann::json StagesJson(const TaskSolution& solution) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const SolveStage& st : solution.stages) {
+    nlohmann::json j;
+    j["knots"] = st.knots;
+    j["homotopy"] = st.homotopy;
+    j["status"] = st.result.status;
+    j["converged"] = st.result.converged;
+    j["iterations"] = st.result.iterations;
+    j["objective"] = st.result.objective;
+    j["max_constraint_violation"] = st.result.constraint_violation;
+    j["complementarity_normal_m_N"] = st.complementarity.normal;
+    j["complementarity_friction_N_m_per_s"] = st.complementarity.friction;
+    j["complementarity_max_scaled"] = st.complementarity.max_scaled;
+    if (st.complementarity.slack >= 0.0) {
+      j["complementarity_slack"] = st.complementarity.slack;
+    }
+    // The objective without the strategy's own terms (penalty, slack).
+    j["task_objective"] =
+        st.result.objective - st.complementarity.objective_term;
+    j["wall_time_s"] = st.result.wall_time;
+    j["function_time_s"] = st.result.function_time;
+    j["linear_solver_time_s"] = st.result.linear_solver_time;
+    j["cpu_time_s"] = st.result.cpu_time;
+    j["linear_solver_cpu_time_s"] = st.result.linear_solver_cpu_time;
+    j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
+    j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
+    j["variables"] = st.variables;
+    j["constraints"] = st.constraints;
+    stages.push_back(j);
+  }
+  return stages;
+}
+
 }  // namespace
 
 void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
@@ -151,34 +188,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   double function_time = 0.0, linear_time = 0.0;
   double cpu_time = 0.0, linear_cpu = 0.0, hessian_cpu = 0.0,
          jacobian_cpu = 0.0;
-  nlohmann::json stages = nlohmann::json::array();
   for (const SolveStage& st : solution.stages) {
-    nlohmann::json j;
-    j["knots"] = st.knots;
-    j["homotopy"] = st.homotopy;
-    j["status"] = st.result.status;
-    j["converged"] = st.result.converged;
-    j["iterations"] = st.result.iterations;
-    j["objective"] = st.result.objective;
-    j["max_constraint_violation"] = st.result.constraint_violation;
-    j["complementarity_normal_m_N"] = st.complementarity.normal;
-    j["complementarity_friction_N_m_per_s"] = st.complementarity.friction;
-    j["complementarity_max_scaled"] = st.complementarity.max_scaled;
-    if (st.complementarity.slack >= 0.0) {
-      j["complementarity_slack"] = st.complementarity.slack;
-    }
-    // The objective without the strategy's own terms (penalty, slack).
-    j["task_objective"] =
-        st.result.objective - st.complementarity.objective_term;
-    j["wall_time_s"] = st.result.wall_time;
-    j["function_time_s"] = st.result.function_time;
-    j["linear_solver_time_s"] = st.result.linear_solver_time;
-    j["cpu_time_s"] = st.result.cpu_time;
-    j["linear_solver_cpu_time_s"] = st.result.linear_solver_cpu_time;
-    j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
-    j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
-    j["variables"] = st.variables;
-    j["constraints"] = st.constraints;
     iterations += st.result.iterations;
     function_time += st.result.function_time;
     linear_time += st.result.linear_solver_time;
@@ -186,8 +196,8 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     linear_cpu += st.result.linear_solver_cpu_time;
     hessian_cpu += st.result.hessian_cpu_time;
     jacobian_cpu += st.result.jacobian_cpu_time;
-    stages.push_back(j);
   }
+  const nlohmann::json stages = StagesJson(solution);
   summary["stages"] = stages;
   if (solution.physics_guess.has_value()) {
     summary["guess"] = nlohmann::json::parse(solution.physics_guess->Json());
