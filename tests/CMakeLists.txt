@@ -22,6 +22,7 @@ target_compile_definitions(workbench_test_support INTERFACE
 
 # Autodiff
 workbench_add_test(dual_test autodiff/dual_test.cc)
+workbench_add_test(taped_dual_test autodiff/taped_dual_test.cc)
 
 # Model
 workbench_add_test(multibody_properties_test model/multibody_properties_test.cc)

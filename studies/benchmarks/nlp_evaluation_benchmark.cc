@@ -4,8 +4,10 @@
 //
 //   nlp_evaluation_benchmark [TASK] [KNOTS] [REPETITIONS]
 //
-// Prints one row per block name: blocks, Jacobian ms, Hessian ms, and the
-// whole-NLP callback times. Timings are medians over REPETITIONS (default 5)
+// Prints one row per constraint block name (blocks, affine blocks, inputs of
+// the first, Jacobian ms, Hessian ms: the blocks' share of the NLP's own
+// callbacks), the objective terms' Hessian, and the whole-NLP callback
+// times. Timings are medians over REPETITIONS (default 5)
 // of the process CPU time, in ms.
 
 #include <algorithm>
@@ -65,46 +67,53 @@ int main(int argc, char** argv) {
       transcription.Pack(workbench::MakeGuess(task), options.duration);
   const Eigen::VectorXd y = Eigen::VectorXd::Ones(nlp.num_constraints());
 
+  // Blocks by function name; each group's times are those of its blocks'
+  // share of the NLP's own JacobianValues / HessianValues loops (affine
+  // blocks: their constant Jacobian, no Hessian).
   struct Group {
     int blocks = 0;
-    std::vector<const workbench::SparseNlp::Block*> members;
+    int affine = 0;
+    std::vector<int> members;
   };
   std::map<std::string, Group> groups;
-  for (const auto& block : nlp.constraints()) {
+  for (size_t b = 0; b < nlp.constraints().size(); ++b) {
+    const auto& block = nlp.constraints()[b];
     Group& g = groups[block.function->name()];
     ++g.blocks;
-    g.members.push_back(&block);
+    if (block.function->IsLinear()) ++g.affine;
+    g.members.push_back(static_cast<int>(b));
   }
+  std::vector<double> jac_values(nlp.jacobian_rows().size());
+  std::vector<double> hes_values(nlp.hessian_rows().size());
   std::printf(
       "task %s, %d knots, %d variables, %d constraints, %d repetitions\n",
       task_name.c_str(), options.knots, nlp.num_variables(),
       nlp.num_constraints(), repetitions);
-  std::printf("%-28s %7s %8s %12s %12s\n", "block", "count", "inputs",
-              "jacobian_ms", "hessian_ms");
+  std::printf("%-28s %7s %7s %8s %12s %12s\n", "block", "count", "affine",
+              "inputs", "jacobian_ms", "hessian_ms");
   for (const auto& [name, group] : groups) {
-    const auto& first = *group.members.front();
+    const auto& first = nlp.constraints()[group.members.front()];
     const double jac = MedianMilliseconds(repetitions, [&] {
-      for (const auto* b : group.members) {
-        Eigen::VectorXd z(b->variables.size());
-        for (size_t i = 0; i < b->variables.size(); ++i)
-          z[i] = x[b->variables[i]];
-        workbench::BlockJacobian(*b->function, z);
+      for (int b : group.members) {
+        nlp.AddBlockJacobian(b, x.data(), jac_values.data());
       }
     });
     const double hes = MedianMilliseconds(repetitions, [&] {
-      for (const auto* b : group.members) {
-        Eigen::VectorXd z(b->variables.size());
-        for (size_t i = 0; i < b->variables.size(); ++i)
-          z[i] = x[b->variables[i]];
-        workbench::BlockWeightedHessian(
-            *b->function, z, Eigen::VectorXd::Ones(b->function->output_size()));
+      for (int b : group.members) {
+        nlp.AddBlockHessian(b, x.data(), y.data(), hes_values.data());
       }
     });
-    std::printf("%-28s %7d %8d %12.2f %12.2f\n", name.c_str(), group.blocks,
-                first.function->input_size(), jac, hes);
+    std::printf("%-28s %7d %7d %8d %12.2f %12.2f\n", name.c_str(), group.blocks,
+                group.affine, first.function->input_size(), jac, hes);
   }
-  std::vector<double> jac_values(nlp.jacobian_rows().size());
-  std::vector<double> hes_values(nlp.hessian_rows().size());
+  const double objective_hes = MedianMilliseconds(repetitions, [&] {
+    for (size_t t = 0; t < nlp.objective_terms().size(); ++t) {
+      nlp.AddObjectiveTermHessian(static_cast<int>(t), x.data(), 1.0,
+                                  hes_values.data());
+    }
+  });
+  std::printf("%-28s %7zu %7s %8s %12s %12.2f\n", "(objective terms)",
+              nlp.objective_terms().size(), "", "", "", objective_hes);
   const double jac_total = MedianMilliseconds(
       repetitions, [&] { nlp.JacobianValues(x.data(), jac_values.data()); });
   const double hes_total = MedianMilliseconds(repetitions, [&] {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "tests/support/finite_difference.h"
@@ -179,6 +180,66 @@ TEST(SparseNlpTest, NonlinearInputDeclarationGivesSameHessian) {
   const Eigen::MatrixXd h2 = BlockWeightedHessian(*dense, z, w);
   EXPECT_LE((h1 - h2).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(h1.bottomRightCorner(10, 10).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Seventeen nonlinear inputs (three chunks of directions) and two linear
+// ones multiplying them, with the operations of the model code.
+struct ChainBlock {
+  template <typename T>
+  void operator()(const T* z, T* c) const {
+    using std::atan2;
+    using std::cos;
+    using std::exp;
+    using std::sin;
+    using std::sqrt;
+    T s(0.0);
+    for (int i = 0; i + 1 < 17; ++i) {
+      s += sin(z[i] * z[i + 1]) + cos(z[i]) * z[i + 1] * z[i + 1];
+    }
+    const T r = sqrt(T(1.0) + z[3] * z[3] + z[16] * z[16]);
+    c[0] = s * z[17] + r / (T(2.0) + exp(z[5] * T(0.3)));
+    c[1] = atan2(z[7], T(1.5) + z[8] * z[8]) * z[18] + s * s * T(0.1);
+  }
+};
+
+// A sum of functions of one input each: a diagonal Hessian.
+struct SeparableSquares {
+  template <typename T>
+  void operator()(const T* z, T* c) const {
+    using std::sin;
+    c[0] = z[0] * z[0] * z[0] + T(3.0) * z[1] * z[1] + sin(z[2]);
+  }
+};
+
+// Forward over reverse and forward over forward give the same Hessian
+// entries (pairs with a nonlinear input), for declared linear inputs,
+// several chunks of nonlinear inputs, and a separable block.
+TEST(SparseNlpTest, ForwardOverReverseMatchesForwardOverForward) {
+  std::vector<int> chain_nonlinear(17);
+  for (int i = 0; i < 17; ++i) chain_nonlinear[i] = i;
+  const std::shared_ptr<const NlpFunction> functions[] = {
+      MakeNlpFunction("mixed", 13, 4, MixedBlock{}, {0, 1, 2}),
+      MakeNlpFunction("mixed_dense", 13, 4, MixedBlock{}),
+      MakeNlpFunction("chain", 19, 2, ChainBlock{}, chain_nonlinear),
+      MakeNlpFunction("separable", 3, 1, SeparableSquares{}, {}, false, true),
+  };
+  std::mt19937 rng(11);
+  for (const auto& f : functions) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const Eigen::VectorXd z =
+          testing::RandomVector(f->input_size(), 1.0, &rng);
+      const Eigen::VectorXd w =
+          testing::RandomVector(f->output_size(), 1.0, &rng);
+      const Eigen::MatrixXd reverse =
+          BlockWeightedHessian(*f, z, w, HessianMode::kForwardOverReverse);
+      const Eigen::MatrixXd forward =
+          BlockWeightedHessian(*f, z, w, HessianMode::kForwardOverForward);
+      EXPECT_GT(forward.cwiseAbs().maxCoeff(), 0.1) << f->name();
+      EXPECT_LE((reverse - forward).cwiseAbs().maxCoeff(),
+                1e-12 * (1.0 + forward.cwiseAbs().maxCoeff()))
+          << f->name();
+    }
+  }
 }
 
 TEST(SparseNlpTest, RejectsInconsistentBlocks) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "workbench/autodiff/dual.h"
+#include "workbench/autodiff/taped_dual.h"
 
 namespace workbench {
 
@@ -13,11 +14,14 @@ namespace workbench {
 // differentiation seeds kJetChunk directions per pass (the chunking of Ceres'
 // DynamicAutoDiffCostFunction). Jet1 gives first derivatives and is the type
 // Ceres cost functors see; Jet2 nests two dual levels for second
-// derivatives (see dual.h for why it is not a nested ceres::Jet).
+// derivatives (see dual.h for why it is not a nested ceres::Jet); TapedJet2
+// gives the same second derivatives by forward over reverse (taped_dual.h),
+// kJetChunk Hessian columns per taped evaluation.
 inline constexpr int kJetChunk = 8;
 using Jet1 = ceres::Jet<double, kJetChunk>;
 using Dual1 = Dual<double, kJetChunk>;
 using Jet2 = Dual<Dual1, kJetChunk>;
+using TapedJet2 = TapedDual<kJetChunk>;
 
 template <typename T>
 using VectorX = Eigen::Matrix<T, Eigen::Dynamic, 1>;
@@ -58,7 +62,8 @@ double ToDouble(const Dual<T, N>& value) {
 #define WORKBENCH_FOR_EACH_SCALAR(MACRO) \
   MACRO(double)                          \
   MACRO(::workbench::Jet1)               \
-  MACRO(::workbench::Jet2)
+  MACRO(::workbench::Jet2)               \
+  MACRO(::workbench::TapedJet2)
 
 }  // namespace workbench
 

@@ -30,48 +30,88 @@ void SplitInputs(const NlpFunction& function, std::vector<int>* nonlinear,
 
 int ChunkCount(int n) { return (n + kJetChunk - 1) / kJetChunk; }
 
-}  // namespace
+// Per-thread buffers reused by every block evaluation (no allocation once
+// they have grown to the largest block).
+struct Scratch {
+  std::vector<double> z, weights, values;
+  std::vector<Jet1> z_jet1, c_jet1;
+  std::vector<Jet2> z_jet2, c_jet2;
+  std::vector<TapedJet2> z_taped, c_taped;
+  Eigen::MatrixXd dense;
+};
+Scratch& LocalScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
 
-Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
-                              const Eigen::VectorXd& z,
-                              Eigen::VectorXd* value) {
+void GatherInto(const double* x, const std::vector<int>& variables,
+                std::vector<double>* z) {
+  z->resize(variables.size());
+  for (size_t i = 0; i < variables.size(); ++i) (*z)[i] = x[variables[i]];
+}
+
+// Jacobian (m x n) of the block at z into `jacobian` by Jet1 chunks;
+// writes c(z) into `value` when given.
+void JacobianInto(const NlpFunction& function, const double* z,
+                  Eigen::MatrixXd* jacobian, double* value) {
   const int n = function.input_size();
   const int m = function.output_size();
-  Eigen::MatrixXd jacobian(m, n);
-  VectorX<Jet1> zj(n);
-  VectorX<Jet1> cj(m);
+  Scratch& scratch = LocalScratch();
+  std::vector<Jet1>& zj = scratch.z_jet1;
+  std::vector<Jet1>& cj = scratch.c_jet1;
+  zj.resize(n);
+  cj.resize(m);
+  if (jacobian->rows() < m || jacobian->cols() < n) {
+    jacobian->resize(std::max<Eigen::Index>(m, jacobian->rows()),
+                     std::max<Eigen::Index>(n, jacobian->cols()));
+  }
   for (int i = 0; i < n; ++i) zj[i] = Jet1(z[i]);
   for (int start = 0; start < std::max(n, 1); start += kJetChunk) {
     const int width = std::min(kJetChunk, n - start);
     for (int k = 0; k < width; ++k) zj[start + k].v[k] = 1.0;
     function.Evaluate(zj.data(), cj.data());
     for (int r = 0; r < m; ++r) {
-      for (int k = 0; k < width; ++k) jacobian(r, start + k) = cj[r].v[k];
+      for (int k = 0; k < width; ++k) (*jacobian)(r, start + k) = cj[r].v[k];
     }
     for (int k = 0; k < width; ++k) zj[start + k].v[k] = 0.0;
     if (value != nullptr && start == 0) {
-      value->resize(m);
-      for (int r = 0; r < m; ++r) (*value)[r] = cj[r].a;
+      for (int r = 0; r < m; ++r) value[r] = cj[r].a;
     }
   }
+}
+
+}  // namespace
+
+Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
+                              const Eigen::VectorXd& z,
+                              Eigen::VectorXd* value) {
+  Eigen::MatrixXd jacobian(function.output_size(), function.input_size());
+  if (value != nullptr) value->resize(function.output_size());
+  JacobianInto(function, z.data(), &jacobian,
+               value != nullptr ? value->data() : nullptr);
   return jacobian;
 }
 
 namespace {
 
-// Hessian of sum_r w_r c_r(z) by Jet2 chunk pairs: outer directions over
-// the nonlinear inputs (ordered[0, nonlinear_count)), inner directions over
-// all inputs (`ordered`). Writes H(i, j) and H(j, i) for every pair with a
-// nonlinear input into `dense` (n x n, entries elsewhere untouched).
-void WeightedHessian(const NlpFunction& function, const double* z,
-                     const double* weights, const std::vector<int>& ordered,
-                     int nonlinear_count, Eigen::MatrixXd* dense) {
+// Hessian of sum_r w_r c_r(z) by Jet2 chunk pairs (forward over forward):
+// outer directions over the nonlinear inputs (ordered[0, nonlinear_count)),
+// inner directions over all inputs (`ordered`). Writes H(i, j) and H(j, i)
+// for every pair with a nonlinear input into `dense` (n x n, entries
+// elsewhere untouched).
+void WeightedHessianForwardOverForward(const NlpFunction& function,
+                                       const double* z, const double* weights,
+                                       const std::vector<int>& ordered,
+                                       int nonlinear_count,
+                                       Eigen::MatrixXd* dense) {
   const int n = function.input_size();
   const int m = function.output_size();
   const int nonlinear_chunks = ChunkCount(nonlinear_count);
   const int ordered_chunks = ChunkCount(n);
   const bool separable = function.IsSeparable();
-  thread_local std::vector<Jet2> zj, cj;
+  Scratch& scratch = LocalScratch();
+  std::vector<Jet2>& zj = scratch.z_jet2;
+  std::vector<Jet2>& cj = scratch.c_jet2;
   zj.resize(n);
   cj.resize(m);
   for (int i = 0; i < n; ++i) zj[i] = Jet2(Dual1(z[i]));
@@ -109,19 +149,72 @@ void WeightedHessian(const NlpFunction& function, const double* z,
   }
 }
 
+// The same Hessian entries by forward over reverse (taped_dual.h): per chunk
+// of up to kJetChunk nonlinear inputs, one taped evaluation with those
+// inputs' tangents seeded and one reverse sweep from the weighted outputs;
+// the inputs' adjoints' tangents are the chunk's Hessian columns
+// H(all inputs, chunk).
+void WeightedHessianForwardOverReverse(const NlpFunction& function,
+                                       const double* z, const double* weights,
+                                       const std::vector<int>& ordered,
+                                       int nonlinear_count,
+                                       Eigen::MatrixXd* dense) {
+  const int n = function.input_size();
+  const int m = function.output_size();
+  const bool separable = function.IsSeparable();
+  Scratch& scratch = LocalScratch();
+  std::vector<TapedJet2>& zt = scratch.z_taped;
+  std::vector<TapedJet2>& ct = scratch.c_taped;
+  zt.resize(n);
+  ct.resize(m);
+  HessianTape<kJetChunk>& tape = HessianTape<kJetChunk>::Local();
+  for (int a0 = 0; a0 < nonlinear_count; a0 += kJetChunk) {
+    const int width = std::min(kJetChunk, nonlinear_count - a0);
+    tape.Clear();
+    for (int i = 0; i < n; ++i) zt[i] = TapedJet2::Leaf(Dual1(z[i]), &tape);
+    for (int k = 0; k < width; ++k) zt[ordered[a0 + k]].value.v[k] = 1.0;
+    function.Evaluate(zt.data(), ct.data());
+    std::vector<Dual1>& adjoints = tape.ResetAdjoints();
+    for (int r = 0; r < m; ++r) {
+      if (ct[r].index >= 0) adjoints[ct[r].index].a += weights[r];
+    }
+    tape.Reverse();
+    for (int k = 0; k < width; ++k) {
+      const int j = ordered[a0 + k];
+      if (separable) {
+        (*dense)(j, j) = adjoints[zt[j].index].v[k];
+        continue;
+      }
+      for (int i = 0; i < n; ++i) {
+        const double h = adjoints[zt[i].index].v[k];
+        (*dense)(i, j) = h;
+        (*dense)(j, i) = h;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
                                      const Eigen::VectorXd& z,
-                                     const Eigen::VectorXd& weights) {
+                                     const Eigen::VectorXd& weights,
+                                     HessianMode mode) {
   std::vector<int> nonlinear, linear;
   SplitInputs(function, &nonlinear, &linear);
   std::vector<int> ordered = nonlinear;
   ordered.insert(ordered.end(), linear.begin(), linear.end());
   const int n = function.input_size();
   Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
-  WeightedHessian(function, z.data(), weights.data(), ordered,
-                  static_cast<int>(nonlinear.size()), &hessian);
+  if (mode == HessianMode::kForwardOverForward) {
+    WeightedHessianForwardOverForward(
+        function, z.data(), weights.data(), ordered,
+        static_cast<int>(nonlinear.size()), &hessian);
+  } else {
+    WeightedHessianForwardOverReverse(
+        function, z.data(), weights.data(), ordered,
+        static_cast<int>(nonlinear.size()), &hessian);
+  }
   return hessian;
 }
 
@@ -334,20 +427,13 @@ void SparseNlp::Finalize() {
   finalized_ = true;
 }
 
-namespace {
-Eigen::VectorXd Gather(const double* x, const std::vector<int>& variables) {
-  Eigen::VectorXd z(variables.size());
-  for (size_t i = 0; i < variables.size(); ++i) z[i] = x[variables[i]];
-  return z;
-}
-}  // namespace
-
 double SparseNlp::Objective(const double* x) const {
+  Scratch& scratch = LocalScratch();
   double total = 0.0;
   for (const Block& term : objective_) {
-    const Eigen::VectorXd z = Gather(x, term.variables);
+    GatherInto(x, term.variables, &scratch.z);
     double value = 0.0;
-    term.function->Evaluate(z.data(), &value);
+    term.function->Evaluate(scratch.z.data(), &value);
     total += term.weight * value;
   }
   return total;
@@ -355,76 +441,105 @@ double SparseNlp::Objective(const double* x) const {
 
 void SparseNlp::ObjectiveGradient(const double* x, double* gradient) const {
   std::fill(gradient, gradient + num_variables(), 0.0);
+  Scratch& scratch = LocalScratch();
+  thread_local Eigen::MatrixXd jacobian;
   for (const Block& term : objective_) {
-    const Eigen::MatrixXd jac =
-        BlockJacobian(*term.function, Gather(x, term.variables));
+    GatherInto(x, term.variables, &scratch.z);
+    JacobianInto(*term.function, scratch.z.data(), &jacobian, nullptr);
     for (size_t i = 0; i < term.variables.size(); ++i) {
-      gradient[term.variables[i]] += term.weight * jac(0, i);
+      gradient[term.variables[i]] += term.weight * jacobian(0, i);
     }
   }
 }
 
 void SparseNlp::Constraints(const double* x, double* c) const {
   std::fill(c, c + num_constraints(), 0.0);
-  Eigen::VectorXd out;
+  Scratch& scratch = LocalScratch();
   for (const Block& block : constraints_) {
-    const Eigen::VectorXd z = Gather(x, block.variables);
-    out.resize(block.function->output_size());
-    block.function->Evaluate(z.data(), out.data());
-    for (int r = 0; r < out.size(); ++r) c[Row(block, r)] += out[r];
+    GatherInto(x, block.variables, &scratch.z);
+    scratch.values.resize(block.function->output_size());
+    block.function->Evaluate(scratch.z.data(), scratch.values.data());
+    for (size_t r = 0; r < scratch.values.size(); ++r) {
+      c[Row(block, static_cast<int>(r))] += scratch.values[r];
+    }
+  }
+}
+
+void SparseNlp::AddBlockJacobian(int b, const double* x, double* values) const {
+  const Block& block = constraints_[b];
+  const BlockStructure& structure = constraint_structure_[b];
+  if (!structure.constant_jacobian.empty()) {
+    // Affine block: its Jacobian was computed once.
+    for (size_t k = 0; k < structure.jacobian.size(); ++k) {
+      values[structure.jacobian[k].value_index] +=
+          structure.constant_jacobian[k];
+    }
+    return;
+  }
+  Scratch& scratch = LocalScratch();
+  thread_local Eigen::MatrixXd jacobian;
+  GatherInto(x, block.variables, &scratch.z);
+  JacobianInto(*block.function, scratch.z.data(), &jacobian, nullptr);
+  for (const JacobianEntry& e : structure.jacobian) {
+    values[e.value_index] += jacobian(e.output, e.input);
   }
 }
 
 void SparseNlp::JacobianValues(const double* x, double* values) const {
   std::fill(values, values + jac_rows_.size(), 0.0);
   for (size_t b = 0; b < constraints_.size(); ++b) {
-    const Block& block = constraints_[b];
-    const BlockStructure& structure = constraint_structure_[b];
-    if (!structure.constant_jacobian.empty()) {
-      // Affine block: its Jacobian was computed once.
-      for (size_t k = 0; k < structure.jacobian.size(); ++k) {
-        values[structure.jacobian[k].value_index] +=
-            structure.constant_jacobian[k];
-      }
-      continue;
-    }
-    const Eigen::MatrixXd jac =
-        BlockJacobian(*block.function, Gather(x, block.variables));
-    for (const JacobianEntry& e : structure.jacobian) {
-      values[e.value_index] += jac(e.output, e.input);
-    }
+    AddBlockJacobian(static_cast<int>(b), x, values);
   }
+}
+
+void SparseNlp::AccumulateHessian(const Block& block,
+                                  const BlockStructure& structure,
+                                  const double* x, const double* weights,
+                                  double* values) const {
+  if (structure.hessian.empty()) return;
+  const int m = block.function->output_size();
+  if (std::all_of(weights, weights + m, [](double w) { return w == 0.0; })) {
+    return;
+  }
+  Scratch& scratch = LocalScratch();
+  const int n = block.function->input_size();
+  if (scratch.dense.rows() < n) scratch.dense.resize(n, n);
+  GatherInto(x, block.variables, &scratch.z);
+  WeightedHessianForwardOverReverse(
+      *block.function, scratch.z.data(), weights, structure.ordered,
+      static_cast<int>(structure.nonlinear.size()), &scratch.dense);
+  for (const HessianEntry& e : structure.hessian) {
+    values[e.value_index] += scratch.dense(e.input_a, e.input_b);
+  }
+}
+
+void SparseNlp::AddBlockHessian(int b, const double* x, const double* y,
+                                double* values) const {
+  const Block& block = constraints_[b];
+  std::vector<double>& weights = LocalScratch().weights;
+  weights.resize(block.function->output_size());
+  for (size_t r = 0; r < weights.size(); ++r) {
+    weights[r] = y[Row(block, static_cast<int>(r))];
+  }
+  AccumulateHessian(block, constraint_structure_[b], x, weights.data(), values);
+}
+
+void SparseNlp::AddObjectiveTermHessian(int t, const double* x, double sigma,
+                                        double* values) const {
+  const double weight = sigma * objective_[t].weight;
+  AccumulateHessian(objective_[t], objective_structure_[t], x, &weight, values);
 }
 
 void SparseNlp::HessianValues(const double* x, double sigma, const double* y,
                               double* values) const {
   std::fill(values, values + hes_rows_.size(), 0.0);
-  auto accumulate = [&](const Block& block, const BlockStructure& structure,
-                        const Eigen::VectorXd& weights) {
-    if (structure.hessian.empty()) return;
-    if (weights.cwiseAbs().maxCoeff() == 0.0) return;
-    thread_local Eigen::MatrixXd dense;
-    const int n = block.function->input_size();
-    if (dense.rows() < n) dense.resize(n, n);
-    const Eigen::VectorXd z = Gather(x, block.variables);
-    WeightedHessian(*block.function, z.data(), weights.data(),
-                    structure.ordered,
-                    static_cast<int>(structure.nonlinear.size()), &dense);
-    for (const HessianEntry& e : structure.hessian) {
-      values[e.value_index] += dense(e.input_a, e.input_b);
+  if (sigma != 0.0) {
+    for (size_t t = 0; t < objective_.size(); ++t) {
+      AddObjectiveTermHessian(static_cast<int>(t), x, sigma, values);
     }
-  };
-  for (size_t b = 0; b < objective_.size(); ++b) {
-    if (sigma == 0.0) break;
-    accumulate(objective_[b], objective_structure_[b],
-               Eigen::VectorXd::Constant(1, sigma * objective_[b].weight));
   }
-  Eigen::VectorXd weights;
   for (size_t b = 0; b < constraints_.size(); ++b) {
-    const Block& block = constraints_[b];
-    weights.resize(block.function->output_size());
-    for (int r = 0; r < weights.size(); ++r) weights[r] = y[Row(block, r)];
-    accumulate(block, constraint_structure_[b], weights);
+    AddBlockHessian(static_cast<int>(b), x, y, values);
   }
 }
 

@@ -20,8 +20,8 @@ namespace workbench {
 // Finalize() builds the sparsity of the constraint Jacobian and of the
 // lower triangle of the Hessian of the Lagrangian once, from the blocks'
 // variable lists and declared structure. Derivatives are exact: Jacobians by
-// ceres::Jet chunks, Hessians by nested duals restricted to each block's
-// nonlinear inputs.
+// ceres::Jet chunks, Hessians by forward over reverse (taped_dual.h) with
+// second-order directions on each block's nonlinear inputs only.
 class SparseNlp {
  public:
   struct Block {
@@ -88,6 +88,13 @@ class SparseNlp {
   // Lower triangle of sigma * Hessian(objective) + sum_i y_i Hessian(c_i).
   void HessianValues(const double* x, double sigma, const double* y,
                      double* values) const;
+  // One block's share of JacobianValues / HessianValues, added into
+  // `values` (what those loops do per block; for per-block profiles).
+  void AddBlockJacobian(int constraint, const double* x, double* values) const;
+  void AddBlockHessian(int constraint, const double* x, const double* y,
+                       double* values) const;
+  void AddObjectiveTermHessian(int term, const double* x, double sigma,
+                               double* values) const;
 
  private:
   struct JacobianEntry {
@@ -109,6 +116,10 @@ class SparseNlp {
   static int Row(const Block& block, int output) {
     return block.rows.empty() ? block.first_row + output : block.rows[output];
   }
+  // Adds sum_r w_r Hessian(c_r) of the block at x into its entries.
+  void AccumulateHessian(const Block& block, const BlockStructure& structure,
+                         const double* x, const double* weights,
+                         double* values) const;
   BlockStructure BuildStructure(
       const Block& block, bool is_constraint,
       std::vector<long long>* hessian_keys,
@@ -125,15 +136,23 @@ class SparseNlp {
   bool finalized_ = false;
 };
 
+// How a block's second derivatives are computed: nested forward duals
+// (Jet2) over chunk pairs of (nonlinear inputs) x (all inputs), or one
+// taped evaluation and reverse sweep per chunk of nonlinear inputs
+// (TapedJet2), what SparseNlp uses.
+enum class HessianMode { kForwardOverForward, kForwardOverReverse };
+
 // Dense derivatives of one block at z (exposed for tests):
 // jacobian (m x n) by Jet1 chunks, and the Hessian (n x n) of
-// sum_r w_r c_r(z) by Jet2 chunk pairs over the declared nonlinear inputs.
+// sum_r w_r c_r(z), exact on every pair with a declared nonlinear input
+// (zero elsewhere).
 Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
                               const Eigen::VectorXd& z,
                               Eigen::VectorXd* value = nullptr);
-Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
-                                     const Eigen::VectorXd& z,
-                                     const Eigen::VectorXd& weights);
+Eigen::MatrixXd BlockWeightedHessian(
+    const NlpFunction& function, const Eigen::VectorXd& z,
+    const Eigen::VectorXd& weights,
+    HessianMode mode = HessianMode::kForwardOverReverse);
 
 }  // namespace workbench
 
