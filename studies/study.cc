@@ -26,6 +26,7 @@
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/task.h"
 
 namespace workbench::studies {
@@ -35,6 +36,11 @@ namespace fs = std::filesystem;
 using toml_reader::Join;
 using toml_reader::LineOf;
 using toml_reader::Reader;
+
+// Largest knot count or range bound a study grid may list, and most cases a
+// study may expand to.
+constexpr int kMaxGridValue = 100000;
+constexpr double kMaxCases = 100000;
 
 // State units of the coordinate groups reported per case (positions and
 // velocities of translational and rotational coordinates).
@@ -141,7 +147,7 @@ std::vector<int> IntList(const Reader& reader, const toml::node& node,
   std::vector<int> values;
   auto take = [&](const toml::node& item) {
     const auto* i = item.as_integer();
-    if (i == nullptr || i->get() < minimum || i->get() > 100000) {
+    if (i == nullptr || i->get() < minimum || i->get() > kMaxGridValue) {
       reader.Fail(LineOf(item), key, "integers >= " + std::to_string(minimum));
     }
     values.push_back(static_cast<int>(i->get()));
@@ -160,14 +166,18 @@ std::vector<int> IntList(const Reader& reader, const toml::node& node,
         reader.Fail(LineOf(node), key + "." + part, "an integer");
       }
       const auto* i = p->as_integer();
-      if (i == nullptr || i->get() < 1) {
-        reader.Fail(LineOf(*p), key + "." + part, "an integer >= 1");
+      if (i == nullptr || i->get() < 1 || i->get() > kMaxGridValue) {
+        reader.Fail(LineOf(*p), key + "." + part,
+                    "an integer in 1.." + std::to_string(kMaxGridValue));
       }
       bounds.push_back(static_cast<int>(i->get()));
     }
-    if (bounds[0] < minimum || bounds[1] < bounds[0]) {
-      reader.Fail(LineOf(node), key,
-                  "from >= " + std::to_string(minimum) + " and to >= from");
+    if (bounds[0] < minimum || bounds[1] < bounds[0] ||
+        bounds[1] > kMaxGridValue) {
+      reader.Fail(
+          LineOf(node), key,
+          "from >= " + std::to_string(minimum) +
+              ", to >= from and to <= " + std::to_string(kMaxGridValue));
     }
     for (int k = bounds[0]; k <= bounds[1]; k += bounds[2]) {
       values.push_back(k);
@@ -221,7 +231,10 @@ std::string CaseId(const StudyCase& c) {
 }
 
 StudySpec LoadStudy(const std::string& path) {
-  const std::string text = toml_reader::ReadDocumentFile(path, "study file");
+  return ParseStudy(toml_reader::ReadDocumentFile(path, "study file"), path);
+}
+
+StudySpec ParseStudy(const std::string& text, const std::string& path) {
   const Reader reader(text, path);
   const toml::table root = reader.ParseDocument();
   reader.CheckKeys(
@@ -340,6 +353,17 @@ StudySpec LoadStudy(const std::string& path) {
     }
   }
 
+  // The grid's size before expanding it (degrees counted for every scheme,
+  // an upper bound).
+  double grid_size = static_cast<double>(tasks.size()) * schemes.size() *
+                     std::max<size_t>(degrees.size(), 1) * knots.size() *
+                     strategies.size() * refines.size();
+  for (const std::vector<OverrideValue>& axis : axes) grid_size *= axis.size();
+  if (grid_size > kMaxCases) {
+    reader.Fail(1, "knots",
+                "a grid of at most " + toml_reader::FormatValue(kMaxCases) +
+                    " cases, got " + toml_reader::FormatValue(grid_size));
+  }
   // Expand the grid in a fixed order: tasks, schemes, degrees, knots,
   // strategies, refine, then the override axes sorted by key.
   const int tasks_line = LineOf(*root.get("tasks"));
@@ -382,6 +406,9 @@ StudySpec LoadStudy(const std::string& path) {
       }
       for (int degree : case_degrees) {
         for (int k : knots) {
+          CheckNlpFitsInMemory(*task.model, scheme, degree, k,
+                               EnabledContactCount(task), path,
+                               LineOf(*knots_node), "knots");
           for (const std::string& strategy : strategies) {
             for (const std::string& refine : refines) {
               // The override axes' cartesian product.

@@ -58,6 +58,10 @@ struct StudySpec {
 // strategy or a task override the task file rejects.
 StudySpec LoadStudy(const std::string& path);
 
+// As LoadStudy for the text of a study file at `path` (which names it in
+// messages; relative task files are found beside it).
+StudySpec ParseStudy(const std::string& text, const std::string& path);
+
 // "<task>_<scheme>[_d<degree>]_n<knots>_<strategy>_<refine>_<hash>", the
 // hash (FNV-1a, 32 bit, hex) over every grid value including overrides.
 std::string CaseId(const StudyCase& c);

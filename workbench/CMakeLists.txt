@@ -37,6 +37,7 @@ add_library(workbench_task
   task/task_file.cc
   guess/physics_guess.cc
   task/result_reader.cc
+  task/nlp_size_estimate.cc
 )
 add_library(workbench::task ALIAS workbench_task)
 target_link_libraries(workbench_task

@@ -20,6 +20,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 
@@ -164,6 +165,11 @@ int RunRefine(const std::string& program,
                           : "--strategy";
     ThrowInputError(program, 0, key, "expected " + why);
   }
+  // The largest mesh a pass may reach must fit in memory too.
+  CheckNlpFitsInMemory(
+      *task.model, task.transcription.scheme, task.transcription.degree,
+      refine.max_knots, EnabledContactCount(task), program, 0,
+      vm.count("max-knots") ? "--max-knots" : "refine.max_knots");
   if (out.empty()) out = "results/" + task.name + "_refined";
   CheckFirstTranscription(task);
   if (vm.count("from") && vm.count("warm-start")) {

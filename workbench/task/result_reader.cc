@@ -112,9 +112,10 @@ struct CsvPoint {
   TrajectoryPoint point;
 };
 
-std::vector<CsvPoint> ReadPoints(const std::string& path,
+std::vector<CsvPoint> ReadPoints(const std::string& text,
+                                 const std::string& path,
                                  const DynamicsModel& model) {
-  std::istringstream in(ReadWholeFile(path, "a trajectory.csv"));
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) {
     ThrowInputError(path, 1, "", "expected a header line");
@@ -297,6 +298,58 @@ CollocationTrajectory BuildTrajectory(
 
 }  // namespace
 
+SolveSummary ParseSolveSummary(const std::string& text,
+                               const std::string& path) {
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    ThrowInputError(path, 0, "", "expected JSON (" + what + ")");
+  }
+  if (!summary.is_object()) {
+    ThrowInputError(path, 0, "", "expected a JSON object");
+  }
+  SolveSummary result;
+  result.scheme = JsonString(summary, path, "scheme");
+  if (summary.contains("status") && summary["status"].is_string()) {
+    result.status = summary["status"].get<std::string>();
+  }
+  if (summary.contains("converged") && summary["converged"].is_boolean()) {
+    result.converged = summary["converged"].get<bool>();
+  }
+  result.stages = ReadStages(summary, path);
+  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
+    result.wall_time = summary["wall_time_s"].get<double>();
+  }
+  if (FindScheme(result.scheme) == nullptr) {
+    ThrowInputError(path, 0, "scheme",
+                    "unknown scheme '" + result.scheme + "'");
+  }
+  if (summary.contains("task_file") && summary["task_file"].is_string()) {
+    result.task_file = summary["task_file"].get<std::string>();
+  }
+  if (summary.contains("model") && summary["model"].is_string()) {
+    result.model = summary["model"].get<std::string>();
+  }
+  if (summary.contains("task") && summary["task"].is_string()) {
+    result.task = summary["task"].get<std::string>();
+  }
+  if (summary.contains("multipliers_homotopy") &&
+      summary["multipliers_homotopy"].is_number()) {
+    result.multipliers_homotopy = summary["multipliers_homotopy"].get<double>();
+  }
+  return result;
+}
+
+CollocationTrajectory ParseTrajectoryCsv(
+    const std::string& text, const std::string& path,
+    const DynamicsModel& model,
+    std::shared_ptr<const CollocationScheme> scheme) {
+  const std::vector<CsvPoint> rows = ReadPoints(text, path, model);
+  return BuildTrajectory(path, std::move(scheme), model, rows);
+}
+
 SolveResult ReadSolveResult(const std::string& directory,
                             const std::string& task_file) {
   std::error_code error;
@@ -305,43 +358,30 @@ SolveResult ReadSolveResult(const std::string& directory,
                     "expected a result directory written by workbench solve");
   }
   const std::string summary_path = (fs::path(directory) / "summary.json");
-  nlohmann::json summary;
-  try {
-    summary =
-        nlohmann::json::parse(ReadWholeFile(summary_path, "summary.json"));
-  } catch (const nlohmann::json::exception& e) {
-    std::string what = e.what();
-    ThrowInputError(summary_path, 0, "", "expected JSON (" + what + ")");
-  }
-  if (!summary.is_object()) {
-    ThrowInputError(summary_path, 0, "", "expected a JSON object");
-  }
+  const SolveSummary summary = ParseSolveSummary(
+      ReadWholeFile(summary_path, "summary.json"), summary_path);
   SolveResult result;
   result.directory = directory;
-  result.scheme = JsonString(summary, summary_path, "scheme");
-  if (summary.contains("status") && summary["status"].is_string()) {
-    result.status = summary["status"].get<std::string>();
-  }
-  if (summary.contains("converged") && summary["converged"].is_boolean()) {
-    result.converged = summary["converged"].get<bool>();
-  }
-  result.stages = ReadStages(summary, summary_path);
-  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
-    result.wall_time = summary["wall_time_s"].get<double>();
-  }
-  auto scheme = FindScheme(result.scheme);
-  if (scheme == nullptr) {
-    ThrowInputError(summary_path, 0, "scheme",
-                    "unknown scheme '" + result.scheme + "'");
+  result.scheme = summary.scheme;
+  result.status = summary.status;
+  result.converged = summary.converged;
+  result.stages = summary.stages;
+  result.wall_time = summary.wall_time;
+  const auto scheme = FindScheme(result.scheme);
+  if (task_file.empty() && !summary.task_file) {
+    ThrowInputError(summary_path, 0, "task_file", "expected a string");
   }
   const std::string task_path =
-      task_file.empty() ? JsonString(summary, summary_path, "task_file")
-                        : task_file;
+      task_file.empty() ? *summary.task_file : task_file;
+  std::error_code error;
   if (!task_file.empty() || fs::is_regular_file(task_path, error)) {
     result.task = LoadTask(task_path);
   } else {
-    const std::string& model = JsonString(summary, summary_path, "model");
-    result.task.name = summary.value("task", "");
+    if (!summary.model) {
+      ThrowInputError(summary_path, 0, "model", "expected a string");
+    }
+    const std::string& model = *summary.model;
+    result.task.name = summary.task;
     result.task.model_name = model;
     result.task.model = FindBuiltinModel(model);
     if (result.task.model == nullptr) {
@@ -354,20 +394,19 @@ SolveResult ReadSolveResult(const std::string& directory,
   }
   result.task.transcription.scheme = result.scheme;
   const std::string csv_path = (fs::path(directory) / "trajectory.csv");
-  const std::vector<CsvPoint> rows = ReadPoints(csv_path, *result.task.model);
   result.trajectory.emplace(
-      BuildTrajectory(csv_path, scheme, *result.task.model, rows));
+      ParseTrajectoryCsv(ReadWholeFile(csv_path, "a trajectory.csv"), csv_path,
+                         *result.task.model, scheme));
   const fs::path multipliers_path = fs::path(directory) / "multipliers.csv";
   if (fs::is_regular_file(multipliers_path, error)) {
     auto tracks = std::make_shared<MultiplierTracks>(ParseMultiplierTracksCsv(
         ReadWholeFile(multipliers_path, "multipliers.csv"),
         multipliers_path.string()));
-    if (!summary.contains("multipliers_homotopy") ||
-        !summary["multipliers_homotopy"].is_number()) {
+    if (!summary.multipliers_homotopy) {
       ThrowInputError(summary_path, 0, "multipliers_homotopy",
                       "expected a number beside multipliers.csv");
     }
-    tracks->homotopy = summary["multipliers_homotopy"].get<double>();
+    tracks->homotopy = *summary.multipliers_homotopy;
     result.multipliers = std::move(tracks);
   }
   return result;

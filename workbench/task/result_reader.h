@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/collocation/collocation_scheme.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 #include "workbench/transcription/multiplier_tracks.h"
@@ -46,6 +47,32 @@ struct SolveResult {
   // moved and the model was loaded by name instead).
   std::vector<std::string> notes;
 };
+
+// summary.json's fields as ReadSolveResult uses them.
+struct SolveSummary {
+  std::string scheme;  // a known scheme name
+  std::string status;
+  bool converged = false;
+  std::vector<SolveStage> stages;
+  double wall_time = 0.0;                      // [s]
+  std::optional<std::string> task_file;        // "task_file"
+  std::optional<std::string> model;            // "model"
+  std::string task;                            // "task", may be empty
+  std::optional<double> multipliers_homotopy;  // "multipliers_homotopy"
+};
+
+// Parses summary.json text; `path` names it in messages. Throws InputError
+// for malformed JSON, a missing or unknown scheme, or a malformed stage.
+SolveSummary ParseSolveSummary(const std::string& text,
+                               const std::string& path);
+
+// Parses trajectory.csv text (the layout above) for `model` and `scheme`;
+// `path` names it in messages. Throws InputError for a missing column, a
+// malformed or non-finite field, or rows that do not fit the scheme.
+CollocationTrajectory ParseTrajectoryCsv(
+    const std::string& text, const std::string& path,
+    const DynamicsModel& model,
+    std::shared_ptr<const CollocationScheme> scheme);
 
 // Reads DIR/summary.json, DIR/trajectory.csv and, when present,
 // DIR/multipliers.csv. `task_file`, if not empty,

@@ -143,6 +143,7 @@
 #include "workbench/common/toml_reader.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/task.h"
 
 namespace workbench {
@@ -202,6 +203,8 @@ class TaskFileParser : public toml_reader::Reader {
     ParseHorizon(root, &tr);
     ParseMesh(Section(root, "mesh"), &spec);
     ParseContact(Section(root, "contact"), &spec);
+    // Before anything allocates by the knot count.
+    CheckTaskFitsInMemory(spec, source(), knots_line_, "mesh.knots");
     ParseObjective(Section(root, "objective"), &tr.objective);
     spec.initial = ParseBox(Section(root, "initial"), "initial");
     spec.final = ParseBox(Section(root, "final"), "final");
@@ -376,6 +379,7 @@ class TaskFileParser : public toml_reader::Reader {
       const int line = LineOf(*table);
       CheckKeys(*table, "mesh", line, {"knots", "scheme", "degree", "form"});
       if (const toml::node* n = table->get("knots")) {
+        knots_line_ = LineOf(*n);
         const std::string what = "knots per solve, >= 2";
         spec->knots.clear();
         if (const toml::array* array = n->as_array()) {
@@ -1209,7 +1213,8 @@ class TaskFileParser : public toml_reader::Reader {
     }
   }
 
-  fs::path directory_;  // of the task file, for relative paths
+  fs::path directory_;          // of the task file, for relative paths
+  mutable int knots_line_ = 0;  // of mesh.knots, 0 when absent
   const DynamicsModel* model_ = nullptr;
   std::vector<std::string> state_names_, state_units_;
 };
