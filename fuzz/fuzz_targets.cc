@@ -42,7 +42,7 @@ std::shared_ptr<const DynamicsModel> ModelNamed(const std::string& name) {
       std::find(shipped.begin(), shipped.end(), name) != shipped.end()) {
     model = std::make_shared<const MultibodyDynamics>(LoadModel(name));
   }
-  models[name] = model;
+  if (model != nullptr) models[name] = model;  // unknown names stay uncached
   return model;
 }
 

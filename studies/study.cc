@@ -40,7 +40,7 @@ using toml_reader::Reader;
 // Largest knot count or range bound a study grid may list, and most cases a
 // study may expand to.
 constexpr int kMaxGridValue = 100000;
-constexpr double kMaxCases = 100000;
+constexpr double kMaxCases = 10000;
 
 // State units of the coordinate groups reported per case (positions and
 // velocities of translational and rotational coordinates).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -84,23 +85,37 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
       }
       return j[key].get<double>();
     };
+    // A count: an integral number in [0, INT_MAX] (knots, iterations, NLP
+    // sizes), never cast out of range.
+    auto count = [&](const char* key) {
+      const double value = number(key);
+      if (!(value >= 0.0 && value <= std::numeric_limits<int>::max() &&
+            value == std::floor(value))) {
+        ThrowInputError(path, 0, where + "." + key, "expected an integer >= 0");
+      }
+      return static_cast<int>(value);
+    };
     SolveStage stage;
-    stage.knots = static_cast<int>(number("knots"));
+    stage.knots = count("knots");
     stage.homotopy = number("homotopy");
     if (!j.contains("status") || !j["status"].is_string()) {
       ThrowInputError(path, 0, where + ".status", "expected a string");
     }
     stage.result.status = j["status"].get<std::string>();
-    stage.result.converged = j.value("converged", false);
-    stage.result.iterations = static_cast<int>(number("iterations"));
+    if (j.contains("converged") && !j["converged"].is_boolean()) {
+      ThrowInputError(path, 0, where + ".converged", "expected true or false");
+    }
+    stage.result.converged =
+        j.contains("converged") && j["converged"].get<bool>();
+    stage.result.iterations = count("iterations");
     stage.result.objective = number("objective");
     stage.result.constraint_violation = number("max_constraint_violation");
     stage.result.wall_time = number("wall_time_s");
     stage.complementarity.normal = number("complementarity_normal_m_N");
     stage.complementarity.friction =
         number("complementarity_friction_N_m_per_s");
-    stage.variables = static_cast<int>(number("variables"));
-    stage.constraints = static_cast<int>(number("constraints"));
+    stage.variables = count("variables");
+    stage.constraints = count("constraints");
     stages.push_back(stage);
   }
   return stages;
@@ -196,7 +211,8 @@ std::vector<CsvPoint> ReadPoints(const std::string& text,
     }
     p.point.is_knot = kind == "knot";
     const double segment = number(segment_col);
-    if (segment < 0 || segment != std::floor(segment)) {
+    if (segment < 0 || segment != std::floor(segment) ||
+        segment > std::numeric_limits<int>::max() - 1) {
       ThrowInputError(path, line_number, "segment",
                       "expected a segment index >= 0");
     }
@@ -373,7 +389,6 @@ SolveResult ReadSolveResult(const std::string& directory,
   }
   const std::string task_path =
       task_file.empty() ? *summary.task_file : task_file;
-  std::error_code error;
   if (!task_file.empty() || fs::is_regular_file(task_path, error)) {
     result.task = LoadTask(task_path);
   } else {
