@@ -3,8 +3,8 @@
 
 // One entry per reader of user files, shared by the libFuzzer targets
 // (fuzz/*_fuzzer.cc) and the regression test of the inputs they found
-// (tests/fuzz/fuzz_regression_test.cc). Each parses `input` as a user file
-// of its kind. The only exception a reader may throw is InputError, with a
+// (tests/reliability/fuzz_regression_test.cc). Each parses `input` as a user
+// file of its kind. The only exception a reader may throw is InputError, with a
 // one-line message; an entry swallows it and lets anything else escape
 // (a crash for libFuzzer, a failure for the test). A broken invariant of
 // the parsed result throws std::logic_error.

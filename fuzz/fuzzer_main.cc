@@ -1,5 +1,5 @@
-// libFuzzer entry of one target of fuzz/fuzz_targets.h, chosen at build
-// time by WORKBENCH_FUZZ_TARGET (its index in Targets()).
+// libFuzzer entry of one reader of fuzz/fuzz_targets.h, chosen at build
+// time by WORKBENCH_FUZZ_READ (e.g. workbench::fuzz::ReadModelToml).
 
 #include <cstddef>
 #include <cstdint>
@@ -9,6 +9,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
-  workbench::fuzz::Targets()[WORKBENCH_FUZZ_TARGET].read(input);
+  WORKBENCH_FUZZ_READ(input);
   return 0;
 }
