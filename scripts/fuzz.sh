@@ -4,24 +4,29 @@
 # the shipped files (models, tasks, studies), fuzz/seeds/TARGET/ (result
 # files and pi expressions) and tests/fuzz/TARGET/ (inputs that once
 # failed). An input that crashes, trips a sanitizer, takes over a second or
-# over 2 GB is written to build-asan/fuzz/artifacts/TARGET/ and fails the
+# over 2 GB (-rss_limit_mb) is written to build-asan/fuzz/artifacts/TARGET/ and fails the
 # run; make each one a fix and a regression input in tests/fuzz/TARGET/.
 #
-#   scripts/fuzz.sh [--time SECONDS] [--parallel N] [--build DIR] [TARGET...]
+#   scripts/fuzz.sh [--time SECONDS] [--timeout SECONDS] [--parallel N]
+#                   [--build DIR] [TARGET...]
 #
-# Defaults: 30 s, nproc at a time, every target (model_toml task_toml
+# --timeout is the wall time an input may take (libFuzzer -timeout); raise
+# it only on a machine so loaded that a fast input can wait for a core.
+# Defaults: 30 s, a 1 s timeout, nproc at a time, every target (model_toml task_toml
 # study_toml trajectory_csv multipliers_csv summary_json pi_expression).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
 
 seconds=30
+timeout=1
 parallel="$(nproc)"
 build_dir=build-asan
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --time) seconds="$2"; shift 2 ;;
+    --timeout) timeout="$2"; shift 2 ;;
     --parallel) parallel="$2"; shift 2 ;;
     --build) build_dir="$2"; shift 2 ;;
     -*) echo "error: $0: unknown option '$1'" >&2; exit 2 ;;
@@ -66,7 +71,7 @@ run_target() {
   seeds="$(seed_corpus "$target")"
   # Data files are found from the source tree, as the tests find them.
   if nice -n 19 "$binary" "$work/corpus/$target" "$seeds" \
-      -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
+      -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=2048 \
       -max_len=16384 -print_final_stats=1 \
       -artifact_prefix="$work/artifacts/$target/" \
       >"$work/$target.log" 2>&1; then
@@ -82,7 +87,7 @@ run_target() {
   fi
 }
 export -f run_target seed_corpus
-export root build_dir work seconds
+export root build_dir work seconds timeout
 
 printf '%s\n' "${targets[@]}" |
   xargs -P "$parallel" -I{} bash -c 'run_target "$@"' _ {}

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -71,6 +72,67 @@ std::string ReadText(const fs::path& path) {
   return text.str();
 }
 
+// TOML text of `node` on one line: tables inline, every key quoted, floats
+// with 17 significant digits (they read back exactly). toml++'s own
+// formatter is not used for arrays and tables: in toml++ 3.3 it measures a
+// float in (-1, 1) by casting a negative log10 to size_t (undefined
+// behaviour, caught by UBSan).
+void WriteToml(std::ostream& out, const toml::node& node) {
+  auto write_string = [&](std::string_view text) {
+    out << '"';
+    for (const char c : text) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out << '\\' << c;
+      } else if (byte < 0x20 || byte == 0x7f) {
+        char escaped[8];
+        std::snprintf(escaped, sizeof(escaped), "\\u%04x", byte);
+        out << escaped;
+      } else {
+        out << c;
+      }
+    }
+    out << '"';
+  };
+  if (const toml::table* table = node.as_table()) {
+    out << "{";
+    bool first = true;
+    for (const auto& [key, value] : *table) {
+      out << (first ? " " : ", ");
+      write_string(key.str());
+      out << " = ";
+      WriteToml(out, value);
+      first = false;
+    }
+    out << (first ? "}" : " }");
+  } else if (const toml::array* array = node.as_array()) {
+    out << "[";
+    for (size_t i = 0; i < array->size(); ++i) {
+      out << (i == 0 ? " " : ", ");
+      WriteToml(out, *array->get(i));
+    }
+    out << (array->empty() ? "]" : " ]");
+  } else if (const auto* s = node.as_string()) {
+    write_string(s->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    const double v = f->get();
+    if (std::isnan(v)) {
+      out << "nan";
+    } else if (std::isinf(v)) {
+      out << (v > 0 ? "inf" : "-inf");
+    } else {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.17g", v);
+      const std::string number = text;
+      out << number
+          << (number.find_first_of(".e") == std::string::npos ? ".0" : "");
+    }
+  } else {
+    // Integers, booleans, dates and times (no arrays inside).
+    node.visit([&](const auto& v) { out << v; });
+  }
+}
+
 // The TOML text of a value and how a table cell shows it.
 OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
   OverrideValue o;
@@ -79,10 +141,8 @@ OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
   if (const auto* s = value.as_string()) {
     toml_text << toml::value<std::string>(s->get());
     o.display = s->get();
-  } else if (value.is_array()) {
-    toml_text << *value.as_array();
-  } else if (value.is_table()) {
-    toml_text << *value.as_table();
+  } else if (value.is_array() || value.is_table()) {
+    WriteToml(toml_text, value);
   } else {
     value.visit([&](const auto& v) { toml_text << v; });
   }
@@ -117,9 +177,15 @@ std::string TaskText(const StudyCase& c) {
   if (c.overrides.empty()) return original;
   toml::table root = toml::parse(original);
   for (const OverrideValue& o : c.overrides) SetDottedKey(root, o.key, o.toml);
+  // One "key" = value line per top-level key (tables inline).
   std::ostringstream text;
-  text << root;
-  return text.str() + "\n";
+  for (const auto& [key, value] : root) {
+    WriteToml(text, toml::value<std::string>(std::string(key.str())));
+    text << " = ";
+    WriteToml(text, value);
+    text << "\n";
+  }
+  return text.str();
 }
 
 std::vector<std::string> StringList(const Reader& reader,

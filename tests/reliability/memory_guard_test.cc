@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "studies/study.h"
 #include "tests/support/command_runner.h"
 #include "workbench/common/input_error.h"
 #include "workbench/task/nlp_size_estimate.h"
