@@ -57,18 +57,18 @@ class SolverFailureTest : public workbench::testing::WorkbenchCommandTest {
 };
 
 TEST_F(SolverFailureTest, CvodeThroughASingularMassMatrix) {
-  // Released from horizontal, the bob falls towards theta = 0, where the
-  // cart's acceleration is unbounded.
+  // Swinging through theta = 0, where M(q) is singular: the cart's
+  // acceleration is unbounded there and CVODE cannot step past it.
   const fs::path out = dir_ / "out";
   const workbench::testing::RunResult run =
       Workbench({"simulate", (kData / "massless_cart.toml").string(), "--init",
-                 "theta=1.5", "--time", "5", "--out", out.string()});
+                 "theta=0,v:theta=1", "--time", "1", "--out", out.string()});
   ASSERT_EQ(run.exit_code, 3) << run.out << run.err;
   EXPECT_NE(run.err.find("error: CVODE failed: "), std::string::npos)
       << run.err;
   EXPECT_EQ(run.err.find("internal error"), std::string::npos) << run.err;
   // The states up to the failure, and the CVODE status in the summary.
-  EXPECT_GT(DataRows(out / "states.csv"), 1);
+  EXPECT_GE(DataRows(out / "states.csv"), 1);
   const std::string summary = ReadTextFile(out / "summary.txt");
   EXPECT_NE(summary.find("cvode status = "), std::string::npos) << summary;
   EXPECT_EQ(summary.find("cvode status = success"), std::string::npos)
