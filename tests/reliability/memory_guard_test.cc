@@ -4,8 +4,8 @@
 // loader, solve, refine and study.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -116,17 +116,22 @@ TEST(MemoryGuardTest, LimitFromTheEnvironment) {
 
 class MemoryGuardCommandTest : public workbench::testing::WorkbenchCommandTest {
  protected:
-  // Runs the command, expecting exit 2 within a second with one line on
-  // stderr that names the estimate, and nothing written to `out`.
+  // Runs the command, expecting exit 2 within a second of CPU time and
+  // without allocating (peak resident memory under 500 MB), with one line
+  // on stderr that names the estimate, and nothing written to `out`. CPU
+  // time, not wall time: a loaded machine may keep the process waiting.
   void ExpectRefused(const std::vector<std::string>& args, const fs::path& out,
                      const std::string& key) {
-    const auto start = std::chrono::steady_clock::now();
+    rusage before{}, after{};
+    getrusage(RUSAGE_CHILDREN, &before);
     const workbench::testing::RunResult run = Workbench(args);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
+    getrusage(RUSAGE_CHILDREN, &after);
+    auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+    const double cpu = seconds(after.ru_utime) - seconds(before.ru_utime) +
+                       seconds(after.ru_stime) - seconds(before.ru_stime);
+    EXPECT_LT(cpu, 1.0) << "s of CPU";
+    EXPECT_LT(after.ru_maxrss, 500 * 1024) << "kB, the largest child so far";
     EXPECT_EQ(run.exit_code, 2) << run.err;
-    EXPECT_LT(seconds, 1.0) << "s";
     EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
     EXPECT_NE(run.err.find("key '" + key + "'"), std::string::npos) << run.err;
     EXPECT_NE(run.err.find("expected a mesh whose NLP fits in memory"),
