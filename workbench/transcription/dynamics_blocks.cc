@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <tuple>
 
+#include "workbench/common/time_window.h"
 #include "workbench/contact/contact_constraints.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/transcription/block_terms.h"
@@ -285,7 +286,7 @@ void Transcription::AddDynamics() {
       for (const Perturbation& push : options_.perturbations) {
         if (mb == nullptr) continue;
         const int body = mb->FindBody(push.body);  // checked up front
-        if (t >= push.start && t <= push.end) {
+        if (InTimeWindow(t, push.start, push.end)) {
           f.pushes.push_back({body, push.point, push.force});
         }
       }
@@ -312,7 +313,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const double t = p.fraction * options_.duration;
   for (const Perturbation& push : options_.perturbations) {
     const int b = mb->FindBody(push.body);  // checked up front
-    if (t >= push.start && t <= push.end) {
+    if (InTimeWindow(t, push.start, push.end)) {
       body.pushes.push_back({b, push.point, push.force});
     }
   }
