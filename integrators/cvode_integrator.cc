@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "workbench/common/number_format.h"
+
 namespace workbench::integrators {
 namespace {
 
@@ -62,11 +64,7 @@ using NonlinearSolverPtr =
                     NonlinearSolverDeleter>;
 using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
 
-std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
-}
+std::string FormatNumber(double value) { return FormatSignificant(value, 9); }
 
 // CVODE's name of a return flag, e.g. "CV_TOO_MUCH_WORK" (CVODE allocates
 // the string with malloc).

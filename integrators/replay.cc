@@ -9,11 +9,7 @@
 namespace workbench::integrators {
 
 CvodeOptions ReplayCvodeDefaults() {
-  CvodeOptions options;
-  options.method = CvodeOptions::kBdf;
-  options.rtol = 1e-10;
-  options.atol = 1e-10;
-  return options;
+  return {.method = CvodeOptions::kBdf, .rtol = 1e-10, .atol = 1e-10};
 }
 
 Eigen::VectorXd DivergenceThresholds(const DynamicsModel& model, double meters,
@@ -115,61 +111,76 @@ Eigen::VectorXd PlannedState(const CollocationTrajectory& trajectory,
 
 }  // namespace
 
+void SampleSegmentBySegment(
+    const CollocationTrajectory& trajectory, int start_knot,
+    int samples_per_segment, const CvodeOptions& cvode,
+    const std::function<OdeSystem(int segment)>& segment_ode,
+    DriftSamples* samples,
+    const std::function<void(int segment, size_t first)>& after_segment) {
+  const double t_start = trajectory.knot_times()[start_knot];
+  Eigen::VectorXd x = PlannedState(trajectory, start_knot, t_start);
+  const int nx = static_cast<int>(x.size());
+  samples->status = IntegrationResult::kSuccess;
+  samples->max_drift = Eigen::VectorXd::Zero(nx);
+  samples->max_drift_time = Eigen::VectorXd::Zero(nx);
+  auto record = [&](int segment, double t, const Eigen::VectorXd& sim) {
+    const Eigen::VectorXd plan = PlannedState(trajectory, segment, t);
+    const Eigen::VectorXd drift = (sim - plan).cwiseAbs();
+    samples->times.push_back(t);
+    samples->simulated.push_back(sim);
+    samples->planned.push_back(plan);
+    samples->drift.push_back(drift);
+    for (int i = 0; i < nx; ++i) {
+      if (!(drift[i] <= samples->max_drift[i])) {  // NaN propagates
+        samples->max_drift[i] = drift[i];
+        samples->max_drift_time[i] = t;
+      }
+    }
+  };
+  record(start_knot, t_start, x);
+  for (int s = start_knot; s < trajectory.segment_count(); ++s) {
+    const size_t first = samples->drift.size() - 1;  // the segment's start
+    const IntegrationResult r =
+        Integrate(segment_ode(s), x,
+                  SegmentTimes(trajectory, s, samples_per_segment), cvode);
+    samples->steps += r.steps;
+    for (size_t k = 1; k < r.states.size(); ++k) {
+      record(s, r.times[k], r.states[k]);
+    }
+    if (after_segment) after_segment(s, first);
+    if (!r.ok()) {
+      samples->status = r.status;
+      samples->message = r.message;
+      return;
+    }
+    x = r.states.back();
+  }
+}
+
 ReplayResult ReplayPrescribedForces(const DynamicsModel& model,
                                     const CollocationTrajectory& trajectory,
                                     const ReplayOptions& options) {
   CheckFits(model, trajectory, options);
   const int nx = model.state_size();
-  const int segments = trajectory.segment_count();
   ReplayResult result;
-  result.status = IntegrationResult::kSuccess;
-  result.max_drift = Eigen::VectorXd::Zero(nx);
-  result.max_drift_time = Eigen::VectorXd::Zero(nx);
   result.segment_max_drift = Eigen::MatrixXd::Constant(
-      segments, nx, std::numeric_limits<double>::quiet_NaN());
-  const int start = options.start_knot;
-  Eigen::VectorXd x =
-      PlannedState(trajectory, start, trajectory.knot_times()[start]);
-  auto record = [&](int segment, double t, const Eigen::VectorXd& sim) {
-    const Eigen::VectorXd plan = PlannedState(trajectory, segment, t);
-    const Eigen::VectorXd drift = (sim - plan).cwiseAbs();
-    result.times.push_back(t);
-    result.simulated.push_back(sim);
-    result.planned.push_back(plan);
-    result.drift.push_back(drift);
-    for (int i = 0; i < nx; ++i) {
-      if (!(drift[i] <= result.max_drift[i])) {  // NaN propagates
-        result.max_drift[i] = drift[i];
-        result.max_drift_time[i] = t;
-      }
-    }
-  };
-  record(start, trajectory.knot_times()[start], x);
-  for (int s = start; s < segments; ++s) {
-    const size_t first = result.drift.size() - 1;  // the segment's start
-    const std::vector<double> times =
-        SegmentTimes(trajectory, s, options.samples_per_segment);
-    const IntegrationResult r =
-        Integrate(SegmentOde(model, trajectory, s, options.perturbations), x,
-                  times, options.cvode);
-    result.steps += r.steps;
-    for (size_t k = 1; k < r.states.size(); ++k) {
-      record(s, r.times[k], r.states[k]);
-    }
-    for (int i = 0; i < nx; ++i) {
-      double worst = 0.0;
-      for (size_t k = first; k < result.drift.size(); ++k) {
-        if (!(result.drift[k][i] <= worst)) worst = result.drift[k][i];
-      }
-      result.segment_max_drift(s, i) = worst;
-    }
-    if (!r.ok()) {
-      result.status = r.status;
-      result.message = r.message;
-      break;
-    }
-    x = r.states.back();
-  }
+      trajectory.segment_count(), nx, std::numeric_limits<double>::quiet_NaN());
+  SampleSegmentBySegment(
+      trajectory, options.start_knot, options.samples_per_segment,
+      options.cvode,
+      [&](int s) {
+        return SegmentOde(model, trajectory, s, options.perturbations);
+      },
+      &result,
+      [&](int s, size_t first) {
+        for (int i = 0; i < nx; ++i) {
+          double worst = 0.0;
+          for (size_t k = first; k < result.drift.size(); ++k) {
+            if (!(result.drift[k][i] <= worst)) worst = result.drift[k][i];
+          }
+          result.segment_max_drift(s, i) = worst;
+        }
+      });
   return result;
 }
 

@@ -25,6 +25,7 @@
 // segment: maxima are over those samples.
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -40,6 +41,34 @@ namespace workbench::integrators {
 // CVODE BDF with tolerances far below the drifts of interest (1e-6 and
 // more): rtol 1e-10, atol 1e-10 in each state's unit.
 CvodeOptions ReplayCvodeDefaults();
+
+// A simulation sampled against the plan: the samples reached, times (s),
+// simulated and planned states and the drift |sim - plan| per state row (in
+// the row's unit), with the largest drift per row and when it was reached.
+struct DriftSamples {
+  IntegrationResult::Status status = IntegrationResult::kOther;
+  std::string message;  // empty on success, else CVODE's message
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> simulated, planned, drift;
+  Eigen::VectorXd max_drift;       // over the samples, per row
+  Eigen::VectorXd max_drift_time;  // s
+  long steps = 0;
+  bool ok() const { return status == IntegrationResult::kSuccess; }
+};
+
+// Integrates the plan's segments one after the other from its state at knot
+// `start_knot`, segment s by `segment_ode(s)` with CVODE started afresh at
+// every knot, into *samples: the state at the knot, then
+// `samples_per_segment` uniform samples per segment. After each segment,
+// `after_segment(s, first)` (when given) sees samples from index `first`
+// (the segment's start) on. The first failure ends it, its status and
+// message in *samples.
+void SampleSegmentBySegment(
+    const CollocationTrajectory& trajectory, int start_knot,
+    int samples_per_segment, const CvodeOptions& cvode,
+    const std::function<OdeSystem(int segment)>& segment_ode,
+    DriftSamples* samples,
+    const std::function<void(int segment, size_t first)>& after_segment = {});
 
 struct ReplayOptions {
   CvodeOptions cvode = ReplayCvodeDefaults();
@@ -70,20 +99,10 @@ ThresholdCrossing FirstCrossing(const std::vector<double>& times,
                                 const std::vector<Eigen::VectorXd>& drift,
                                 const Eigen::VectorXd& thresholds);
 
-struct ReplayResult {
-  IntegrationResult::Status status = IntegrationResult::kOther;
-  std::string message;  // empty on success, else CVODE's message
-  // Samples reached: times (s), simulated and planned states, and the drift
-  // |sim - plan| per state row (in the row's unit).
-  std::vector<double> times;
-  std::vector<Eigen::VectorXd> simulated, planned, drift;
-  Eigen::VectorXd max_drift;       // over the samples, per row
-  Eigen::VectorXd max_drift_time;  // s
+struct ReplayResult : DriftSamples {
   // Max drift over the samples of each segment (segments x rows; NaN for
   // segments not reached).
   Eigen::MatrixXd segment_max_drift;
-  long steps = 0;
-  bool ok() const { return status == IntegrationResult::kSuccess; }
 };
 
 // The whole horizon from the plan's initial state (or from knot

@@ -8,11 +8,7 @@
 namespace workbench::integrators {
 
 CvodeOptions RolloutCvodeDefaults() {
-  CvodeOptions options;
-  options.method = CvodeOptions::kBdf;
-  options.rtol = 1e-8;
-  options.atol = 1e-9;
-  return options;
+  return {.method = CvodeOptions::kBdf, .rtol = 1e-8, .atol = 1e-9};
 }
 
 namespace {
@@ -62,51 +58,12 @@ RolloutResult RolloutOnCompliantGround(const DynamicsModel& model,
   if (options.samples_per_segment < 1) {
     throw std::invalid_argument("rollout: samples_per_segment must be >= 1");
   }
-  const int nx = model.state_size();
+  RolloutResult result;
+  SampleSegmentBySegment(
+      trajectory, 0, options.samples_per_segment, options.cvode,
+      [&](int s) { return SegmentOde(*mb, trajectory, s, options); }, &result);
   const Eigen::VectorXd thresholds = DivergenceThresholds(
       model, options.position_threshold, options.angle_threshold);
-  RolloutResult result;
-  result.status = IntegrationResult::kSuccess;
-  result.max_drift = Eigen::VectorXd::Zero(nx);
-  result.max_drift_time = Eigen::VectorXd::Zero(nx);
-  auto record = [&](int segment, double t, const Eigen::VectorXd& sim) {
-    const Eigen::VectorXd plan = trajectory.EvaluateOnSegment(segment, t).x;
-    const Eigen::VectorXd drift = (sim - plan).cwiseAbs();
-    result.times.push_back(t);
-    result.simulated.push_back(sim);
-    result.planned.push_back(plan);
-    result.drift.push_back(drift);
-    for (int i = 0; i < nx; ++i) {
-      if (!(drift[i] <= result.max_drift[i])) {
-        result.max_drift[i] = drift[i];
-        result.max_drift_time[i] = t;
-      }
-    }
-  };
-  Eigen::VectorXd x =
-      trajectory.EvaluateOnSegment(0, trajectory.start_time()).x;
-  record(0, trajectory.start_time(), x);
-  const int samples = options.samples_per_segment;
-  for (int s = 0; s < trajectory.segment_count(); ++s) {
-    const double t0 = trajectory.knot_times()[s];
-    const double t1 = trajectory.knot_times()[s + 1];
-    std::vector<double> times;
-    for (int k = 0; k <= samples; ++k) {
-      times.push_back(k == samples ? t1 : t0 + (t1 - t0) * k / samples);
-    }
-    const IntegrationResult r = Integrate(
-        SegmentOde(*mb, trajectory, s, options), x, times, options.cvode);
-    result.steps += r.steps;
-    for (size_t k = 1; k < r.states.size(); ++k) {
-      record(s, r.times[k], r.states[k]);
-    }
-    if (!r.ok()) {
-      result.status = r.status;
-      result.message = r.message;
-      break;
-    }
-    x = r.states.back();
-  }
   result.divergence = FirstCrossing(result.times, result.drift, thresholds);
   return result;
 }

@@ -49,16 +49,8 @@ struct RolloutOptions {
   std::vector<Perturbation> perturbations;            // the task's pushes
 };
 
-struct RolloutResult {
-  IntegrationResult::Status status = IntegrationResult::kOther;
-  std::string message;        // empty on success, else CVODE's message
-  std::vector<double> times;  // s, samples reached
-  std::vector<Eigen::VectorXd> simulated, planned, drift;
-  Eigen::VectorXd max_drift;       // per state row, over the samples
-  Eigen::VectorXd max_drift_time;  // s
-  ThresholdCrossing divergence;    // first crossing of the thresholds
-  long steps = 0;
-  bool ok() const { return status == IntegrationResult::kSuccess; }
+struct RolloutResult : DriftSamples {
+  ThresholdCrossing divergence;  // first crossing of the thresholds
 };
 
 // Throws std::invalid_argument when the model is not a multibody tree, the

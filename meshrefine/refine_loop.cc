@@ -13,6 +13,7 @@
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
 #include "workbench/common/name_table.h"
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/replay.h"
 #include "workbench/task/result_folder.h"
 
@@ -26,11 +27,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-std::string Scientific(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3g", value);
-  return buffer;
-}
+std::string Scientific(double value) { return FormatSignificant(value, 3); }
 
 // The pass record of a solve, before any measurement.
 RefinePass RecordSolve(int pass, const std::string& strategy,

@@ -46,7 +46,7 @@
 namespace workbench::meshrefine {
 
 struct RefineOptions {
-  std::string strategy = "hp";  // RefinementStrategyNames()
+  std::string strategy = "hp";  // RefinementStrategyNames() (task.h)
   StrategySettings settings;    // tol, caps, merge
   int max_passes = 8;           // >= 1, the first solve included
   int max_knots = 2000;         // >= 2

@@ -78,7 +78,6 @@
 #include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
-#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/task/solve.h"
 
 namespace workbench::meshrefine {
@@ -139,7 +138,8 @@ class RefinementStrategy {
                                 const StrategySettings& settings) const = 0;
 };
 
-// The strategies by name (uniform, h, hp); nullptr when unknown.
+// The strategies by name, one per RefinementStrategyNames() (task.h);
+// nullptr when unknown.
 std::shared_ptr<const RefinementStrategy> FindRefinementStrategy(
     const std::string& name);
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "workbench/common/name_table.h"
+#include "workbench/common/number_format.h"
 
 namespace workbench::plots {
 namespace {
@@ -45,9 +46,7 @@ std::string Quote(const std::string& text) {
 
 std::string Number(double value) {
   if (!std::isfinite(value)) return "NaN";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
+  return FormatSignificant(value, 9);
 }
 
 // Characters of UTF-8 text (continuation bytes not counted).

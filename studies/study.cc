@@ -13,8 +13,8 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
-#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -53,15 +53,6 @@ std::string UnitToken(const std::string& unit) {
 }
 
 std::string RefineName(const std::string& r) { return r.empty() ? "none" : r; }
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty()) lines.push_back(line);
-  }
-  return lines;
-}
 
 }  // namespace
 
@@ -366,20 +357,18 @@ RunSummary RunStudy(const StudySpec& spec, const RunOptions& options) {
 
   // study.csv: every finished case of the shard, in grid order.
   std::string table = header;
-  const std::vector<std::string> columns = StudyHeader(spec);
-  const size_t converged_column =
-      std::find(columns.begin(), columns.end(), "converged") - columns.begin();
   for (const StudyCase& c : cases) {
-    const std::vector<std::string> lines =
-        SplitLines(ReadFileOrEmpty(cases_dir / c.id / "case.csv"));
-    if (lines.size() != 2 || lines[0] + "\n" != header) {
-      throw std::runtime_error((cases_dir / c.id / "case.csv").string() +
+    const fs::path case_file = cases_dir / c.id / "case.csv";
+    const std::string text = ReadFileOrEmpty(case_file);
+    const std::optional<CsvTable> row =
+        text.empty() ? std::nullopt
+                     : std::optional(CsvTable::Parse(text, case_file.string()));
+    if (!row || row->rows() != 1 || row->header_record() + "\n" != header) {
+      throw std::runtime_error(case_file.string() +
                                ": not a row of this study");
     }
-    table += lines[1] + "\n";
-    const std::vector<std::string> cells =
-        SplitCsvRecord(lines[1], (cases_dir / c.id / "case.csv").string(), 2);
-    if (cells.at(converged_column) != "true") ++summary.failed;
+    table += row->record(0) + "\n";
+    if (row->Text("converged").front() != "true") ++summary.failed;
   }
   WriteFileAtomically(options.out / "study.csv", table);
   return summary;
@@ -510,9 +499,8 @@ int MergeStudies(const std::vector<fs::path>& directories,
                       "a study folder written by workbench study");
     }
     const CsvTable table = CsvTable::Read(file);
-    const std::vector<std::string> lines = SplitLines(ReadFileOrEmpty(file));
-    if (header.empty()) header = lines[0];
-    if (lines[0] != header) {
+    if (header.empty()) header = table.header_record();
+    if (table.header_record() != header) {
       ThrowInputError(
           file.string(), 1, "header",
           "the header of " + (directories.front() / "study.csv").string());
@@ -522,11 +510,11 @@ int MergeStudies(const std::vector<fs::path>& directories,
     for (size_t r = 0; r < case_ids.size(); ++r) {
       if (!ids.insert(case_ids[r]).second) {
         ThrowInputError(
-            file.string(), static_cast<int>(r) + 2, "case",
+            file.string(), table.line(static_cast<int>(r)), "case",
             "each case in one folder only, '" + case_ids[r] + "' twice");
       }
-      rows.push_back(
-          {static_cast<long>(index[r]), lines[r + 1], case_ids[r], &dir});
+      rows.push_back({static_cast<long>(index[r]),
+                      table.record(static_cast<int>(r)), case_ids[r], &dir});
     }
   }
   // Every case folder is checked before anything is written: a source that

@@ -15,7 +15,6 @@
 #include "workbench/common/input_error.h"
 #include "workbench/common/toml_reader.h"
 #include "workbench/contact/contact_strategy.h"
-#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/studies/study.h"
 #include "workbench/task/task.h"
 
@@ -181,7 +180,7 @@ GridAxes ReadGridAxes(const Reader& reader, const toml::table& root,
     }
   }
   axes.refines = StringList(reader, root, "refine", {"none"});
-  std::vector<std::string> refines = meshrefine::RefinementStrategyNames();
+  std::vector<std::string> refines = RefinementStrategyNames();
   const std::string expected_refine = "none or " + Join(refines);
   refines.push_back("none");
   CheckNames(reader, root, "refine", axes.refines, refines, expected_refine);

@@ -101,4 +101,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME results_page_test
            COMMAND ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/tests/scripts/results_page_test.py)
+  # Source sizes: no file over 800 lines, no function outside tests/ over 120.
+  add_test(NAME code_size_test
+           COMMAND ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/scripts/code_size.py
+                   ${PROJECT_SOURCE_DIR})
 endif()

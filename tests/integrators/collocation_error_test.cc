@@ -25,7 +25,9 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/exact_trajectory.h"
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/quadrature.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/task/solve.h"
@@ -34,12 +36,10 @@
 namespace workbench::integrators {
 namespace {
 
+using testing::ExactBlockMove;
+
 // Scientific notation for recorded values.
-std::string Sci(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
-  return buffer;
-}
+std::string Sci(double value) { return FormatScientific(value, 3); }
 
 // --- Quadrature -----------------------------------------------------------
 
@@ -128,60 +128,18 @@ double P(double t) { return 3 * t * t - 2 * t * t * t; }
 double V(double t) { return 6 * t - 6 * t * t; }
 double A(double t) { return 6 - 12 * t; }
 
-// The exact solution at every point of `knots` - 1 uniform segments of
-// `scheme_name` on [0, 1].
-CollocationTrajectory ExactBlockMove(const std::string& scheme_name, int knots,
-                                     int degree = 1) {
-  auto scheme = FindScheme(scheme_name);
-  std::vector<double> knot_times;
-  std::vector<int> degrees;
-  std::vector<std::vector<int>> segment_points;
-  std::vector<TrajectoryPoint> points;
-  auto add = [&](double t, bool knot) {
-    TrajectoryPoint p;
-    p.time = t;
-    p.is_knot = knot;
-    p.collocated = true;
-    p.x = Eigen::Vector2d(P(t), V(t));
-    p.xdot = Eigen::Vector2d(V(t), A(t));
-    p.u = Eigen::VectorXd::Constant(1, A(t));
-    p.lambda = Eigen::VectorXd(0);
-    p.gamma = Eigen::VectorXd(0);
-    points.push_back(p);
-    return static_cast<int>(points.size()) - 1;
-  };
-  const double h = 1.0 / (knots - 1);
-  int previous = add(0.0, true);
-  for (int s = 0; s + 1 < knots; ++s) {
-    const double t0 = s * h;
-    std::vector<int> ids = {previous};
-    const std::vector<CollocationPoint> pts = scheme->Points(degree);
-    for (size_t i = 1; i + 1 < pts.size(); ++i) {
-      ids.push_back(add(t0 + pts[i].tau * h, false));
-    }
-    previous = add(s + 2 == knots ? 1.0 : t0 + h, true);
-    ids.push_back(previous);
-    segment_points.push_back(ids);
-    knot_times.push_back(t0);
-    degrees.push_back(degree);
-  }
-  knot_times.push_back(1.0);
-  return CollocationTrajectory(scheme, knot_times, degrees, segment_points,
-                               points, 1);
-}
-
 TEST(CollocationErrorTest, VanishesWhereTheInterpolantIsExact) {
   const auto model = MakeDoubleIntegrator();
   for (const std::string scheme :
        {"hermite_simpson", "hermite_simpson_compressed", "hermite_simpson_2nd",
         "trapezoidal_2nd"}) {
-    const CollocationTrajectory traj = ExactBlockMove(scheme, 11);
+    const CollocationTrajectory traj = ExactBlockMove(scheme, 10);
     for (const SegmentError& e : ComputeCollocationErrors(*model, traj)) {
       EXPECT_LE(e.eta.maxCoeff(), 1e-15) << scheme << " segment " << e.segment;
       EXPECT_LE(e.max_residual.maxCoeff(), 1e-13) << scheme;
     }
   }
-  const CollocationTrajectory radau = ExactBlockMove("radau", 6, 3);
+  const CollocationTrajectory radau = ExactBlockMove("radau", 5, 3);
   for (const SegmentError& e : ComputeCollocationErrors(*model, radau)) {
     EXPECT_LE(e.eta.maxCoeff(), 1e-14) << "radau 3, segment " << e.segment;
   }
@@ -197,7 +155,7 @@ TEST(CollocationErrorTest, TrapezoidClosedForm) {
   const auto model = MakeDoubleIntegrator();
   for (int knots : {6, 11, 21}) {
     const double h = 1.0 / (knots - 1);
-    const CollocationTrajectory traj = ExactBlockMove("trapezoidal", knots);
+    const CollocationTrajectory traj = ExactBlockMove("trapezoidal", knots - 1);
     const std::vector<SegmentError> errors =
         ComputeCollocationErrors(*model, traj);
     ASSERT_EQ(static_cast<int>(errors.size()), knots - 1);
@@ -233,7 +191,8 @@ TEST(CollocationErrorTest, BackwardEulerClosedForm) {
   const auto model = MakeDoubleIntegrator();
   const int knots = 11;
   const double h = 0.1;
-  const CollocationTrajectory traj = ExactBlockMove("backward_euler", knots);
+  const CollocationTrajectory traj =
+      ExactBlockMove("backward_euler", knots - 1);
   const std::vector<SegmentError> errors =
       ComputeCollocationErrors(*model, traj);
   for (const SegmentError& e : errors) {

@@ -51,6 +51,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/integrators/replay.h"
 #include "workbench/task/solve.h"
@@ -60,11 +61,7 @@ namespace workbench::integrators {
 namespace {
 
 // Scientific notation for recorded values.
-std::string Sci(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
-  return buffer;
-}
+std::string Sci(double value) { return FormatScientific(value, 3); }
 
 struct OrderCase {
   std::string task;

@@ -29,9 +29,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/exact_trajectory.h"
 #include "tests/support/finite_difference.h"
 #include "tests/support/test_models.h"
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/integrators/rollout.h"
 #include "workbench/model/double_integrator.h"
@@ -40,70 +42,11 @@
 namespace workbench::integrators {
 namespace {
 
+using testing::ExactBlockMove;
+using testing::ExactTrajectory;
+
 // Scientific notation for recorded values.
-std::string Sci(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
-  return buffer;
-}
-
-// An exact solution sampled at every point of `segments` uniform segments of
-// `scheme_name` on [0, duration]: state(t) = (q, v), accel(t) = a, control
-// u(t).
-template <typename State, typename Accel, typename Control>
-CollocationTrajectory ExactTrajectory(const std::string& scheme_name,
-                                      int segments, double duration,
-                                      int position_size, int contacts,
-                                      State state, Accel accel, Control control,
-                                      Eigen::VectorXd lambda = {}) {
-  auto scheme = FindScheme(scheme_name);
-  std::vector<double> knot_times;
-  std::vector<int> degrees;
-  std::vector<std::vector<int>> segment_points;
-  std::vector<TrajectoryPoint> points;
-  auto add = [&](double t, bool knot) {
-    TrajectoryPoint p;
-    p.time = t;
-    p.is_knot = knot;
-    p.collocated = true;
-    p.x = state(t);
-    p.xdot.resize(p.x.size());
-    p.xdot << p.x.tail(position_size), accel(t);
-    p.u = control(t);
-    p.lambda = lambda.size() > 0 ? lambda : Eigen::VectorXd::Zero(2 * contacts);
-    p.gamma = Eigen::VectorXd::Zero(contacts);
-    points.push_back(p);
-    return static_cast<int>(points.size()) - 1;
-  };
-  const double h = duration / segments;
-  int previous = add(0.0, true);
-  for (int s = 0; s < segments; ++s) {
-    const double t0 = s * h;
-    std::vector<int> ids = {previous};
-    const std::vector<CollocationPoint> pts = scheme->Points(1);
-    for (size_t i = 1; i + 1 < pts.size(); ++i) {
-      ids.push_back(add(t0 + pts[i].tau * h, false));
-    }
-    previous = add(s + 1 == segments ? duration : t0 + h, true);
-    ids.push_back(previous);
-    segment_points.push_back(ids);
-    knot_times.push_back(t0);
-    degrees.push_back(1);
-  }
-  knot_times.push_back(duration);
-  return CollocationTrajectory(scheme, knot_times, degrees, segment_points,
-                               points, position_size);
-}
-
-CollocationTrajectory ExactBlockMove(const std::string& scheme, int segments) {
-  return ExactTrajectory(
-      scheme, segments, 1.0, 1, 0,
-      [](double t) {
-        return Eigen::Vector2d(3 * t * t - 2 * t * t * t, 6 * t - 6 * t * t);
-      },
-      [](double t) { return Eigen::VectorXd::Constant(1, 6 - 12 * t); },
-      [](double t) { return Eigen::VectorXd::Constant(1, 6 - 12 * t); });
-}
+std::string Sci(double value) { return FormatScientific(value, 3); }
 
 ReplayOptions WithTolerance(double tolerance) {
   ReplayOptions options;

@@ -14,6 +14,7 @@
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
 #include "tests/support/test_models.h"
+#include "workbench/common/number_format.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/model/multibody_algorithms_impl.h"
@@ -33,9 +34,7 @@ constexpr int kSamples = 25;
 
 // A measured figure for the test report, in scientific notation.
 std::string Sci(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
-  return buffer;
+  return FormatScientific(value, 3);
 }  // random states per model and property
 
 // Floating base, a prismatic slider, a revolute link, a welded tip body and

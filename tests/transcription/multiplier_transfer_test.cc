@@ -192,11 +192,12 @@ TEST(MultiplierTracksCsvTest, RejectsMalformedFiles) {
   const std::string header = "key,fraction [t/T],component,value [NLP units]\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"key,t,component,value\n", "m.csv:1: key 'header'"},
-      {header + "u,0.5,0,nan\n", "m.csv:2: key 'value [NLP units]'"},
-      {header + "u,1.5,0,1\n", "m.csv:2: key 'fraction [t/T]'"},
+      {header + "u,0.5,0,nan\n", "m.csv:2: key 'value'"},
+      {header + "u,1.5,0,1\n", "m.csv:2: key 'fraction'"},
       {header + "u,0.5,1,1\n", "m.csv:2: key 'component'"},
       {header + "u,0.5,0,1\nu,0.5,0,2\nu,0.5,1,3\n", "m.csv:4: key 'u'"},
-      {header + "u,0.5,0\n", "m.csv:2: key 'row'"},
+      {header + "u,0.5,0\n", "m.csv:2: expected 4 fields"},
+      {header + ",0.5,0,1\n", "m.csv:2: key 'key'"},
   };
   for (const auto& [text, expected] : cases) {
     try {

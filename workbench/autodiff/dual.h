@@ -170,23 +170,23 @@ bool isnan(const Dual<T, N>& x) {
   return isnan(x.a);
 }
 
-}  // namespace workbench
-
-namespace Eigen {
-template <typename T, int N>
-struct NumTraits<workbench::Dual<T, N>> {
-  using Real = workbench::Dual<T, N>;
-  using NonInteger = workbench::Dual<T, N>;
-  using Nested = workbench::Dual<T, N>;
-  using Literal = workbench::Dual<T, N>;
+// Eigen::NumTraits of a scalar that carries derivatives on a double value
+// (Dual, TapedDual): real, signed, to be initialized, with double's limits;
+// the read, add and multiply costs (Eigen's units) are the scalar's own.
+template <typename Scalar, int kReadCost, int kAddCost, int kMulCost>
+struct DerivativeScalarNumTraits {
+  using Real = Scalar;
+  using NonInteger = Scalar;
+  using Nested = Scalar;
+  using Literal = Scalar;
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
-    ReadCost = (N + 1) * NumTraits<T>::ReadCost,
-    AddCost = (N + 1) * NumTraits<T>::AddCost,
-    MulCost = (2 * N + 1) * NumTraits<T>::MulCost,
+    ReadCost = kReadCost,
+    AddCost = kAddCost,
+    MulCost = kMulCost,
   };
   static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
   static Real dummy_precision() { return Real(1e-12); }
@@ -200,6 +200,16 @@ struct NumTraits<workbench::Dual<T, N>> {
   }
   static int digits10() { return std::numeric_limits<double>::digits10; }
 };
+
+}  // namespace workbench
+
+namespace Eigen {
+template <typename T, int N>
+struct NumTraits<workbench::Dual<T, N>>
+    : workbench::DerivativeScalarNumTraits<
+          workbench::Dual<T, N>, (N + 1) * NumTraits<T>::ReadCost,
+          (N + 1) * NumTraits<T>::AddCost,
+          (2 * N + 1) * NumTraits<T>::MulCost> {};
 }  // namespace Eigen
 
 #endif  // WORKBENCH_AUTODIFF_DUAL_H_

@@ -255,32 +255,9 @@ double ToDouble(const TapedDual<N>& x) {
 
 namespace Eigen {
 template <int N>
-struct NumTraits<workbench::TapedDual<N>> {
-  using Real = workbench::TapedDual<N>;
-  using NonInteger = workbench::TapedDual<N>;
-  using Nested = workbench::TapedDual<N>;
-  using Literal = workbench::TapedDual<N>;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 2 * (N + 1),
-    AddCost = 4 * (N + 1),
-    MulCost = 8 * (N + 1),
-  };
-  static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
-  static Real dummy_precision() { return Real(1e-12); }
-  static Real highest() { return Real(std::numeric_limits<double>::max()); }
-  static Real lowest() { return Real(-std::numeric_limits<double>::max()); }
-  static Real infinity() {
-    return Real(std::numeric_limits<double>::infinity());
-  }
-  static Real quiet_NaN() {
-    return Real(std::numeric_limits<double>::quiet_NaN());
-  }
-  static int digits10() { return std::numeric_limits<double>::digits10; }
-};
+struct NumTraits<workbench::TapedDual<N>>
+    : workbench::DerivativeScalarNumTraits<workbench::TapedDual<N>, 2 * (N + 1),
+                                           4 * (N + 1), 8 * (N + 1)> {};
 }  // namespace Eigen
 
 #endif  // WORKBENCH_AUTODIFF_TAPED_DUAL_H_

@@ -48,6 +48,19 @@ void PrintHelp(const std::string& text,
   std::cout << text << visible;
 }
 
+bool ParseTaskCommandLine(const std::string& program,
+                          const std::vector<std::string>& args,
+                          const po::options_description& visible,
+                          const std::string& synopsis,
+                          const std::string& description,
+                          std::string* task_name, po::variables_map* vm) {
+  *vm = ParseCommandLine(program, args, visible, "task", po::value(task_name),
+                         "");
+  if (vm->count("help") == 0) return true;
+  PrintHelp("usage: " + program + " " + synopsis + "\n" + description, visible);
+  return false;
+}
+
 namespace {
 
 // Splits a comma-separated option value into finite numbers, each accepted

@@ -29,6 +29,16 @@ boost::program_options::variables_map ParseCommandLine(
 void PrintHelp(const std::string& text,
                const boost::program_options::options_description& visible);
 
+// The command line of a subcommand on a TASK argument (solve, refine): the
+// `visible` options and TASK into *task_name, as ParseCommandLine. False
+// after printing the help ("usage: PROGRAM SYNOPSIS", `description`, the
+// options) for --help.
+bool ParseTaskCommandLine(
+    const std::string& program, const std::vector<std::string>& args,
+    const boost::program_options::options_description& visible,
+    const std::string& synopsis, const std::string& description,
+    std::string* task_name, boost::program_options::variables_map* vm);
+
 // "4,49" -> {4, 49}: a --knots value, each count >= 2. Throws InputError
 // naming `program` and --knots otherwise.
 std::vector<int> ParseKnots(const std::string& program,

@@ -84,12 +84,12 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
   options.add_options()("help,h", "show this help")(
       "tol", po::value(&f->tol),
       "tolerance on the max relative eta (default: the task's [refine] tol, "
-      "else 1e-3)")("strategy", po::value(&f->strategy),
-                    ("refinement strategy: " +
-                     JoinNames(meshrefine::RefinementStrategyNames()))
-                        .c_str())("max-passes", po::value(&f->max_passes),
-                                  "solves, the first one included")(
-      "max-knots", po::value(&f->max_knots), "largest mesh a pass may have")(
+      "else 1e-3)")(
+      "strategy", po::value(&f->strategy),
+      ("refinement strategy: " + JoinNames(RefinementStrategyNames())).c_str())(
+      "max-passes", po::value(&f->max_passes),
+      "solves, the first one included")("max-knots", po::value(&f->max_knots),
+                                        "largest mesh a pass may have")(
       "max-degree", po::value(&f->max_degree), "Radau degree limit (hp), 1..9")(
       "max-time", po::value(&f->max_time), "wall-time budget in s (0 = none)")(
       "reentry", po::value(&f->reentry),
@@ -151,17 +151,16 @@ int RunRefine(const std::string& program,
   RefineFlags f;
   const po::options_description options = RefineFlagDescription(&f);
   std::string task_name;
-  const po::variables_map vm = ParseCommandLine(program, args, options, "task",
-                                                po::value(&task_name), "");
-  if (vm.count("help")) {
-    PrintHelp("usage: " + program +
-                  " TASK [--tol T] [--strategy S] [--max-passes N] "
-                  "[--from DIR | --warm-start DIR] [options]\n"
-                  "Refines the mesh of a task file (or shipped task name) "
-                  "until the max relative eta is <= T; writes the last "
-                  "converged pass's trajectory.csv, dense.csv, summary.json "
-                  "and refinement.csv (one row per pass).\n",
-              options);
+  po::variables_map vm;
+  if (!ParseTaskCommandLine(
+          program, args, options,
+          "TASK [--tol T] [--strategy S] [--max-passes N] "
+          "[--from DIR | --warm-start DIR] [options]",
+          "Refines the mesh of a task file (or shipped task name) until the "
+          "max relative eta is <= T; writes the last converged pass's "
+          "trajectory.csv, dense.csv, summary.json and refinement.csv (one "
+          "row per pass).\n",
+          &task_name, &vm)) {
     return kExitOk;
   }
   TaskSpec task =

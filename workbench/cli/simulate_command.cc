@@ -21,6 +21,7 @@
 #include "workbench/cli/commands.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/cvode_integrator.h"
 #include "workbench/integrators/multibody_ode.h"
 #include "workbench/integrators/trajectory_csv.h"
@@ -39,11 +40,7 @@ using integrators::IntegrationResult;
 // At most this many output samples (a bound on memory and file size).
 constexpr double kMaxSamples = 1e7;
 
-std::string Number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
+std::string Number(double value) { return FormatSignificant(value, 10); }
 
 std::string Join(const std::vector<std::string>& items) {
   std::string joined;

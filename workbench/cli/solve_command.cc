@@ -47,14 +47,12 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "mesh); runs only the last homotopy value, all of them if that fails")(
       "out", po::value(&out), "result directory (default results/<task>)");
   std::string task_name;
-  const po::variables_map vm = ParseCommandLine(program, args, options, "task",
-                                                po::value(&task_name), "");
-  if (vm.count("help")) {
-    PrintHelp("usage: " + program +
-                  " TASK [options]\n"
-                  "Solves a task file (or shipped task name) and writes "
-                  "trajectory.csv, dense.csv and summary.json.\n",
-              options);
+  po::variables_map vm;
+  if (!ParseTaskCommandLine(program, args, options, "TASK [options]",
+                            "Solves a task file (or shipped task name) and "
+                            "writes trajectory.csv, dense.csv and "
+                            "summary.json.\n",
+                            &task_name, &vm)) {
     return kExitOk;
   }
   TaskSpec task =

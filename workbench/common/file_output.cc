@@ -7,15 +7,14 @@
 #include <stdexcept>
 
 #include "workbench/common/input_error.h"
+#include "workbench/common/number_format.h"
 
 namespace workbench {
 
 std::string FormatCsvNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
+  return FormatSignificant(value, 17);
 }
 
 std::string CsvLine(const std::vector<std::string>& fields) {

@@ -205,14 +205,11 @@ std::string Reader::RequireString(const toml::table& table,
                                   std::string_view key,
                                   const std::string& prefix, int table_line,
                                   const std::string& what) const {
-  const toml::node* node = table.get(key);
-  if (node == nullptr) {
-    Fail(table_line, Path(prefix, key),
-         "missing required key, expected a string (" + what + ")");
-  }
-  std::string value = String(*node, Path(prefix, key), what);
+  const toml::node& node =
+      Require(table, key, prefix, table_line, "a string (" + what + ")");
+  std::string value = String(node, Path(prefix, key), what);
   if (value.empty()) {
-    Fail(LineOf(*node), Path(prefix, key),
+    Fail(LineOf(node), Path(prefix, key),
          "expected a non-empty string (" + what + ")");
   }
   return value;

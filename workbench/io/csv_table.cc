@@ -107,6 +107,7 @@ CsvTable CsvTable::Parse(std::string_view text, const std::string& source) {
         }
         table.columns_.push_back(std::move(column));
       }
+      table.header_record_ = std::string(record);
       header_read = true;
       continue;
     }
@@ -118,6 +119,7 @@ CsvTable CsvTable::Parse(std::string_view text, const std::string& source) {
     }
     table.cells_.push_back(std::move(fields));
     table.lines_.push_back(line);
+    table.records_.emplace_back(record);
   }
   if (!header_read) {
     ThrowInputError(source, 0, "", "expected a CSV header line, got no text");

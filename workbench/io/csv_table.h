@@ -40,6 +40,10 @@ class CsvTable {
   int rows() const { return static_cast<int>(cells_.size()); }
   // The file line (1-based) row `row` stands on, for error messages.
   int line(int row) const { return lines_[row]; }
+  // The header line and row `row`'s line as they stand in the file (without
+  // the line end), for copying rows from one table into another verbatim.
+  const std::string& header_record() const { return header_record_; }
+  const std::string& record(int row) const { return records_[row]; }
   // Column names (without units) in file order.
   const std::vector<ColumnName>& columns() const { return columns_; }
   bool Has(const std::string& name) const;
@@ -68,6 +72,8 @@ class CsvTable {
   std::vector<ColumnName> columns_;
   std::vector<std::vector<std::string>> cells_;  // [row][column]
   std::vector<int> lines_;                       // file line of each row
+  std::string header_record_;
+  std::vector<std::string> records_;  // [row], the row's text
   mutable std::map<std::string, std::vector<double>> numbers_;
 };
 

@@ -34,14 +34,25 @@ int ChunkCount(int n) { return (n + kJetChunk - 1) / kJetChunk; }
 // they have grown to the largest block).
 struct Scratch {
   std::vector<double> z, weights, values;
-  std::vector<Jet1> z_jet1, c_jet1;
-  std::vector<Jet2> z_jet2, c_jet2;
-  std::vector<TapedJet2> z_taped, c_taped;
   Eigen::MatrixXd dense;
 };
 Scratch& LocalScratch() {
   thread_local Scratch scratch;
   return scratch;
+}
+
+// The same per scalar type of a derivative pass: inputs z and outputs c of
+// one block evaluation, resized to n and m.
+template <typename Scalar>
+struct PassBuffers {
+  std::vector<Scalar> z, c;
+};
+template <typename Scalar>
+PassBuffers<Scalar>& LocalPassBuffers(int n, int m) {
+  thread_local PassBuffers<Scalar> buffers;
+  buffers.z.resize(n);
+  buffers.c.resize(m);
+  return buffers;
 }
 
 void GatherInto(const double* x, const std::vector<int>& variables,
@@ -56,11 +67,7 @@ void JacobianInto(const NlpFunction& function, const double* z,
                   Eigen::MatrixXd* jacobian, double* value) {
   const int n = function.input_size();
   const int m = function.output_size();
-  Scratch& scratch = LocalScratch();
-  std::vector<Jet1>& zj = scratch.z_jet1;
-  std::vector<Jet1>& cj = scratch.c_jet1;
-  zj.resize(n);
-  cj.resize(m);
+  auto& [zj, cj] = LocalPassBuffers<Jet1>(n, m);
   if (jacobian->rows() < m || jacobian->cols() < n) {
     jacobian->resize(std::max<Eigen::Index>(m, jacobian->rows()),
                      std::max<Eigen::Index>(n, jacobian->cols()));
@@ -94,26 +101,42 @@ Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
 
 namespace {
 
+// What both Hessian passes below take: the Hessian of sum_r w_r c_r(z) of
+// `function` (n inputs, m outputs; `separable`: diagonal), its inputs in
+// `ordered` with the nonlinear ones, `nonlinear_count` of them, first.
+struct WeightedHessianInputs {
+  WeightedHessianInputs(const NlpFunction& f, const double* z_in,
+                        const double* w, const std::vector<int>& order,
+                        int nonlinear)
+      : function(f),
+        z(z_in),
+        weights(w),
+        ordered(order),
+        nonlinear_count(nonlinear),
+        n(f.input_size()),
+        m(f.output_size()),
+        separable(f.IsSeparable()) {}
+  const NlpFunction& function;
+  const double* z;
+  const double* weights;
+  const std::vector<int>& ordered;
+  int nonlinear_count;
+  int n, m;
+  bool separable;
+};
+
 // Hessian of sum_r w_r c_r(z) by Jet2 chunk pairs (forward over forward):
 // outer directions over the nonlinear inputs (ordered[0, nonlinear_count)),
 // inner directions over all inputs (`ordered`). Writes H(i, j) and H(j, i)
 // for every pair with a nonlinear input into `dense` (n x n, entries
 // elsewhere untouched).
-void WeightedHessianForwardOverForward(const NlpFunction& function,
-                                       const double* z, const double* weights,
-                                       const std::vector<int>& ordered,
-                                       int nonlinear_count,
+void WeightedHessianForwardOverForward(const WeightedHessianInputs& in,
                                        Eigen::MatrixXd* dense) {
-  const int n = function.input_size();
-  const int m = function.output_size();
+  const auto& [function, z, weights, ordered, nonlinear_count, n, m,
+               separable] = in;
   const int nonlinear_chunks = ChunkCount(nonlinear_count);
   const int ordered_chunks = ChunkCount(n);
-  const bool separable = function.IsSeparable();
-  Scratch& scratch = LocalScratch();
-  std::vector<Jet2>& zj = scratch.z_jet2;
-  std::vector<Jet2>& cj = scratch.c_jet2;
-  zj.resize(n);
-  cj.resize(m);
+  auto& [zj, cj] = LocalPassBuffers<Jet2>(n, m);
   for (int i = 0; i < n; ++i) zj[i] = Jet2(Dual1(z[i]));
   for (int a = 0; a < nonlinear_chunks; ++a) {
     const int a0 = a * kJetChunk;
@@ -154,19 +177,11 @@ void WeightedHessianForwardOverForward(const NlpFunction& function,
 // inputs' tangents seeded and one reverse sweep from the weighted outputs;
 // the inputs' adjoints' tangents are the chunk's Hessian columns
 // H(all inputs, chunk).
-void WeightedHessianForwardOverReverse(const NlpFunction& function,
-                                       const double* z, const double* weights,
-                                       const std::vector<int>& ordered,
-                                       int nonlinear_count,
+void WeightedHessianForwardOverReverse(const WeightedHessianInputs& in,
                                        Eigen::MatrixXd* dense) {
-  const int n = function.input_size();
-  const int m = function.output_size();
-  const bool separable = function.IsSeparable();
-  Scratch& scratch = LocalScratch();
-  std::vector<TapedJet2>& zt = scratch.z_taped;
-  std::vector<TapedJet2>& ct = scratch.c_taped;
-  zt.resize(n);
-  ct.resize(m);
+  const auto& [function, z, weights, ordered, nonlinear_count, n, m,
+               separable] = in;
+  auto& [zt, ct] = LocalPassBuffers<TapedJet2>(n, m);
   HessianTape<kJetChunk>& tape = HessianTape<kJetChunk>::Local();
   for (int a0 = 0; a0 < nonlinear_count; a0 += kJetChunk) {
     const int width = std::min(kJetChunk, nonlinear_count - a0);
@@ -206,14 +221,13 @@ Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
   ordered.insert(ordered.end(), linear.begin(), linear.end());
   const int n = function.input_size();
   Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
+  const WeightedHessianInputs inputs(function, z.data(), weights.data(),
+                                     ordered,
+                                     static_cast<int>(nonlinear.size()));
   if (mode == HessianMode::kForwardOverForward) {
-    WeightedHessianForwardOverForward(
-        function, z.data(), weights.data(), ordered,
-        static_cast<int>(nonlinear.size()), &hessian);
+    WeightedHessianForwardOverForward(inputs, &hessian);
   } else {
-    WeightedHessianForwardOverReverse(
-        function, z.data(), weights.data(), ordered,
-        static_cast<int>(nonlinear.size()), &hessian);
+    WeightedHessianForwardOverReverse(inputs, &hessian);
   }
   return hessian;
 }
@@ -506,8 +520,10 @@ void SparseNlp::AccumulateHessian(const Block& block,
   if (scratch.dense.rows() < n) scratch.dense.resize(n, n);
   GatherInto(x, block.variables, &scratch.z);
   WeightedHessianForwardOverReverse(
-      *block.function, scratch.z.data(), weights, structure.ordered,
-      static_cast<int>(structure.nonlinear.size()), &scratch.dense);
+      WeightedHessianInputs(*block.function, scratch.z.data(), weights,
+                            structure.ordered,
+                            static_cast<int>(structure.nonlinear.size())),
+      &scratch.dense);
   for (const HessianEntry& e : structure.hessian) {
     values[e.value_index] += scratch.dense(e.input_a, e.input_b);
   }

@@ -184,45 +184,32 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     // Their complementarity setting (epsilon or rho of that stage).
     summary["multipliers_homotopy"] = solution.converged_multipliers->homotopy;
   }
-  int iterations = 0;
-  double function_time = 0.0, linear_time = 0.0;
-  double cpu_time = 0.0, linear_cpu = 0.0, hessian_cpu = 0.0,
-         jacobian_cpu = 0.0;
-  for (const SolveStage& st : solution.stages) {
-    iterations += st.result.iterations;
-    function_time += st.result.function_time;
-    linear_time += st.result.linear_solver_time;
-    cpu_time += st.result.cpu_time;
-    linear_cpu += st.result.linear_solver_cpu_time;
-    hessian_cpu += st.result.hessian_cpu_time;
-    jacobian_cpu += st.result.jacobian_cpu_time;
-  }
   const nlohmann::json stages = StagesJson(solution);
   summary["stages"] = stages;
   if (solution.physics_guess.has_value()) {
     summary["guess"] = nlohmann::json::parse(solution.physics_guess->Json());
   }
+  // Totals of all stages: iterations, function and linear-solver wall times,
+  // Ipopt's process CPU time and its parts (s).
+  int iterations = 0;
+  for (const nlohmann::json& st : stages)
+    iterations += st["iterations"].get<int>();
   summary["iterations"] = iterations;
-  summary["function_time_s"] = function_time;
-  summary["linear_solver_time_s"] = linear_time;
-  // Ipopt's process CPU time of all stages, and its parts.
-  summary["cpu_time_s"] = cpu_time;
-  summary["linear_solver_cpu_time_s"] = linear_cpu;
-  summary["hessian_cpu_time_s"] = hessian_cpu;
-  summary["jacobian_cpu_time_s"] = jacobian_cpu;
-  if (!solution.stages.empty()) {
-    const SolveStage& final_stage = solution.stages.back();
-    summary["status"] = final_stage.result.status;
-    summary["objective"] = final_stage.result.objective;
-    summary["task_objective"] = final_stage.result.objective -
-                                final_stage.complementarity.objective_term;
-    summary["max_constraint_violation"] =
-        final_stage.result.constraint_violation;
-    summary["complementarity_normal_m_N"] = final_stage.complementarity.normal;
-    summary["complementarity_friction_N_m_per_s"] =
-        final_stage.complementarity.friction;
-    summary["complementarity_max_scaled"] =
-        final_stage.complementarity.max_scaled;
+  for (const char* key : {"function_time_s", "linear_solver_time_s",
+                          "cpu_time_s", "linear_solver_cpu_time_s",
+                          "hessian_cpu_time_s", "jacobian_cpu_time_s"}) {
+    double total = 0.0;
+    for (const nlohmann::json& st : stages) total += st[key].get<double>();
+    summary[key] = total;
+  }
+  // The final stage's outcome.
+  if (!stages.empty()) {
+    for (const char* key :
+         {"status", "objective", "task_objective", "max_constraint_violation",
+          "complementarity_normal_m_N", "complementarity_friction_N_m_per_s",
+          "complementarity_max_scaled"}) {
+      summary[key] = stages.back()[key];
+    }
   }
   WriteFileAtomically(fs::path(directory) / "summary.json",
                       summary.dump(2) + "\n");

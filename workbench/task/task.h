@@ -25,7 +25,7 @@ struct StateBox {
 // loop is meshrefine/refine_loop.h).
 struct RefineSpec {
   double tol = 1e-3;            // on the max relative eta (dimensionless)
-  std::string strategy = "hp";  // uniform | h | hp
+  std::string strategy = "hp";  // RefinementStrategyNames()
   int max_passes = 8;           // solves, the first one included
   int max_knots = 2000;         // largest mesh a pass may have
   int max_degree = 9;           // Radau degree limit of the hp strategy
@@ -34,6 +34,14 @@ struct RefineSpec {
   // last value first, kLastStepThenAll).
   double reentry = 0.0;
 };
+
+// The mesh refinement strategies by their names ([refine] strategy,
+// `workbench refine --strategy`, a study's refine axis), in the order help
+// texts list them. meshrefine::FindRefinementStrategy
+// (meshrefine/refinement_strategy.h) builds one strategy per name.
+inline std::vector<std::string> RefinementStrategyNames() {
+  return {"uniform", "h", "hp"};
+}
 
 // True when `value` is one of `homotopy`'s steps (a valid RefineSpec
 // reentry).

@@ -12,7 +12,6 @@
 #include "workbench/common/name_table.h"
 #include "workbench/common/toml_reader.h"
 #include "workbench/contact/contact_strategy.h"
-#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/task.h"

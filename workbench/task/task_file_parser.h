@@ -323,8 +323,8 @@ class TaskFileParser : public toml_reader::Reader {
   // times effort_scale, then per-coordinate lower/upper.
   void ParseControls(const toml::table* table, TranscriptionOptions* tr) const;
 
-  // [refine]: settings of `workbench refine`. The strategy names are the
-  // refinement's own (meshrefine/refinement_strategy_names.h).
+  // [refine]: settings of `workbench refine`; strategy one of
+  // RefinementStrategyNames() (task.h).
   void ParseRefine(const toml::table* table,
                    const std::vector<double>& homotopy,
                    RefineSpec* refine) const;

@@ -11,7 +11,6 @@
 #include "workbench/common/input_error.h"
 #include "workbench/common/name_table.h"
 #include "workbench/common/toml_reader.h"
-#include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/task.h"
 #include "workbench/task/task_file_parser.h"
@@ -361,8 +360,8 @@ void TaskFileParser::ParseControls(const toml::table* table,
   tr->control_upper = upper;
 }
 
-// [refine]: settings of `workbench refine`. The strategy names are the
-// refinement's own (meshrefine/refinement_strategy_names.h).
+// [refine]: settings of `workbench refine`; strategy one of
+// RefinementStrategyNames() (task.h).
 void TaskFileParser::ParseRefine(const toml::table* table,
                                  const std::vector<double>& homotopy,
                                  RefineSpec* refine) const {
@@ -383,8 +382,7 @@ void TaskFileParser::ParseRefine(const toml::table* table,
     refine->tol = Positive(*n, "refine.tol", "relative eta");
   }
   if (const toml::node* n = table->get("strategy")) {
-    const std::vector<std::string> names =
-        meshrefine::RefinementStrategyNames();
+    const std::vector<std::string> names = RefinementStrategyNames();
     refine->strategy = names[Choice(*n, "refine.strategy", names)];
   }
   if (const toml::node* n = table->get("max_passes")) {

@@ -1,11 +1,10 @@
 #include "workbench/transcription/multiplier_tracks.h"
 
 #include <algorithm>
-#include <cmath>
-#include <sstream>
 
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
 
 namespace workbench {
 
@@ -13,15 +12,6 @@ namespace {
 
 constexpr const char* kHeader =
     "key,fraction [t/T],component,value [NLP units]";
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  std::string field;
-  while (std::getline(ss, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
 
 }  // namespace
 
@@ -73,17 +63,30 @@ std::string MultiplierTracksCsv(const MultiplierTracks& tracks) {
 
 MultiplierTracks ParseMultiplierTracksCsv(const std::string& text,
                                           const std::string& source) {
-  std::istringstream in(text);
-  std::string line;
-  int line_number = 1;
-  if (!std::getline(in, line) || line != kHeader) {
+  const CsvTable table = CsvTable::Parse(text, source);
+  const std::vector<ColumnName> expected = {{"key", ""},
+                                            {"fraction", "t/T"},
+                                            {"component", ""},
+                                            {"value", "NLP units"}};
+  const std::vector<ColumnName>& columns = table.columns();
+  const bool header_ok =
+      std::equal(columns.begin(), columns.end(), expected.begin(),
+                 expected.end(), [](const ColumnName& a, const ColumnName& b) {
+                   return a.name == b.name && a.unit == b.unit;
+                 });
+  if (!header_ok) {
     ThrowInputError(source, 1, "header",
                     std::string("expected '") + kHeader + "'");
   }
+  const std::vector<std::string> keys = table.Text("key");
+  const std::vector<double>& fractions = table.FiniteNumbers("fraction");
+  const std::vector<double>& components = table.FiniteNumbers("component");
+  const std::vector<double>& values_column = table.FiniteNumbers("value");
   MultiplierTracks result;
   std::vector<double> values;
   std::string key;
   double fraction = 0.0;
+  int line = 0;
   auto flush = [&]() {
     if (values.empty()) return;
     const Eigen::VectorXd v =
@@ -91,7 +94,7 @@ MultiplierTracks ParseMultiplierTracksCsv(const std::string& text,
     const auto it = result.tracks.find(key);
     if (it != result.tracks.end() && !it->second.empty() &&
         it->second.front().values.size() != v.size()) {
-      ThrowInputError(source, line_number, key,
+      ThrowInputError(source, line, key,
                       "expected " +
                           std::to_string(it->second.front().values.size()) +
                           " components per entry, as the key's first");
@@ -99,46 +102,28 @@ MultiplierTracks ParseMultiplierTracksCsv(const std::string& text,
     result.Add(key, fraction, v);
     values.clear();
   };
-  auto number = [&](const std::string& field, const char* what) {
-    size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(field, &used);
-    } catch (const std::exception&) {
-      used = 0;
+  for (int r = 0; r < table.rows(); ++r) {
+    line = table.line(r);
+    if (keys[r].empty()) {
+      ThrowInputError(source, line, "key", "expected a non-empty key");
     }
-    if (used == 0 || used != field.size() || !std::isfinite(value)) {
-      ThrowInputError(source, line_number, what,
-                      "expected a finite number, got '" + field + "'");
-    }
-    return value;
-  };
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const std::vector<std::string> fields = SplitFields(line);
-    if (fields.size() != 4 || fields[0].empty()) {
-      ThrowInputError(source, line_number, "row",
-                      "expected 4 fields: key, fraction, component, value");
-    }
-    const double f = number(fields[1], "fraction [t/T]");
+    const double f = fractions[r];
     if (f < 0.0 || f > 1.0) {
-      ThrowInputError(source, line_number, "fraction [t/T]",
-                      "expected a value in [0, 1], got " + fields[1]);
+      ThrowInputError(
+          source, line, "fraction",
+          "expected a value in [0, 1] t/T, got " + FormatCsvNumber(f));
     }
-    const double component = number(fields[2], "component");
-    const double value = number(fields[3], "value [NLP units]");
-    if (component == 0.0) {
+    if (components[r] == 0.0) {
       flush();
-      key = fields[0];
+      key = keys[r];
       fraction = f;
-    } else if (fields[0] != key || f != fraction ||
-               component != static_cast<double>(values.size())) {
-      ThrowInputError(source, line_number, "component",
+    } else if (keys[r] != key || f != fraction ||
+               components[r] != static_cast<double>(values.size())) {
+      ThrowInputError(source, line, "component",
                       "expected component " + std::to_string(values.size()) +
                           " of key '" + key + "' at the same fraction");
     }
-    values.push_back(value);
+    values.push_back(values_column[r]);
   }
   flush();
   result.Sort();

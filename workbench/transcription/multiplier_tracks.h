@@ -36,10 +36,11 @@ struct MultiplierTracks {
 // row per component, tracks in key order.
 std::string MultiplierTracksCsv(const MultiplierTracks& tracks);
 
-// Parses MultiplierTracksCsv text (homotopy left 0). Throws InputError naming
-// `source` and the line for a wrong header, a non-numeric or non-finite
-// field, a fraction outside [0, 1], components out of order or an entry of
-// another width than its key's first.
+// Parses MultiplierTracksCsv text (homotopy left 0) through CsvTable
+// (workbench/io/csv_table.h). Throws InputError naming `source` and the line
+// for a wrong header, a row of another field count, an empty key, a
+// non-numeric or non-finite field, a fraction outside [0, 1], components out
+// of order or an entry of another width than its key's first.
 MultiplierTracks ParseMultiplierTracksCsv(const std::string& text,
                                           const std::string& source);
 
