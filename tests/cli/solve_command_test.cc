@@ -12,11 +12,13 @@
 #include <string>
 
 #include "tests/support/command_runner.h"
+#include "workbench/io/csv_table.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
+using workbench::CsvTable;
 using workbench::testing::ReadTextFile;
 using workbench::testing::RunResult;
 
@@ -105,22 +107,11 @@ TEST_F(SolveCommandTest, EffortScaleBoundsTheControls) {
                 .exit_code,
             0);
   auto max_abs_control = [](const fs::path& result) {
-    std::istringstream csv(ReadTextFile(result / "trajectory.csv"));
-    std::string line, cell;
-    std::getline(csv, line);
-    std::istringstream header(line);
-    int column = -1;
-    for (int c = 0; std::getline(header, cell, ','); ++c) {
-      if (cell == "u.theta [N m]") column = c;
-    }
-    EXPECT_GE(column, 0);
+    const CsvTable table = CsvTable::Read(result / "trajectory.csv");
+    EXPECT_EQ(table.Unit("u.theta"), "N m");
     double peak = 0.0;
-    while (std::getline(csv, line)) {
-      std::istringstream row(line);
-      for (int c = 0; std::getline(row, cell, ','); ++c) {
-        if (c == column) peak = std::max(peak, std::abs(std::stod(cell)));
-      }
-    }
+    for (double u : table.Numbers("u.theta"))
+      peak = std::max(peak, std::abs(u));
     return peak;
   };
   const double free_peak = max_abs_control(free);

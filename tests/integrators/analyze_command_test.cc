@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "tests/support/command_runner.h"
+#include "workbench/common/file_output.h"
 #include "workbench/integrators/collocation_error.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
@@ -154,10 +156,9 @@ TEST_F(AnalyzeCommandTest, TableMatchesTheLibrary) {
       Lines(ReadTextFile(out / "errors.csv"));
   ASSERT_EQ(lines.size(), errors.size() + 1);
   for (size_t s = 0; s < errors.size(); ++s) {
-    std::stringstream row(lines[s + 1]);
-    std::string field;
     std::vector<double> values;
-    while (std::getline(row, field, ',')) {
+    for (const std::string& field :
+         SplitCsvRecord(lines[s + 1], "errors.csv", static_cast<int>(s) + 2)) {
       values.push_back(field == "true" ? 1.0 : std::stod(field));
     }
     EXPECT_DOUBLE_EQ(values[3], errors[s].eta[0]);  // eta.q.theta
@@ -219,13 +220,11 @@ TEST_F(AnalyzeCommandTest, BadInputIsOneLineAndExitTwo) {
   std::vector<std::string> rows = Lines(ReadTextFile(nan / "trajectory.csv"));
   {
     // Line 4, column q.theta (the 4th field) becomes "nan".
-    std::stringstream fields(rows[3]);
-    std::string field, row;
-    for (int i = 0; std::getline(fields, field, ','); ++i) {
-      if (i > 0) row.push_back(',');
-      row.append(i == 3 ? "nan" : field);
-    }
-    rows[3] = row;
+    std::vector<std::string> fields =
+        SplitCsvRecord(rows[3], "trajectory.csv", 4);
+    fields[3] = "nan";
+    rows[3] = CsvLine(fields);
+    rows[3].pop_back();  // CsvLine's line end
   }
   {
     std::ofstream csv(nan / "trajectory.csv");

@@ -17,6 +17,7 @@
 #include "tests/support/command_runner.h"
 #include "workbench/integrators/cvode_integrator.h"
 #include "workbench/integrators/multibody_ode.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/model_file.h"
 
 namespace workbench::integrators {
@@ -30,10 +31,8 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(ReadTextFile(path));
   for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> fields;
-    std::istringstream fields_in(line);
-    for (std::string f; std::getline(fields_in, f, ',');) fields.push_back(f);
-    rows.push_back(fields);
+    rows.push_back(
+        SplitCsvRecord(line, path.string(), static_cast<int>(rows.size()) + 1));
   }
   return rows;
 }

@@ -19,6 +19,7 @@
 
 #include "tests/support/test_models.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench::integrators {
@@ -50,11 +51,7 @@ std::shared_ptr<const MultibodyModel> TestModel() {
 }
 
 std::vector<std::string> SplitLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  return fields;
+  return SplitCsvRecord(line, "trajectory.csv", 0);
 }
 
 std::vector<std::string> ReadLines(const fs::path& path) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/support/command_runner.h"
+#include "workbench/io/csv_table.h"
 
 namespace workbench {
 namespace {
@@ -140,10 +141,7 @@ TEST_F(RefineCommandTest, TaskFileRefineSectionSetsTheDefaults) {
 std::vector<std::string> Column(const std::vector<std::string>& rows,
                                 const std::string& name) {
   auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    return cells;
+    return SplitCsvRecord(line, "refinement.csv", 0);
   };
   const std::vector<std::string> header = split(rows.at(0));
   const auto it = std::find(header.begin(), header.end(), name);

@@ -26,6 +26,17 @@
 namespace workbench {
 namespace {
 
+// `segments` uniform trapezoidal segments on [0, T].
+TaskMesh UniformTrapezoidalMesh(int segments) {
+  TaskMesh mesh;
+  mesh.scheme = "trapezoidal";
+  for (int k = 0; k <= segments; ++k) {
+    mesh.fractions.push_back(static_cast<double>(k) / segments);
+  }
+  mesh.degrees.assign(segments, 1);
+  return mesh;
+}
+
 TEST(SolveTaskOnMeshTest, MixedDegreeRadauMeshReachesTheBlockMoveOptimum) {
   const TaskSpec task = LoadTask("block_move");
   TaskMesh mesh;
@@ -96,10 +107,7 @@ TEST(SolveTaskOnMeshTest, WarmStartSkipsTheHomotopy) {
   const TaskSpec task = SlidingBlockTask();
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
-  TaskMesh mesh;
-  mesh.scheme = "trapezoidal";
-  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
-  mesh.degrees.assign(30, 1);
+  const TaskMesh mesh = UniformTrapezoidalMesh(30);
 
   const TaskSolution shortcut = SolveTaskOnMesh(task, mesh, coarse.trajectory,
                                                 HomotopyPlan::kLastStepThenAll);
@@ -144,10 +152,7 @@ TEST(SolveTaskOnMeshTest, FailedShortcutFallsBackToTheWholeHomotopy) {
   TaskSpec task = SlidingBlockTask();
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
-  TaskMesh mesh;
-  mesh.scheme = "trapezoidal";
-  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
-  mesh.degrees.assign(30, 1);
+  const TaskMesh mesh = UniformTrapezoidalMesh(30);
   task.ipopt.max_iterations = 42;
   const TaskSolution solution = SolveTaskOnMesh(task, mesh, coarse.trajectory,
                                                 HomotopyPlan::kLastStepThenAll);
@@ -174,10 +179,7 @@ TEST(SolveTaskOnMeshTest, ReentryRunsTheHomotopyFromItsValueDown) {
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
   ASSERT_NE(coarse.converged_multipliers, nullptr);
-  TaskMesh mesh;
-  mesh.scheme = "trapezoidal";
-  for (int k = 0; k <= 30; ++k) mesh.fractions.push_back(k / 30.0);
-  mesh.degrees.assign(30, 1);
+  const TaskMesh mesh = UniformTrapezoidalMesh(30);
   task.refine.reentry = 1e-3;
   const TaskSolution reentry =
       SolveTaskOnMesh(task, mesh, MeshWarmStart::FromSolution(coarse),

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/nlp/ipopt_solver.h"
 #include "workbench/task/result_folder.h"
@@ -133,21 +134,9 @@ TEST(SlidingBlockResultTest, FailedHomotopyStepKeepsTheLastConvergedStep) {
   EXPECT_NE(summary.str().find("\"result_stage\": 1"), std::string::npos);
   // trajectory.csv is the converged step's: its last row's v.x is the
   // converged trajectory's final velocity, not the failed iterate's.
-  std::ifstream points(dir + "/trajectory.csv");
-  std::string header, line, last;
-  std::getline(points, header);
-  while (std::getline(points, line)) last = line;
-  auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::stringstream ss(text);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  const std::vector<std::string> names = split(header);
-  const auto column = std::find(names.begin(), names.end(), "v.x [m/s]");
-  ASSERT_NE(column, names.end());
-  const double written = std::stod(split(last)[column - names.begin()]);
+  const CsvTable points = CsvTable::Read(dir + "/trajectory.csv");
+  ASSERT_EQ(points.Unit("v.x"), "m/s");
+  const double written = points.Numbers("v.x").back();
   const double converged = solution.converged_trajectory->points().back().x[3];
   const double failed = solution.trajectory->points().back().x[3];
   EXPECT_NEAR(written, converged, 1e-12);
