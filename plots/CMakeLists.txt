@@ -3,7 +3,6 @@
 # pipes through Boost.Iostreams; gnuplot itself is found at run time.
 find_path(GNUPLOT_IOSTREAM_INCLUDE_DIR gnuplot-iostream.h REQUIRED)
 add_library(workbench_plots
-  contact_modes.cc
   figure.cc
   gnuplot_runner.cc
   plot_directory.cc

@@ -343,13 +343,12 @@ Figure AnimationFigure(const ResultData& r, double frames_per_second) {
 }
 
 Figure ContactModesFigure(const ResultData& r,
-                          const ContactModeThresholds& thresholds) {
+                          const ModeScheduleOptions& options) {
+  const ContactModeThresholds& thresholds = options.thresholds;
   const CsvTable& table = r.trajectory;
-  std::vector<std::string> contacts;
-  for (const std::string& name : table.NamesWithPrefix("gap.")) {
-    contacts.push_back(Suffix(name, "gap."));
-  }
-  const std::vector<double>& t = table.Numbers("t");
+  const ContactSamples samples = ReadContactSamples(table);
+  const ModeSchedule schedule = BuildModeSchedule(samples, options);
+  const std::vector<double>& t = samples.times;
   const ContactMode modes[] = {ContactMode::kSticking, ContactMode::kSliding,
                                ContactMode::kFlight};
   const char* colors[] = {"#2166ac", "#f4a321", "#dcdcdc"};
@@ -361,7 +360,7 @@ Figure ContactModesFigure(const ResultData& r,
       " m or normal force >= " + Format("%g", thresholds.normal_force) +
       " N; sliding when also |slip| > " + Format("%g", thresholds.slip_speed) +
       " m/s";
-  const int n = static_cast<int>(contacts.size());
+  const int n = static_cast<int>(samples.names.size());
   panel.y_range = std::pair(-0.6, n - 0.4);
   panel.x_range = std::pair(t.front(), t.back());
   for (int m = 0; m < 3; ++m) {
@@ -372,12 +371,11 @@ Figure ContactModesFigure(const ResultData& r,
     panel.series.push_back(std::move(s));
   }
   for (int i = 0; i < n; ++i) {
-    const std::string& c = contacts[i];
     const double row = n - 1 - i;  // first contact point on top
-    panel.y_tics.emplace_back(row, c);
-    const std::vector<ContactModeSpan> spans = ContactModeSpans(
-        t, table.Numbers("gap." + c), table.Numbers("lambda_n." + c),
-        table.Numbers("slip." + c), thresholds);
+    panel.y_tics.emplace_back(row, samples.names[i]);
+    const std::vector<ContactModeSpan> spans =
+        ContactModeSpans(t, samples.gaps[i], samples.normal_forces[i],
+                         samples.slips[i], thresholds);
     for (const ContactModeSpan& span : spans) {
       const int m = span.mode == ContactMode::kSticking  ? 0
                     : span.mode == ContactMode::kSliding ? 1
@@ -389,10 +387,23 @@ Figure ContactModesFigure(const ResultData& r,
       s.y2.push_back(row + 0.36);
     }
   }
+  // The boundaries between phases, one vertical line each (NaN breaks).
+  Series boundaries;
+  boundaries.title = "phase boundary (knot)";
+  boundaries.color = "#000000";
+  boundaries.dash = 2;
+  boundaries.line_width = 1.0;
+  for (size_t p = 1; p < schedule.phases.size(); ++p) {
+    const double at = schedule.phases[p].t_start;
+    boundaries.x.insert(boundaries.x.end(), {at, at, kNaN});
+    boundaries.y.insert(boundaries.y.end(), {-0.6, n - 0.4, kNaN});
+  }
+  if (!boundaries.x.empty()) panel.series.push_back(std::move(boundaries));
   Figure figure;
   figure.name = "contact_modes";
   figure.title = Caption(r) + ": contact mode of each point at the " +
-                 std::to_string(t.size()) + " knot and collocation points";
+                 std::to_string(t.size()) + " knot and collocation points, " +
+                 std::to_string(schedule.phases.size()) + " phases";
   figure.panel_height = std::max(220, 110 + 26 * n);
   figure.left_margin = 120;
   figure.panels.push_back(std::move(panel));
@@ -712,7 +723,7 @@ std::vector<Figure> ResultFigures(const ResultData& r,
   }
   if (!r.trajectory.NamesWithPrefix("gap.").empty()) {
     figures.push_back(ContactModesFigure(r, options.modes));
-    figures.push_back(ContactForcesFigure(r, options.modes));
+    figures.push_back(ContactForcesFigure(r, options.modes.thresholds));
   } else {
     note("contact_modes and contact_forces skipped: no contact points");
   }

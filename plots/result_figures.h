@@ -8,7 +8,8 @@
 //                      5.2a-5.6a)
 //   motion.gif         the whole motion, about 25 frames per second of
 //                      motion time, played in real time
-//   contact_modes      mode of every contact point over time (Fig. 5.1b)
+//   contact_modes      mode of every contact point over time (Fig. 5.1b),
+//                      dashed lines at the phase boundaries of its schedule
 //   contact_forces     ground reaction forces: per foot (sum over its
 //                      points) and per point, normal and tangential (Fig.
 //                      E.5)
@@ -26,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "workbench/plots/contact_modes.h"
+#include "workbench/contact/mode_schedule.h"
 #include "workbench/plots/figure.h"
 #include "workbench/plots/result_data.h"
 
@@ -36,7 +37,7 @@ struct ResultFigureOptions {
   int stick_frames = 8;
   double animation_rate = 25.0;  // frames per second of motion time
   bool animation = true;         // write motion.gif
-  ContactModeThresholds modes;
+  ModeScheduleOptions modes;     // contact_modes; contact_forces its thresholds
 };
 
 // Every figure the result has data for; a note in `notes` for each one
@@ -48,8 +49,10 @@ std::vector<Figure> ResultFigures(const ResultData& result,
 // The single figures (each needs the tables it draws from).
 Figure StickFramesFigure(const ResultData& result, int frames);
 Figure AnimationFigure(const ResultData& result, double frames_per_second);
+// The modes' spans per point and the phase boundaries of their schedule
+// (workbench/contact/mode_schedule.h) as vertical lines.
 Figure ContactModesFigure(const ResultData& result,
-                          const ContactModeThresholds& thresholds);
+                          const ModeScheduleOptions& options);
 Figure ContactForcesFigure(const ResultData& result,
                            const ContactModeThresholds& thresholds);
 // Columns "<prefix>.<name>" of dense.csv over time, one panel per unit.

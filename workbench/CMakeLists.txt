@@ -31,6 +31,7 @@ add_library(workbench_core
   contact/relaxed_strategy.cc
   contact/penalty_strategy.cc
   contact/elastic_strategy.cc
+  contact/mode_schedule.cc
   nlp/ipopt_solver.cc
 )
 add_library(workbench::core ALIAS workbench_core)
@@ -56,6 +57,7 @@ add_library(workbench_task
   guess/physics_guess_report.cc
   task/result_folder.cc
   analysis/trajectory_analysis.cc
+  analysis/contact_phases.cc
   solver/solver.cc
 )
 add_library(workbench::task ALIAS workbench_task)

@@ -3,9 +3,9 @@
 //
 // References: the reader against the in-memory solution it was written from
 // (WriteSolution prints 17 significant digits, so the interpolants must
-// agree to round-off), the command's tables against the library calls on
-// the same solution, and the input-error contract (one line, exit 2,
-// nothing written).
+// agree to round-off), the command's tables (errors.csv, phases.csv)
+// against the library calls on the same solution, and the input-error contract
+// (one line, exit 2, nothing written).
 
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tests/support/command_runner.h"
+#include "workbench/analysis/contact_phases.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
@@ -135,6 +136,22 @@ TEST_F(AnalyzeCommandTest, WorksOnEveryScheme) {
     EXPECT_EQ(replay[0], "t [s],drift.q.theta [rad],drift.v.theta [rad/s]");
     EXPECT_EQ(replay.size(), 1u + 10 * 10 + 1);  // header, 10 per segment, end
     EXPECT_TRUE(fs::exists(result / "rollout.csv"));
+    // phases.csv with the header of docs/outputs.md (the pendulum's one
+    // contact point, tip), its phases tiling the 10 segments over 2 s.
+    const std::vector<std::string> phases =
+        Lines(ReadTextFile(result / "phases.csv"));
+    ASSERT_GE(phases.size(), 2u) << name;
+    EXPECT_EQ(phases[0],
+              "phase,t_start [s],t_end [s],knot_start,knot_end,mode.tip");
+    EXPECT_EQ(phases[1].rfind("0,0,", 0), 0u) << phases[1];
+    EXPECT_NE(phases.back().find(",2,"), std::string::npos) << phases.back();
+    EXPECT_NE(phases.back().find(",10,"), std::string::npos) << phases.back();
+    EXPECT_NE(r.out.find("contact phases: " +
+                         std::to_string(phases.size() - 1) + " phase"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("switches per point: tip "), std::string::npos);
+    EXPECT_NE(r.out.find((result / "phases.csv").string()), std::string::npos);
   }
 }
 
@@ -147,6 +164,9 @@ TEST_F(AnalyzeCommandTest, TableMatchesTheLibrary) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out / "rollout.csv"));
   EXPECT_FALSE(fs::exists(result / "errors.csv"));
+  EXPECT_FALSE(fs::exists(result / "phases.csv"));
+  EXPECT_EQ(ReadTextFile(out / "phases.csv"),
+            PhasesCsv(ResultModeSchedule(result, ModeScheduleOptions())));
   const SolveResult read = ReadSolveResult(result.string());
   const auto errors =
       integrators::ComputeCollocationErrors(*read.task.model, *read.trajectory);
@@ -197,6 +217,8 @@ TEST_F(AnalyzeCommandTest, BadInputIsOneLineAndExitTwo) {
                      "--method");
   expect_input_error({"analyze", result.string(), "--ground-stiffness", "-1"},
                      "stiffness");
+  expect_input_error({"analyze", result.string(), "--min-mode-duration", "-1"},
+                     "--min-mode-duration");
   // Broken copies of the result: nothing may be written into them.
   auto broken = [&](const std::string& name) {
     const fs::path copy = dir_ / name;

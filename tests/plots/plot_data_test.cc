@@ -1,10 +1,10 @@
 // The data behind the figures, without gnuplot: column parsing by name,
-// contact-mode classification, stick-figure coordinates, interpolation,
-// study tables with their reference slopes, and the gnuplot script text.
-// References: hand-computed values (walker.toml's lengths on its standing
-// pose), PointPosition / ContactPositions (multibody_algorithms.h), the
-// definitions stated in the headers (thresholds, midpoint spans), and the
-// closed form e(N0) ((N0 - 1) / (N - 1))^p of the reference slopes.
+// stick-figure coordinates, interpolation, study tables with their reference
+// slopes, and the gnuplot script text. References: hand-computed values
+// (walker.toml's lengths on its standing pose), PointPosition /
+// ContactPositions (multibody_algorithms.h), the definitions stated in the
+// headers (thresholds, midpoint spans), and the closed form e(N0) ((N0 - 1) /
+// (N - 1))^p of the reference slopes.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -20,7 +20,6 @@
 #include "workbench/io/csv_table.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
-#include "workbench/plots/contact_modes.h"
 #include "workbench/plots/figure.h"
 #include "workbench/plots/result_data.h"
 #include "workbench/plots/result_figures.h"
@@ -101,52 +100,6 @@ TEST(CsvTableTest, BadCellsAndRowsNameTheirLine) {
               CsvTable::Read("/nonexistent/x.csv");
             }).find("/nonexistent/x.csv"),
             std::string::npos);
-}
-
-// ---- contact modes -------------------------------------------------------
-
-TEST(ContactModesTest, ClassifiesByTheStatedThresholds) {
-  const ContactModeThresholds th;  // 1 mm, 1 N, 0.01 m/s
-  // On the floor, no force, no slip: sticking.
-  EXPECT_EQ(ClassifyContactMode(0.0, 0.0, 0.0, th), ContactMode::kSticking);
-  // Exactly at the gap threshold still touches.
-  EXPECT_EQ(ClassifyContactMode(1e-3, 0.0, 0.0, th), ContactMode::kSticking);
-  EXPECT_EQ(ClassifyContactMode(1.1e-3, 0.0, 0.0, th), ContactMode::kFlight);
-  // Above the floor but loaded (shifted pairing, eq. 4.3.1g): in contact.
-  EXPECT_EQ(ClassifyContactMode(0.02, 683.0, 0.0, th), ContactMode::kSticking);
-  EXPECT_EQ(ClassifyContactMode(0.02, 0.99, 0.0, th), ContactMode::kFlight);
-  // Slip decides between sticking and sliding, either sign.
-  EXPECT_EQ(ClassifyContactMode(0.0, 50.0, 1.29, th), ContactMode::kSliding);
-  EXPECT_EQ(ClassifyContactMode(0.0, 50.0, -0.011, th), ContactMode::kSliding);
-  EXPECT_EQ(ClassifyContactMode(0.0, 50.0, 0.01, th), ContactMode::kSticking);
-  // Slip in flight does not matter.
-  EXPECT_EQ(ClassifyContactMode(0.3, 0.0, 5.0, th), ContactMode::kFlight);
-  // NaN: gap and force fail their tests, slip fails the sliding test.
-  EXPECT_EQ(ClassifyContactMode(kNaN, kNaN, 0.0, th), ContactMode::kFlight);
-  EXPECT_EQ(ClassifyContactMode(0.0, 10.0, kNaN, th), ContactMode::kSticking);
-  // Other thresholds.
-  ContactModeThresholds loose;
-  loose.gap = 0.05;
-  EXPECT_EQ(ClassifyContactMode(0.02, 0.0, 0.0, loose), ContactMode::kSticking);
-}
-
-TEST(ContactModesTest, SpansRunBetweenMidpointsAndMerge) {
-  const std::vector<double> t = {0.0, 1.0, 2.0, 3.0, 4.0};
-  const std::vector<double> gap = {0.0, 0.0, 0.5, 0.5, 0.0};
-  const std::vector<double> force = {100.0, 100.0, 0.0, 0.0, 10.0};
-  const std::vector<double> slip = {0.0, 0.0, 0.0, 0.0, 1.0};
-  const std::vector<ContactModeSpan> spans =
-      ContactModeSpans(t, gap, force, slip, ContactModeThresholds());
-  ASSERT_EQ(spans.size(), 3u);
-  EXPECT_EQ(spans[0].mode, ContactMode::kSticking);
-  EXPECT_DOUBLE_EQ(spans[0].t_start, 0.0);
-  EXPECT_DOUBLE_EQ(spans[0].t_end, 1.5);
-  EXPECT_EQ(spans[1].mode, ContactMode::kFlight);
-  EXPECT_DOUBLE_EQ(spans[1].t_start, 1.5);
-  EXPECT_DOUBLE_EQ(spans[1].t_end, 3.5);
-  EXPECT_EQ(spans[2].mode, ContactMode::kSliding);
-  EXPECT_DOUBLE_EQ(spans[2].t_start, 3.5);
-  EXPECT_DOUBLE_EQ(spans[2].t_end, 4.0);
 }
 
 // ---- stick figures -------------------------------------------------------
@@ -319,9 +272,20 @@ TEST(ResultFiguresTest, FiguresOfAHandWrittenResult) {
   EXPECT_EQ(figures[1].frame_delay_cs, 4);
 
   // Contact modes of the tip: in flight until the midpoint of 0.4 s and
-  // 0.5 s, then loaded and sticking.
+  // 0.5 s, then loaded and sticking; its schedule switches at the knot of
+  // 0.4 s (the segment from 0.4 s to 0.5 s carries the force of its end
+  // knot: in contact, workbench/contact/mode_schedule.h), drawn as one
+  // vertical line over the panel's height.
   const Panel& modes = figures[2].panels.at(0);
-  ASSERT_EQ(modes.series.size(), 3u);
+  ASSERT_EQ(modes.series.size(), 4u);
+  const Series& boundary = modes.series[3];
+  EXPECT_EQ(boundary.title, "phase boundary (knot)");
+  ASSERT_EQ(boundary.x.size(), 3u);
+  EXPECT_NEAR(boundary.x[0], 0.4, 1e-12);
+  EXPECT_NEAR(boundary.x[1], 0.4, 1e-12);
+  EXPECT_TRUE(std::isnan(boundary.x[2]));
+  EXPECT_DOUBLE_EQ(boundary.y[0], -0.6);
+  EXPECT_DOUBLE_EQ(boundary.y[1], 0.6);
   EXPECT_EQ(modes.series[0].title, "in contact (sticking)");
   ASSERT_EQ(modes.series[0].x.size(), 1u);
   EXPECT_NEAR(modes.series[0].x[0], 0.45, 1e-12);

@@ -2,7 +2,8 @@
 // error between the points (eqs. 4.5.7-4.5.8, integrators/collocation_error.h),
 // prescribed-force replay with CVODE (whole horizon and restarted at every
 // knot, integrators/replay.h) and the open-loop rollout on a compliant
-// ground (integrators/rollout.h).
+// ground (integrators/rollout.h). The contact mode schedule and its phases
+// (workbench/contact/mode_schedule.h, analysis/contact_phases.h).
 
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/analysis/contact_phases.h"
 #include "workbench/analysis/trajectory_analysis.h"
 #include "workbench/cli/cli_options.h"
 #include "workbench/cli/commands.h"
@@ -112,6 +114,7 @@ std::string CrossingText(const DynamicsModel& model,
 struct AnalyzeCommand {
   std::string directory, out, task_file, method = "bdf";
   AnalysisOptions analysis;
+  ModeScheduleOptions modes;
   bool help = false;
 };
 
@@ -122,9 +125,9 @@ po::options_description AnalyzeFlags(AnalyzeCommand* c, double* friction) {
   po::options_description options("options");
   options.add_options()("help,h", "show this help")(
       "out", po::value(&c->out),
-      "directory for errors.csv, replay.csv, rollout.csv (default "
-      "RESULT_DIR)")("task", po::value(&c->task_file),
-                     "task file (default: summary.json's task_file)")(
+      "directory for errors.csv, replay.csv, rollout.csv, phases.csv "
+      "(default RESULT_DIR)")("task", po::value(&c->task_file),
+                              "task file (default: summary.json's task_file)")(
       "rtol", Defaulted(&replay.cvode.rtol),
       "replay: CVODE relative tolerance (-)")(
       "atol", Defaulted(&replay.cvode.atol),
@@ -148,7 +151,9 @@ po::options_description AnalyzeFlags(AnalyzeCommand* c, double* friction) {
       "friction-smoothing", Defaulted(&rollout.ground.friction_smoothing),
       "rollout: regularized Coulomb velocity scale (m/s)")(
       "friction", po::value(friction),
-      "rollout: Coulomb coefficient (-, default the model's)");
+      "rollout: Coulomb coefficient (-, default the model's)")(
+      "min-mode-duration", Defaulted(&c->modes.min_run_duration),
+      "phases: contact-mode runs shorter than this are absorbed (s)");
   return options;
 }
 
@@ -166,6 +171,8 @@ void CheckAnalyzeOptions(const std::string& program, AnalyzeCommand* c) {
   RequireNumber(program, "--rollout-rtol", rollout.cvode.rtol, false);
   RequireNumber(program, "--rollout-atol", rollout.cvode.atol, false);
   RequireNumber(program, "--quadrature-rtol", errors.quadrature_rtol, false);
+  RequireNumber(program, "--min-mode-duration", c->modes.min_run_duration,
+                true);
   replay.cvode.method = ParseMethod(program, c->method);
   if (replay.samples_per_segment < 1) {
     ThrowInputError(program, 0, "--samples", "expected an integer >= 1");
@@ -207,8 +214,10 @@ AnalyzeCommand ParseAnalyze(const std::string& program,
                   "(thesis eq. 4.5.8), the drift of a CVODE replay with the "
                   "plan's controls and contact forces (whole horizon and "
                   "restarted at every knot) and of an open-loop rollout on a "
-                  "compliant ground. Writes errors.csv, replay.csv and "
-                  "rollout.csv; exit 3 when the replay fails or the rollout "
+                  "compliant ground, and the contact phases (intervals "
+                  "between contact-mode switches, snapped to knots). Writes "
+                  "errors.csv, replay.csv, rollout.csv and phases.csv; exit 3 "
+                  "when the replay fails or the rollout "
                   "fails before diverging (files still written).\n",
               options);
     c.help = true;
@@ -323,6 +332,8 @@ int RunAnalyze(const std::string& program,
       ReadSolveResult(command.directory, command.task_file);
   const DynamicsModel& model = *result.task.model;
   const CollocationTrajectory& trajectory = *result.trajectory;
+  const ModeSchedule schedule =
+      ResultModeSchedule(command.directory, command.modes);
   command.analysis.SetPerturbations(result.task.transcription.perturbations);
   for (const std::string& note : result.notes) {
     std::printf("note: %s\n", note.c_str());
@@ -341,9 +352,13 @@ int RunAnalyze(const std::string& program,
   PrintErrors(model, report.errors);
   PrintReplay(model, command, *report.replay, report.defects);
   PrintRollout(model, command, report.rollout);
+  std::printf("contact phases: %s\n",
+              ModeScheduleSummary(schedule, command.modes).c_str());
+  std::vector<std::string> paths =
+      WriteAnalysisFiles(model, report, command.out);
+  paths.push_back(WritePhasesFile(schedule, command.out));
   std::string written;
-  for (const std::string& path :
-       WriteAnalysisFiles(model, report, command.out)) {
+  for (const std::string& path : paths) {
     written += (written.empty() ? "" : ", ") + path;
   }
   std::printf("wrote %s\n", written.c_str());
