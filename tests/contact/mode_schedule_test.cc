@@ -264,7 +264,7 @@ TEST(ModeScheduleTest, TwoPointsSwitchingAtDifferentKnotsGiveThreePhases) {
             "2,0.60000000000000009,1,6,10,flight,sticking\n");
   EXPECT_EQ(ModeScheduleSummary(schedule, {}),
             "3 phases; switches per point: heel 1, toe 1; flicker runs "
-            "absorbed: 0 shorter than a segment, 0 shorter than 0 s");
+            "absorbed: 0 within one segment");
 }
 
 TEST(ModeScheduleTest, ShiftedGapRuleAtTouchdownAndLiftOff) {
@@ -324,7 +324,7 @@ TEST(ModeScheduleTest, RunsShorterThanTheMinimumDurationAreAbsorbed) {
   EXPECT_EQ(merged.phases.size(), 1u);
   EXPECT_EQ(ModeScheduleSummary(merged, options),
             "1 phase; switches per point: foot 0; flicker runs absorbed: 0 "
-            "shorter than a segment, 1 shorter than 0.35 s");
+            "within one segment, 1 shorter than 0.35 s");
   // Between different modes the longer neighbour takes the run: 0.4 s of
   // flight, 0.3 s sliding, 0.5 s sticking; the sliding run goes to
   // sticking.
@@ -339,6 +339,15 @@ TEST(ModeScheduleTest, RunsShorterThanTheMinimumDurationAreAbsorbed) {
   EXPECT_EQ(SegmentLetters(BuildModeSchedule(ends, {}), 0), "ssffffffff");
   options.min_run_duration = 0.25;
   EXPECT_EQ(SegmentLetters(BuildModeSchedule(ends, options), 0), "ffffffffff");
+}
+
+TEST(ModeScheduleTest, WithoutContactPointsThereIsOnePhase) {
+  const ModeSchedule schedule = BuildModeSchedule(Mesh(4, 0.25, 1), {});
+  ASSERT_EQ(schedule.phases.size(), 1u);
+  EXPECT_TRUE(schedule.phases[0].modes.empty());
+  EXPECT_EQ(PhasesCsv(schedule),
+            "phase,t_start [s],t_end [s],knot_start,knot_end\n0,0,1,0,4\n");
+  EXPECT_EQ(ModeScheduleSummary(schedule, {}), "1 phase (no contact points)");
 }
 
 TEST(ModeScheduleTest, NaNSamplesReadAsFlightOrSticking) {

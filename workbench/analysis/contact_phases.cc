@@ -47,12 +47,15 @@ std::string ModeScheduleSummary(const ModeSchedule& schedule,
     short_sample_runs += point.absorbed_sample_runs;
     short_segment_runs += point.absorbed_segment_runs;
   }
-  char duration[32];
-  std::snprintf(duration, sizeof(duration), "%g s", options.min_run_duration);
-  return text +
-         "; flicker runs absorbed: " + std::to_string(short_sample_runs) +
-         " shorter than a segment, " + std::to_string(short_segment_runs) +
-         " shorter than " + duration;
+  text += "; flicker runs absorbed: " + std::to_string(short_sample_runs) +
+          " within one segment";
+  if (options.min_run_duration > 0) {
+    char duration[32];
+    std::snprintf(duration, sizeof(duration), "%g s", options.min_run_duration);
+    text +=
+        ", " + std::to_string(short_segment_runs) + " shorter than " + duration;
+  }
+  return text;
 }
 
 std::string WritePhasesFile(const ModeSchedule& schedule,

@@ -24,7 +24,8 @@ ModeSchedule ResultModeSchedule(const std::filesystem::path& directory,
 std::string PhasesCsv(const ModeSchedule& schedule);
 
 // "7 phases; switches per point: heel_r 2, toe_r 2; flicker runs absorbed:
-// 3 shorter than a segment, 0 shorter than 0.05 s".
+// 3 within one segment, 1 shorter than 0.05 s" (the last part only for a
+// positive minimum run duration).
 std::string ModeScheduleSummary(const ModeSchedule& schedule,
                                 const ModeScheduleOptions& options);
 

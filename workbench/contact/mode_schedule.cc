@@ -99,6 +99,11 @@ void CheckLayout(const ContactSamples& s, const ModeScheduleOptions& options) {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("BuildModeSchedule: " + what);
   };
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(s.times[i]) || (i > 0 && s.times[i] < s.times[i - 1])) {
+      fail("expected finite times in nondecreasing order");
+    }
+  }
   if (s.knot_samples.size() < 2) fail("expected at least two knots");
   if (s.knot_samples.front() != 0 ||
       s.knot_samples.back() != static_cast<int>(n) - 1) {
@@ -110,11 +115,6 @@ void CheckLayout(const ContactSamples& s, const ModeScheduleOptions& options) {
     }
     if (!(s.times[s.knot_samples[k]] > s.times[s.knot_samples[k - 1]])) {
       fail("expected knot times increasing");
-    }
-  }
-  for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(s.times[i]) || (i > 0 && s.times[i] < s.times[i - 1])) {
-      fail("expected finite times in nondecreasing order");
     }
   }
   const size_t points = s.names.size();
