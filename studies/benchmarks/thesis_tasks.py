@@ -17,10 +17,15 @@ slack term), complementarity residuals (normal pairs m N, friction N m/s)
 and, from `workbench analyze --no-rollout`, the largest eta per unit (m,
 rad, m/s, rad/s; thesis eq. 4.5.8). The thesis's wall times (minutes,
 Ryzen 5 PRO 4650U) are given beside the CPU times with their ratio.
+With the MUMPS counter (build/studies/libmumps_call_counter.so, preloaded;
+--mumps-counter '' turns it off) it also prints MUMPS factorizations per
+Ipopt iteration, CPU ms per factorization and per solve, and the largest
+number of delayed pivots of a factorization.
 
 usage: studies/benchmarks/thesis_tasks.py [--runs 1] [--tasks gait,...]
            [--settings default,relaxed,thesis] [--extra NAME=FLAGS]...
            [--workbench build/workbench/cli/workbench] [--keep DIR]
+           [--mumps-counter build/studies/libmumps_call_counter.so]
 """
 import argparse
 import csv
@@ -73,14 +78,42 @@ def flags_for(setting, name, extra):
     return flags
 
 
-def solve(workbench, task, flags, out):
+def solve(workbench, task, flags, out, counter):
+    env = dict(os.environ)
+    counts = out + ".mumps_counts"
+    if counter:
+        env["LD_PRELOAD"] = os.path.abspath(counter)
+        env["WORKBENCH_MUMPS_COUNTS"] = counts
     completed = subprocess.run([workbench, "solve", task, "--out", out] + flags,
-                               capture_output=True, text=True)
+                               capture_output=True, text=True, env=env)
     if completed.returncode not in (0, 3):
         sys.exit(f"{task}: workbench exited {completed.returncode}: "
                  f"{completed.stderr.strip()}")
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        summary = json.load(f)
+    if counter and os.path.exists(counts):
+        with open(counts) as f:
+            words = f.read().split()
+        summary["mumps"] = dict(zip(words[0::2], words[1::2]))
+        # The per-phase CPU seconds follow each count.
+        summary["mumps"]["factorization_cpu_s"] = words[7]
+        summary["mumps"]["solve_cpu_s"] = words[11]
+    return summary
+
+
+def mumps_cells(summary):
+    """Factorizations per iteration, CPU ms per factorization and solve,
+    the largest delayed-pivot count."""
+    m = summary.get("mumps")
+    if not m:
+        return "- | - | -"
+    factorizations = int(m["factorizations"])
+    solves = int(m["solves"])
+    per_iteration = factorizations / max(summary["iterations"], 1)
+    ms_factor = 1e3 * float(m["factorization_cpu_s"]) / max(factorizations, 1)
+    ms_solve = 1e3 * float(m["solve_cpu_s"]) / max(solves, 1)
+    return (f"{per_iteration:.2f} | {ms_factor:.1f} / {ms_solve:.1f} | "
+            f"{m['delayed_pivots_max']}")
 
 
 def max_eta_per_unit(workbench, out):
@@ -123,6 +156,8 @@ def main():
                         help="NAME=FLAGS: another setting")
     parser.add_argument("--workbench", default="build/workbench/cli/workbench")
     parser.add_argument("--keep", help="keep the result folders here")
+    parser.add_argument("--mumps-counter",
+                        default="build/studies/libmumps_call_counter.so")
     args = parser.parse_args()
     if args.runs < 1:
         sys.exit("--runs: expected a positive number of runs")
@@ -136,6 +171,10 @@ def main():
         if setting not in SETTINGS and setting not in extra:
             sys.exit(f"--settings: unknown setting '{setting}', expected one "
                      f"of {', '.join(list(SETTINGS) + list(extra))}")
+    counter = args.mumps_counter
+    if counter and not os.path.exists(counter):
+        sys.exit(f"--mumps-counter: no such file '{counter}' (build the "
+                 "target mumps_call_counter, or pass '' to go without)")
     rows = []
     scratch = args.keep or tempfile.mkdtemp(prefix="thesis_tasks_")
     os.makedirs(scratch, exist_ok=True)
@@ -147,7 +186,7 @@ def main():
             for r in range(args.runs):
                 out = os.path.join(scratch, f"{name}_{setting}_{r}")
                 before = child_cpu_seconds()
-                last = solve(args.workbench, task, flags, out)
+                last = solve(args.workbench, task, flags, out, counter)
                 cpu.append(child_cpu_seconds() - before)
             eta = max_eta_per_unit(args.workbench, out)
             rows.append((name, setting, statistics.median(cpu), last, eta))
@@ -156,11 +195,13 @@ def main():
                   f"{statistics.median(cpu):.1f} s CPU", flush=True)
     print()
     print("| task | setting | CPU time [s] | iterations | ms/iteration: "
-          "total / Hessian / Jacobian / linear solver / rest | status | "
+          "total / Hessian / Jacobian / linear solver / rest | MUMPS "
+          "factorizations / iteration | MUMPS CPU ms per factorization / "
+          "solve | delayed pivots (max) | status | "
           "task objective | complementarity normal [m N] / friction "
           "[N m/s] | max eta [m / rad / m/s / rad/s] | thesis [min] | "
           "thesis / CPU time |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for task, setting, cpu, s, eta in rows:
         split = " / ".join(f"{x:.0f}" for x in split_ms(s))
         etas = " / ".join(f"{eta[u]:.3g}" if u in eta else "-" for u in UNITS)
@@ -168,7 +209,7 @@ def main():
         ratio = f"{60.0 * minutes / cpu:.0f}" if minutes else ""
         objective = s.get("task_objective", s.get("objective", float("nan")))
         print(f"| {task} | {setting} | {cpu:.1f} | {s['iterations']} | "
-              f"{split} | {s['status']} | {objective:.4g} | "
+              f"{split} | {mumps_cells(s)} | {s['status']} | {objective:.4g} | "
               f"{s['complementarity_normal_m_N']:.2e} / "
               f"{s['complementarity_friction_N_m_per_s']:.2e} | {etas} | "
               f"{minutes or ''} | {ratio} |")

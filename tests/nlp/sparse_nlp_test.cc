@@ -182,6 +182,50 @@ TEST(SparseNlpTest, NonlinearInputDeclarationGivesSameHessian) {
   EXPECT_EQ(h1.bottomRightCorner(10, 10).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// Bilinear and square terms: at most quadratic in z.
+struct QuadraticBlock {
+  template <typename T>
+  void operator()(const T* z, T* c) const {
+    c[0] = z[0] * z[1] + T(3.0) * z[2] * z[2] - z[3];
+    c[1] = T(0.5) * z[0] * z[0] - z[1] * z[2] + T(2.0) * z[3] * z[0];
+    c[2] = z[3] * z[3];
+  }
+};
+
+// A block declared quadratic gets the Hessian computed once at
+// Finalize(), scaled by the multipliers at each call; the reference is
+// the same block undeclared, whose Hessian is taped at each x.
+TEST(SparseNlpTest, QuadraticDeclarationGivesSameHessian) {
+  auto build = [](bool quadratic) {
+    SparseNlp nlp;
+    nlp.AddVariables(6, -5.0, 5.0, 0.0);
+    auto f = MakeNlpFunction("quadratic", 4, 3, QuadraticBlock{}, {}, false,
+                             false, quadratic);
+    nlp.AddConstraint(f, {4, 1, 0, 5}, Eigen::VectorXd::Zero(3),
+                      Eigen::VectorXd::Zero(3), "a");
+    nlp.AddConstraint(f, {2, 3, 4, 1}, Eigen::VectorXd::Zero(3),
+                      Eigen::VectorXd::Zero(3), "b");
+    nlp.AddObjectiveTerm(
+        MakeNlpFunction("quadratic_objective", 4, 1, QuadraticBlock{}, {},
+                        false, false, quadratic),
+        {0, 2, 3, 5}, 1.5);
+    nlp.Finalize();
+    return nlp;
+  };
+  const SparseNlp declared = build(true);
+  const SparseNlp reference = build(false);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd x = testing::RandomVector(6, 2.0, &rng);
+    const Eigen::VectorXd y = testing::RandomVector(6, 1.0, &rng);
+    const double sigma = 0.7 + trial;
+    const Eigen::MatrixXd h1 = DenseHessian(declared, x, sigma, y);
+    const Eigen::MatrixXd h2 = DenseHessian(reference, x, sigma, y);
+    EXPECT_LE((h1 - h2).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_GT(h1.cwiseAbs().maxCoeff(), 0.1);
+  }
+}
+
 // Seventeen nonlinear inputs (three chunks of directions) and two linear
 // ones multiplying them, with the operations of the model code.
 struct ChainBlock {
@@ -336,6 +380,41 @@ TEST(IpoptSolverTest, RejectsUnknownOption) {
   EXPECT_THROW(SolveWithIpopt(nlp, settings), InputError);
   settings.options = {{"mu_strategy", "adaptive"}, {"max_iter", "50"}};
   EXPECT_TRUE(SolveWithIpopt(nlp, settings).converged);
+}
+
+// f(x) = sum_i (x_i^2 - 1)^2 + 0.3 x_i: f'' = 12 x^2 - 4 < 0 near x = 0, so
+// Ipopt's inertia correction acts on the first iterations from x = 0.1.
+struct TiltedDoubleWell {
+  template <typename T>
+  void operator()(const T* x, T* f) const {
+    const T w = x[0] * x[0] - T(1.0);
+    f[0] = w * w + T(0.3) * x[0];
+  }
+};
+
+TEST(IpoptSolverTest, CarriedHessianShiftSavesInertiaCorrections) {
+  SparseNlp nlp;
+  const int n = 30;
+  nlp.AddVariables(n, -3.0, 3.0, 0.1);
+  auto well = MakeNlpFunction("tilted_double_well", 1, 1, TiltedDoubleWell{});
+  for (int i = 0; i < n; ++i) nlp.AddObjectiveTerm(well, {i});
+  nlp.Finalize();
+  int corrections[2] = {0, 0};
+  for (bool carry : {false, true}) {
+    IpoptSettings settings;
+    settings.carry_hessian_shift = carry;
+    const IpoptResult result = SolveWithIpopt(nlp, settings);
+    ASSERT_TRUE(result.converged) << result.status;
+    for (int i = 0; i < n; ++i) {
+      const double x = result.x[i];
+      // A local minimum: f' = 4 x (x^2 - 1) + 0.3 = 0 and f'' > 0.
+      EXPECT_NEAR(4.0 * x * (x * x - 1.0) + 0.3, 0.0, 1e-6) << carry;
+      EXPECT_GT(12.0 * x * x - 4.0, 0.0) << carry;
+    }
+    corrections[carry] = result.inertia_corrections;
+  }
+  EXPECT_GT(corrections[false], 0);
+  EXPECT_LT(corrections[true], corrections[false]);
 }
 
 }  // namespace

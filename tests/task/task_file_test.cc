@@ -92,6 +92,7 @@ acceptable_tol = 1e-4
 hessian = "limited-memory"         # exact | limited-memory
 max_wall_time = 600                # s
 print_level = 5                    # 0..12
+carry_hessian_shift = false
 options = { mu_strategy = "adaptive", bound_relax_factor = 0.0, max_soc = 2, warm_start_init_point = true }
 
 [[perturbation]]                   # an external push
@@ -215,6 +216,7 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_FALSE(task.ipopt.exact_hessian);
   EXPECT_DOUBLE_EQ(task.ipopt.max_wall_time, 600.0);
   EXPECT_EQ(task.ipopt.print_level, 5);
+  EXPECT_FALSE(task.ipopt.carry_hessian_shift);
   using Option = std::pair<std::string, std::string>;
   EXPECT_EQ(task.ipopt.options,
             (std::vector<Option>{{"mu_strategy", "adaptive"},
@@ -590,6 +592,8 @@ const std::vector<BadCase>& BadCases() {
       {"PrintLevelOutOfRange", Pendulum("[ipopt]\nprint_level = 20\n"), 6,
        "ipopt.print_level", "0..12"},
       {"NonPositiveTolerance", Pendulum("[ipopt]\ntol = 0\n"), 6, "ipopt.tol"},
+      {"CarryShiftNotBoolean", Pendulum("[ipopt]\ncarry_hessian_shift = 1\n"),
+       6, "ipopt.carry_hessian_shift"},
       {"OptionArrayValue", Pendulum("[ipopt]\noptions = { foo = [1] }\n"), 6,
        "ipopt.options.foo"},
       {"OptionWithDedicatedKey",

@@ -98,14 +98,19 @@ class NlpAdapter : public Ipopt::TNLP {
  public:
   NlpAdapter(const SparseNlp& nlp, const IpoptSettings& settings,
              IpoptResult* result)
-      : nlp_(nlp), settings_(settings), result_(result) {}
+      : nlp_(nlp), settings_(settings), result_(result) {
+    if (settings.exact_hessian && settings.carry_hessian_shift) {
+      IndexDiagonal();
+    }
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = nlp_.num_variables();
     m = nlp_.num_constraints();
     nnz_jac_g = static_cast<Index>(nlp_.jacobian_rows().size());
-    nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size());
+    nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size() +
+                                   appended_diagonal_.size());
     index_style = C_STYLE;
     return true;
   }
@@ -187,15 +192,43 @@ class NlpAdapter : public Ipopt::TNLP {
               const Number* lambda, bool, Index nele_hess, Index* iRow,
               Index* jCol, Number* values) override {
     Clock clock(&result_->function_time, &result_->hessian_cpu_time);
+    const Index own = static_cast<Index>(nlp_.hessian_rows().size());
     if (values == nullptr) {
-      for (Index k = 0; k < nele_hess; ++k) {
+      for (Index k = 0; k < own; ++k) {
         iRow[k] = nlp_.hessian_rows()[k];
         jCol[k] = nlp_.hessian_cols()[k];
+      }
+      for (Index k = own; k < nele_hess; ++k) {
+        iRow[k] = jCol[k] = appended_diagonal_[k - own];
       }
       return true;
     }
     ++result_->hessian_evaluations;
     nlp_.HessianValues(x, obj_factor, lambda, values);
+    std::fill(values + own, values + nele_hess, 0.0);
+    if (shift_ > 0.0) {
+      for (Index k : diagonal_value_) values[k] += shift_;
+    }
+    return true;
+  }
+
+  // Ipopt reports, per iteration, the Hessian regularization delta_w its
+  // inertia correction added to W + shift (Waechter & Biegler 2006,
+  // Algorithm IC). Carrying it to the next iteration makes the first
+  // factorization of that iteration the one with the correct inertia,
+  // instead of Ipopt's first trial at delta_w = 0; each iteration that
+  // needs nothing more decreases the shift as Ipopt's own kappa_w^-.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number,
+                             Number, Number, Number, Number regularization_size,
+                             Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (regularization_size > 0.0) ++result_->inertia_corrections;
+    if (diagonal_value_.empty()) return true;
+    // The next iteration starts where Ipopt's second trial would:
+    // kappa_w^- times the whole regularization of this one.
+    shift_ = std::min((shift_ + regularization_size) * kShiftDecrease,
+                      kShiftCeiling);
+    if (shift_ < kShiftFloor) shift_ = 0.0;
     return true;
   }
 
@@ -223,6 +256,33 @@ class NlpAdapter : public Ipopt::TNLP {
   }
 
  private:
+  // kappa_w^- of Ipopt's inertia correction (perturb_dec_fact's default).
+  static constexpr double kShiftDecrease = 1.0 / 3.0;
+  // Below this the shift is dropped: Ipopt's own minimum perturbation.
+  static constexpr double kShiftFloor = 1e-20;
+  // Ipopt's max_hessian_perturbation default.
+  static constexpr double kShiftCeiling = 1e20;
+
+  // Where each variable's diagonal Hessian entry is among the values Ipopt
+  // receives: an entry of the NLP's own structure, or one appended.
+  void IndexDiagonal() {
+    const int n = nlp_.num_variables();
+    std::vector<Index> position(n, -1);
+    const std::vector<int>& rows = nlp_.hessian_rows();
+    const std::vector<int>& cols = nlp_.hessian_cols();
+    for (size_t k = 0; k < rows.size(); ++k) {
+      if (rows[k] == cols[k]) position[rows[k]] = static_cast<Index>(k);
+    }
+    Index next = static_cast<Index>(rows.size());
+    for (int i = 0; i < n; ++i) {
+      if (position[i] < 0) {
+        appended_diagonal_.push_back(i);
+        position[i] = next++;
+      }
+    }
+    diagonal_value_ = std::move(position);
+  }
+
   static Number ToIpopt(double bound) {
     // Ipopt treats |bound| >= 1e19 as infinite (nlp_lower/upper_bound_inf).
     if (bound == kInfinityBound) return 2e19;
@@ -235,6 +295,9 @@ class NlpAdapter : public Ipopt::TNLP {
   const SparseNlp& nlp_;
   const IpoptSettings& settings_;
   IpoptResult* result_;
+  std::vector<Index> appended_diagonal_;  // variables without a diagonal
+  std::vector<Index> diagonal_value_;     // value index of (i, i)
+  double shift_ = 0.0;                    // added to every diagonal
 };
 
 void SetOption(Ipopt::IpoptApplication* app, const std::string& name,

@@ -19,6 +19,11 @@ struct IpoptSettings {
   double acceptable_tolerance = 1e-6;  // Ipopt "acceptable_tol"
   double max_wall_time = 0.0;          // s; 0 = no limit
   int print_level = 0;                 // Ipopt's 0..12
+  // Carries the Hessian regularization Ipopt's inertia correction needed
+  // at one iteration into the Hessian of the next (ipopt_solver.cc), so
+  // that a nonconvex problem costs about one factorization per iteration
+  // instead of two. Exact Hessians only.
+  bool carry_hessian_shift = true;
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
   std::vector<std::pair<std::string, std::string>> options;
@@ -54,6 +59,10 @@ struct IpoptResult {
   double jacobian_cpu_time = 0.0;
   int hessian_evaluations = 0;
   int jacobian_evaluations = 0;
+  // Iterations whose step needed Ipopt's own Hessian regularization
+  // (inertia correction; a number in the lg(rg) column of Ipopt's log):
+  // each costs at least one extra factorization.
+  int inertia_corrections = 0;
 };
 
 // Solves the NLP with Ipopt (MUMPS). Never throws for solver failures:

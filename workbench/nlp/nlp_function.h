@@ -34,6 +34,10 @@ class NlpFunction {
   virtual bool IsLinear() const { return false; }
   // True when c(z) = sum_i c_i(z_i): the Hessian is diagonal.
   virtual bool IsSeparable() const { return false; }
+  // True when every output is at most quadratic in z (a weighted sum of
+  // squares, a bilinear product): its Hessian is the same at every z, so
+  // SparseNlp computes it once and only scales it by the multipliers.
+  virtual bool IsQuadratic() const { return false; }
 
   // Structural dependence of output r on input i; the default is dense.
   // Entries declared false must have a zero derivative everywhere.
@@ -55,14 +59,16 @@ class FunctorNlpFunction final : public NlpFunction {
  public:
   FunctorNlpFunction(std::string name, int input_size, int output_size,
                      Functor functor, std::vector<int> nonlinear_inputs = {},
-                     bool linear = false, bool separable = false)
+                     bool linear = false, bool separable = false,
+                     bool quadratic = false)
       : name_(std::move(name)),
         input_size_(input_size),
         output_size_(output_size),
         functor_(std::move(functor)),
         nonlinear_inputs_(std::move(nonlinear_inputs)),
         linear_(linear),
-        separable_(separable) {}
+        separable_(separable),
+        quadratic_(quadratic) {}
 
   int input_size() const override { return input_size_; }
   int output_size() const override { return output_size_; }
@@ -72,6 +78,7 @@ class FunctorNlpFunction final : public NlpFunction {
   }
   bool IsLinear() const override { return linear_; }
   bool IsSeparable() const override { return separable_; }
+  bool IsQuadratic() const override { return quadratic_; }
 
 #define WORKBENCH_DEFINE_NLP_EVALUATE(T) \
   void Evaluate(const T* z, T* c) const override { functor_(z, c); }
@@ -86,16 +93,17 @@ class FunctorNlpFunction final : public NlpFunction {
   std::vector<int> nonlinear_inputs_;
   bool linear_;
   bool separable_;
+  bool quadratic_;
 };
 
 template <typename Functor>
 std::shared_ptr<const NlpFunction> MakeNlpFunction(
     std::string name, int input_size, int output_size, Functor functor,
     std::vector<int> nonlinear_inputs = {}, bool linear = false,
-    bool separable = false) {
+    bool separable = false, bool quadratic = false) {
   return std::make_shared<const FunctorNlpFunction<Functor>>(
       std::move(name), input_size, output_size, std::move(functor),
-      std::move(nonlinear_inputs), linear, separable);
+      std::move(nonlinear_inputs), linear, separable, quadratic);
 }
 
 }  // namespace workbench

@@ -389,6 +389,17 @@ SparseNlp::BlockStructure SparseNlp::BuildStructure(
       hessian_keys->push_back(key);
     }
   }
+  if (f.IsQuadratic()) {
+    // The same Hessian everywhere: each output's, once.
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(f.input_size());
+    for (int r = 0; r < f.output_size(); ++r) {
+      const Eigen::MatrixXd h =
+          BlockWeightedHessian(f, z, Eigen::VectorXd::Unit(f.output_size(), r));
+      for (const HessianEntry& e : s.hessian) {
+        s.constant_hessian.push_back(h(e.input_a, e.input_b));
+      }
+    }
+  }
   return s;
 }
 
@@ -499,6 +510,17 @@ void SparseNlp::AccumulateHessian(const Block& block,
   if (structure.hessian.empty()) return;
   const int m = block.function->output_size();
   if (std::all_of(weights, weights + m, [](double w) { return w == 0.0; })) {
+    return;
+  }
+  if (!structure.constant_hessian.empty()) {
+    const size_t entries = structure.hessian.size();
+    for (int r = 0; r < m; ++r) {
+      if (weights[r] == 0.0) continue;
+      const double* h = &structure.constant_hessian[r * entries];
+      for (size_t k = 0; k < entries; ++k) {
+        values[structure.hessian[k].value_index] += weights[r] * h[k];
+      }
+    }
     return;
   }
   Scratch& scratch = LocalScratch();

@@ -110,6 +110,8 @@ class SparseNlp {
     std::vector<double> constant_jacobian;  // per entry, affine blocks only
     std::vector<JacobianEntry> jacobian;
     std::vector<HessianEntry> hessian;
+    // Quadratic blocks only: H_r(entry) per output r, entry fastest.
+    std::vector<double> constant_hessian;
   };
 
   void CheckBlock(const Block& block) const;

@@ -110,6 +110,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["linear_solver_cpu_time_s"] = st.result.linear_solver_cpu_time;
     j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
     j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
+    j["inertia_corrections"] = st.result.inertia_corrections;
     j["variables"] = st.variables;
     j["constraints"] = st.constraints;
     stages.push_back(j);
@@ -184,12 +185,13 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     // Their complementarity setting (epsilon or rho of that stage).
     summary["multipliers_homotopy"] = solution.converged_multipliers->homotopy;
   }
-  int iterations = 0;
+  int iterations = 0, inertia_corrections = 0;
   double function_time = 0.0, linear_time = 0.0;
   double cpu_time = 0.0, linear_cpu = 0.0, hessian_cpu = 0.0,
          jacobian_cpu = 0.0;
   for (const SolveStage& st : solution.stages) {
     iterations += st.result.iterations;
+    inertia_corrections += st.result.inertia_corrections;
     function_time += st.result.function_time;
     linear_time += st.result.linear_solver_time;
     cpu_time += st.result.cpu_time;
@@ -203,6 +205,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
     summary["guess"] = nlohmann::json::parse(solution.physics_guess->Json());
   }
   summary["iterations"] = iterations;
+  summary["inertia_corrections"] = inertia_corrections;
   summary["function_time_s"] = function_time;
   summary["linear_solver_time_s"] = linear_time;
   // Ipopt's process CPU time of all stages, and its parts.

@@ -98,6 +98,9 @@
 //   hessian = "exact"                # exact | limited-memory
 //   max_wall_time = 600              # s, >= 0, 0 = no limit
 //   print_level = 0                  # 0..12
+//   carry_hessian_shift = true       # carry Ipopt's inertia correction to
+//                                    #   the next iteration's Hessian
+//                                    #   (workbench/nlp/ipopt_solver.h)
 //   options = { mu_strategy = "adaptive", bound_relax_factor = 0.0 }
 //                                    # any other Ipopt option by name:
 //                                    #   numbers, strings, booleans (yes/no)

@@ -151,7 +151,7 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   const int line = LineOf(*table);
   CheckKeys(*table, "ipopt", line,
             {"max_iter", "tol", "acceptable_tol", "hessian", "max_wall_time",
-             "print_level", "options"});
+             "print_level", "carry_hessian_shift", "options"});
   if (const toml::node* n = table->get("max_iter")) {
     ipopt->max_iterations = static_cast<int>(
         Integer(*n, "ipopt.max_iter", 0, std::numeric_limits<int>::max(),
@@ -174,6 +174,9 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   if (const toml::node* n = table->get("print_level")) {
     ipopt->print_level = static_cast<int>(
         Integer(*n, "ipopt.print_level", 0, 12, "Ipopt print level"));
+  }
+  if (const toml::node* n = table->get("carry_hessian_shift")) {
+    ipopt->carry_hessian_shift = Bool(*n, "ipopt.carry_hessian_shift");
   }
   if (const toml::node* n = table->get("options")) {
     ParseIpoptOptions(Table(*n, "ipopt.options", "{ option = value, ... }"),

@@ -104,9 +104,10 @@ std::shared_ptr<const NlpFunction> Wrap(const std::string& name, int inputs,
                                         int outputs, Functor f,
                                         std::vector<int> nonlinear = {},
                                         bool linear = false,
-                                        bool separable = false) {
+                                        bool separable = false,
+                                        bool quadratic = false) {
   return MakeNlpFunction(name, inputs, outputs, std::move(f),
-                         std::move(nonlinear), linear, separable);
+                         std::move(nonlinear), linear, separable, quadratic);
 }
 
 inline std::vector<int> Range(int first, int count) {

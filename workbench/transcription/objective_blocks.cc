@@ -104,10 +104,12 @@ void Transcription::AddObjective() {
       f.weight *= options_.duration;
     }
     const int inputs = static_cast<int>(vars.size());
-    // A sum of squares: separable unless the free horizon multiplies it.
-    const bool separable = f.t_local < 0;
-    nlp_.AddObjectiveTerm(Wrap("effort", inputs, 1, f, {}, false, separable),
-                          vars, 1.0, "effort");
+    // A sum of squares: separable and quadratic unless the free horizon
+    // multiplies it.
+    const bool fixed_horizon = f.t_local < 0;
+    nlp_.AddObjectiveTerm(
+        Wrap("effort", inputs, 1, f, {}, false, fixed_horizon, fixed_horizon),
+        vars, 1.0, "effort");
   }
   if (obj.control_rate_weight > 0.0 && nu_ > 0) {
     for (size_t p = 0; p + 1 < points_.size(); ++p) {
@@ -124,8 +126,11 @@ void Transcription::AddObjective() {
         vars.push_back(duration_var_);
       }
       const int inputs = static_cast<int>(vars.size());
-      nlp_.AddObjectiveTerm(Wrap("control_rate", inputs, 1, f), vars, 1.0,
-                            "control_rate");
+      // Quadratic at a fixed horizon (dt constant).
+      const bool fixed_horizon = duration_var_ < 0;
+      nlp_.AddObjectiveTerm(
+          Wrap("control_rate", inputs, 1, f, {}, false, false, fixed_horizon),
+          vars, 1.0, "control_rate");
     }
   }
   if (obj.final_state_weight > 0.0) {
@@ -139,8 +144,9 @@ void Transcription::AddObjective() {
     }
     const int inputs = static_cast<int>(vars.size());
     if (inputs > 0) {
-      nlp_.AddObjectiveTerm(Wrap("final_state", inputs, 1, f), vars, 1.0,
-                            "final_state");
+      nlp_.AddObjectiveTerm(
+          Wrap("final_state", inputs, 1, f, {}, false, true, true), vars, 1.0,
+          "final_state");
     }
   }
 }
