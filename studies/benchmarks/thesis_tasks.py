@@ -26,6 +26,11 @@ usage: studies/benchmarks/thesis_tasks.py [--runs 1] [--tasks gait,...]
            [--settings default,relaxed,thesis] [--extra NAME=FLAGS]...
            [--workbench build/workbench/cli/workbench] [--keep DIR]
            [--mumps-counter build/studies/libmumps_call_counter.so]
+           [--update docs/results.md [--note TEXT]]
+
+--update writes the table (with the command line and --note, e.g. what
+else ran on the machine) between the markers `<!-- speed benchmark table:
+begin -->` and `<!-- speed benchmark table: end -->` of that file.
 """
 import argparse
 import csv
@@ -147,6 +152,50 @@ def split_ms(summary):
                                             rest)]
 
 
+def benchmark_table(rows):
+    """The markdown table of the rows, one line per task and setting."""
+    lines = []
+    lines.append("| task | setting | CPU time [s] | iterations | ms/iteration: "
+                 "total / Hessian / Jacobian / linear solver / rest | MUMPS "
+                 "factorizations / iteration | MUMPS CPU ms per factorization / "
+                 "solve | delayed pivots (max) | status | "
+                 "task objective | complementarity normal [m N] / friction "
+                 "[N m/s] | max eta [m / rad / m/s / rad/s] | thesis [min] | "
+                 "thesis / CPU time |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for task, setting, cpu, s, eta in rows:
+        split = " / ".join(f"{x:.0f}" for x in split_ms(s))
+        etas = " / ".join(f"{eta[u]:.3g}" if u in eta else "-" for u in UNITS)
+        minutes = THESIS_MINUTES.get(task)
+        ratio = f"{60.0 * minutes / cpu:.0f}" if minutes else ""
+        objective = s.get("task_objective", s.get("objective", float("nan")))
+        lines.append(f"| {task} | {setting} | {cpu:.1f} | {s['iterations']} | "
+                     f"{split} | {mumps_cells(s)} | {s['status']} | {objective:.4g} | "
+                     f"{s['complementarity_normal_m_N']:.2e} / "
+                     f"{s['complementarity_friction_N_m_per_s']:.2e} | {etas} | "
+                     f"{minutes or ''} | {ratio} |")
+    return "\n".join(lines)
+
+
+BEGIN_MARKER = "<!-- speed benchmark table: begin -->"
+END_MARKER = "<!-- speed benchmark table: end -->"
+
+
+def update_marked_table(path, text):
+    """Replaces what stands between the markers of `path` with `text`."""
+    with open(path) as f:
+        page = f.read()
+    begin, end = page.find(BEGIN_MARKER), page.find(END_MARKER)
+    if begin < 0 or end < begin:
+        sys.exit(f"{path}: expected the markers '{BEGIN_MARKER}' and "
+                 f"'{END_MARKER}'")
+    page = (page[:begin + len(BEGIN_MARKER)] + "\n" + text + "\n" +
+            page[end:])
+    with open(path + ".tmp", "w") as f:
+        f.write(page)
+    os.replace(path + ".tmp", path)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=1)
@@ -156,6 +205,8 @@ def main():
                         help="NAME=FLAGS: another setting")
     parser.add_argument("--workbench", default="build/workbench/cli/workbench")
     parser.add_argument("--keep", help="keep the result folders here")
+    parser.add_argument("--update", help="file whose marked table to replace")
+    parser.add_argument("--note", default="", help="caption for --update")
     parser.add_argument("--mumps-counter",
                         default="build/studies/libmumps_call_counter.so")
     args = parser.parse_args()
@@ -193,26 +244,15 @@ def main():
             print(f"  {name} / {setting}: {last['status']}, "
                   f"{last['iterations']} iterations, median "
                   f"{statistics.median(cpu):.1f} s CPU", flush=True)
+    table = benchmark_table(rows)
     print()
-    print("| task | setting | CPU time [s] | iterations | ms/iteration: "
-          "total / Hessian / Jacobian / linear solver / rest | MUMPS "
-          "factorizations / iteration | MUMPS CPU ms per factorization / "
-          "solve | delayed pivots (max) | status | "
-          "task objective | complementarity normal [m N] / friction "
-          "[N m/s] | max eta [m / rad / m/s / rad/s] | thesis [min] | "
-          "thesis / CPU time |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for task, setting, cpu, s, eta in rows:
-        split = " / ".join(f"{x:.0f}" for x in split_ms(s))
-        etas = " / ".join(f"{eta[u]:.3g}" if u in eta else "-" for u in UNITS)
-        minutes = THESIS_MINUTES.get(task)
-        ratio = f"{60.0 * minutes / cpu:.0f}" if minutes else ""
-        objective = s.get("task_objective", s.get("objective", float("nan")))
-        print(f"| {task} | {setting} | {cpu:.1f} | {s['iterations']} | "
-              f"{split} | {mumps_cells(s)} | {s['status']} | {objective:.4g} | "
-              f"{s['complementarity_normal_m_N']:.2e} / "
-              f"{s['complementarity_friction_N_m_per_s']:.2e} | {etas} | "
-              f"{minutes or ''} | {ratio} |")
+    print(table)
+    if args.update:
+        command = " ".join(sys.argv[1:])
+        caption = f"`python3 studies/benchmarks/thesis_tasks.py {command}`"
+        if args.note:
+            caption += f": {args.note}"
+        update_marked_table(args.update, caption + "\n\n" + table)
     if not args.keep:
         print(f"(result folders in {scratch})")
 

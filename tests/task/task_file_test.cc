@@ -92,7 +92,7 @@ acceptable_tol = 1e-4
 hessian = "limited-memory"         # exact | limited-memory
 max_wall_time = 600                # s
 print_level = 5                    # 0..12
-carry_hessian_shift = false
+carry_hessian_shift = true
 options = { mu_strategy = "adaptive", bound_relax_factor = 0.0, max_soc = 2, warm_start_init_point = true }
 
 [[perturbation]]                   # an external push
@@ -216,7 +216,7 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_FALSE(task.ipopt.exact_hessian);
   EXPECT_DOUBLE_EQ(task.ipopt.max_wall_time, 600.0);
   EXPECT_EQ(task.ipopt.print_level, 5);
-  EXPECT_FALSE(task.ipopt.carry_hessian_shift);
+  EXPECT_TRUE(task.ipopt.carry_hessian_shift);
   using Option = std::pair<std::string, std::string>;
   EXPECT_EQ(task.ipopt.options,
             (std::vector<Option>{{"mu_strategy", "adaptive"},

@@ -20,10 +20,10 @@ struct IpoptSettings {
   double max_wall_time = 0.0;          // s; 0 = no limit
   int print_level = 0;                 // Ipopt's 0..12
   // Carries the Hessian regularization Ipopt's inertia correction needed
-  // at one iteration into the Hessian of the next (ipopt_solver.cc), so
-  // that a nonconvex problem costs about one factorization per iteration
-  // instead of two. Exact Hessians only.
-  bool carry_hessian_shift = true;
+  // at one iteration into the Hessian of the next (ipopt_solver.cc): about
+  // 1.4 factorizations per iteration instead of 2 on the walker, but more
+  // iterations (docs/results.md), so off by default. Exact Hessians only.
+  bool carry_hessian_shift = false;
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
   std::vector<std::pair<std::string, std::string>> options;

@@ -98,7 +98,7 @@
 //   hessian = "exact"                # exact | limited-memory
 //   max_wall_time = 600              # s, >= 0, 0 = no limit
 //   print_level = 0                  # 0..12
-//   carry_hessian_shift = true       # carry Ipopt's inertia correction to
+//   carry_hessian_shift = false      # carry Ipopt's inertia correction to
 //                                    #   the next iteration's Hessian
 //                                    #   (workbench/nlp/ipopt_solver.h)
 //   options = { mu_strategy = "adaptive", bound_relax_factor = 0.0 }
