@@ -27,23 +27,24 @@ int delayed_pivots_max, front_max;
 double ProcessCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return (double)t.tv_sec + 1e-9  // (double)t.tv_nsec;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 void WriteCounts() {
-  const char* path = getenv("WORKBENCH_MUMPS_COUNTS");
+  const char* path = std::getenv("WORKBENCH_MUMPS_COUNTS");
   std::FILE* out = path != nullptr ? std::fopen(path, "w") : stderr;
   if (out == nullptr) return;
   const long factorizations = phase_calls[2];
   const double per =
       factorizations > 0 ? 1.0 / static_cast<double>(factorizations) : 0.0;
-  std::fprintf(out,
-          "analyses %ld cpu_s %.6f factorizations %ld cpu_s %.6f solves %ld "
-          "cpu_s %.6f factor_entries_mean %.0f delayed_pivots_max %d "
-          "front_max %d mflops_mean %.3f\n",
-          phase_calls[1], phase_seconds[1], phase_calls[2], phase_seconds[2],
-          phase_calls[3], phase_seconds[3], factor_entries_sum// per,
-          delayed_pivots_max, front_max, flops_sum// per / 1e6);
+  std::fprintf(
+      out,
+      "analyses %ld cpu_s %.6f factorizations %ld cpu_s %.6f solves %ld "
+      "cpu_s %.6f factor_entries_mean %.0f delayed_pivots_max %d "
+      "front_max %d mflops_mean %.3f\n",
+      phase_calls[1], phase_seconds[1], phase_calls[2], phase_seconds[2],
+      phase_calls[3], phase_seconds[3], factor_entries_sum * per,
+      delayed_pivots_max, front_max, flops_sum * per / 1e6);
   if (out != stderr) std::fclose(out);
 }
 

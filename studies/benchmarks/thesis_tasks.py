@@ -177,6 +177,22 @@ def benchmark_table(rows):
     return "\n".join(lines)
 
 
+def shown_arguments(argv):
+    """The command line without --update, --note and --keep (and their
+    values): what a reader needs to reproduce the table."""
+    shown, skip = [], False
+    for arg in argv:
+        if skip:
+            skip = False
+            continue
+        name = arg.split("=", 1)[0]
+        if name in ("--update", "--note", "--keep"):
+            skip = "=" not in arg
+            continue
+        shown.append(shlex.quote(arg))
+    return shown
+
+
 BEGIN_MARKER = "<!-- speed benchmark table: begin -->"
 END_MARKER = "<!-- speed benchmark table: end -->"
 
@@ -248,7 +264,7 @@ def main():
     print()
     print(table)
     if args.update:
-        command = " ".join(sys.argv[1:])
+        command = " ".join(shown_arguments(sys.argv[1:]))
         caption = f"`python3 studies/benchmarks/thesis_tasks.py {command}`"
         if args.note:
             caption += f": {args.note}"
