@@ -110,6 +110,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["linear_solver_cpu_time_s"] = st.result.linear_solver_cpu_time;
     j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
     j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
+    j["inertia_corrections"] = st.result.inertia_corrections;
     j["variables"] = st.variables;
     j["constraints"] = st.constraints;
     stages.push_back(j);
@@ -191,10 +192,13 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   }
   // Totals of all stages: iterations, function and linear-solver wall times,
   // Ipopt's process CPU time and its parts (s).
-  int iterations = 0;
-  for (const nlohmann::json& st : stages)
+  int iterations = 0, inertia_corrections = 0;
+  for (const nlohmann::json& st : stages) {
     iterations += st["iterations"].get<int>();
+    inertia_corrections += st["inertia_corrections"].get<int>();
+  }
   summary["iterations"] = iterations;
+  summary["inertia_corrections"] = inertia_corrections;
   for (const char* key : {"function_time_s", "linear_solver_time_s",
                           "cpu_time_s", "linear_solver_cpu_time_s",
                           "hessian_cpu_time_s", "jacobian_cpu_time_s"}) {
