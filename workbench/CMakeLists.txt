@@ -1,3 +1,10 @@
+# One file per contact strategy (registered in contact/strategy_list.h).
+file(GLOB WORKBENCH_CONTACT_STRATEGY_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/contact/*_strategy.cc)
+list(REMOVE_ITEM WORKBENCH_CONTACT_STRATEGY_SOURCES
+     ${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_strategy.cc)
+list(SORT WORKBENCH_CONTACT_STRATEGY_SOURCES)
+
 # Core library: models, autodiff scalars, NLP, collocation, contact and
 # transcription.
 add_library(workbench_core
@@ -27,10 +34,7 @@ add_library(workbench_core
   transcription/objective_blocks.cc
   transcription/multiplier_rows.cc
   contact/contact_strategy.cc
-  contact/strict_strategy.cc
-  contact/relaxed_strategy.cc
-  contact/penalty_strategy.cc
-  contact/elastic_strategy.cc
+  ${WORKBENCH_CONTACT_STRATEGY_SOURCES}
   contact/mode_schedule.cc
   nlp/ipopt_solver.cc
 )

@@ -5,12 +5,11 @@
 
 namespace workbench {
 
-// One factory per strategy file.
-std::unique_ptr<const ContactStrategy> MakeStrictStrategy();
-std::unique_ptr<const ContactStrategy> MakeRelaxedStrategy();
-std::unique_ptr<const ContactStrategy> MakePenaltyStrategy();
-std::unique_ptr<const ContactStrategy> MakeElasticStrategy();
-std::unique_ptr<const ContactStrategy> MakeElasticRelaxedStrategy();
+// One factory per strategy file (strategy_list.h).
+#define WORKBENCH_CONTACT_STRATEGY(Name) \
+  std::unique_ptr<const ContactStrategy> Make##Name##Strategy();
+#include "workbench/contact/strategy_list.h"
+#undef WORKBENCH_CONTACT_STRATEGY
 
 namespace {
 
@@ -18,11 +17,9 @@ const std::vector<std::unique_ptr<const ContactStrategy>>& Registry() {
   static const std::vector<std::unique_ptr<const ContactStrategy>> registry =
       [] {
         std::vector<std::unique_ptr<const ContactStrategy>> r;
-        r.push_back(MakeStrictStrategy());
-        r.push_back(MakeRelaxedStrategy());
-        r.push_back(MakePenaltyStrategy());
-        r.push_back(MakeElasticStrategy());
-        r.push_back(MakeElasticRelaxedStrategy());
+#define WORKBENCH_CONTACT_STRATEGY(Name) r.push_back(Make##Name##Strategy());
+#include "workbench/contact/strategy_list.h"
+#undef WORKBENCH_CONTACT_STRATEGY
         return r;
       }();
   return registry;
