@@ -53,7 +53,10 @@ std::shared_ptr<const MultibodyModel> Block(
                              Eigen::Vector2d::Zero()));
   for (size_t i = 0; i < points.size(); ++i) {
     ContactPointSpec contact;
-    contact.name = "p" + std::to_string(i);
+    // Appended, not "p" + std::to_string(i): GCC 12 -O3 reports a false
+    // -Wrestrict overlap in operator+(const char*, string&&).
+    contact.name = "p";
+    contact.name += std::to_string(i);
     contact.body = "block";
     contact.position = points[i];
     spec.contacts.push_back(contact);
