@@ -15,6 +15,8 @@ endif()
 option(WORKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WORKBENCH_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(WORKBENCH_FUZZ
+       "Build the libFuzzer targets of fuzz/ (clang; needs WORKBENCH_SANITIZE)" OFF)
 
 add_library(workbench_warnings INTERFACE)
 target_compile_options(workbench_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -26,6 +28,13 @@ if(WORKBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(WORKBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT WORKBENCH_SANITIZE)
+    message(FATAL_ERROR "WORKBENCH_FUZZ needs clang++ and WORKBENCH_SANITIZE=ON")
+  endif()
+  # Coverage for libFuzzer in every object; the fuzz targets link the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -69,6 +78,7 @@ add_subdirectory(meshrefine)
 add_subdirectory(studies)
 add_subdirectory(plots)
 add_subdirectory(workbench/cli)
+add_subdirectory(fuzz)
 
 include(cmake/install.cmake)
 

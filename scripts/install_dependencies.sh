@@ -10,6 +10,8 @@ packages=(
   libgnuplot-iostream-dev gnuplot-nox
   libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev
+  clang libclang-rt-14-dev          # sanitizer build and libFuzzer targets
+  slurm-wlm munge                   # tests/slurm/slurm_study_test.sh
 )
 
 missing=()

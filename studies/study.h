@@ -58,6 +58,10 @@ struct StudySpec {
 // strategy or a task override the task file rejects.
 StudySpec LoadStudy(const std::string& path);
 
+// As LoadStudy for the text of a study file at `path` (which names it in
+// messages; relative task files are found beside it).
+StudySpec ParseStudy(const std::string& text, const std::string& path);
+
 // The text of the case's task file with its overrides applied (the file as
 // it is when there are none).
 std::string TaskText(const StudyCase& c);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <set>
@@ -17,6 +18,7 @@
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/studies/study.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/task.h"
 
 namespace workbench::studies {
@@ -27,6 +29,72 @@ using toml_reader::Join;
 using toml_reader::LineOf;
 using toml_reader::Reader;
 
+// Largest knot count or range bound a study grid may list, and most cases a
+// study may expand to.
+constexpr int kMaxGridValue = 100000;
+constexpr double kMaxCases = 10000;
+
+// TOML text of `node` on one line: tables inline, every key quoted, floats
+// with 17 significant digits (they read back exactly). toml++'s own
+// formatter is not used for arrays and tables: in toml++ 3.3 it measures a
+// float in (-1, 1) by casting a negative log10 to size_t (undefined
+// behaviour, caught by UBSan).
+void WriteToml(std::ostream& out, const toml::node& node) {
+  auto write_string = [&](std::string_view text) {
+    out << '"';
+    for (const char c : text) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out << '\\' << c;
+      } else if (byte < 0x20 || byte == 0x7f) {
+        char escaped[8];
+        std::snprintf(escaped, sizeof(escaped), "\\u%04x", byte);
+        out << escaped;
+      } else {
+        out << c;
+      }
+    }
+    out << '"';
+  };
+  if (const toml::table* table = node.as_table()) {
+    out << "{";
+    bool first = true;
+    for (const auto& [key, value] : *table) {
+      out << (first ? " " : ", ");
+      write_string(key.str());
+      out << " = ";
+      WriteToml(out, value);
+      first = false;
+    }
+    out << (first ? "}" : " }");
+  } else if (const toml::array* array = node.as_array()) {
+    out << "[";
+    for (size_t i = 0; i < array->size(); ++i) {
+      out << (i == 0 ? " " : ", ");
+      WriteToml(out, *array->get(i));
+    }
+    out << (array->empty() ? "]" : " ]");
+  } else if (const auto* s = node.as_string()) {
+    write_string(s->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    const double v = f->get();
+    if (std::isnan(v)) {
+      out << "nan";
+    } else if (std::isinf(v)) {
+      out << (v > 0 ? "inf" : "-inf");
+    } else {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.17g", v);
+      const std::string number = text;
+      out << number
+          << (number.find_first_of(".e") == std::string::npos ? ".0" : "");
+    }
+  } else {
+    // Integers, booleans, dates and times (no arrays inside).
+    node.visit([&](const auto& v) { out << v; });
+  }
+}
+
 // The TOML text of a value and how a table cell shows it.
 OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
   OverrideValue o;
@@ -35,10 +103,8 @@ OverrideValue MakeOverride(const std::string& key, const toml::node& value) {
   if (const auto* s = value.as_string()) {
     toml_text << *s;
     o.display = s->get();
-  } else if (value.is_array()) {
-    toml_text << *value.as_array();
-  } else if (value.is_table()) {
-    toml_text << *value.as_table();
+  } else if (value.is_array() || value.is_table()) {
+    WriteToml(toml_text, value);
   } else {
     value.visit([&](const auto& v) { toml_text << v; });
   }
@@ -92,7 +158,7 @@ std::vector<int> IntList(const Reader& reader, const toml::node& node,
   std::vector<int> values;
   auto take = [&](const toml::node& item) {
     const auto* i = item.as_integer();
-    if (i == nullptr || i->get() < minimum || i->get() > 100000) {
+    if (i == nullptr || i->get() < minimum || i->get() > kMaxGridValue) {
       reader.Fail(LineOf(item), key, "integers >= " + std::to_string(minimum));
     }
     values.push_back(static_cast<int>(i->get()));
@@ -111,8 +177,9 @@ std::vector<int> IntList(const Reader& reader, const toml::node& node,
         reader.Fail(LineOf(node), key + "." + part, "an integer");
       }
       const auto* i = p->as_integer();
-      if (i == nullptr || i->get() < 1) {
-        reader.Fail(LineOf(*p), key + "." + part, "an integer >= 1");
+      if (i == nullptr || i->get() < 1 || i->get() > kMaxGridValue) {
+        reader.Fail(LineOf(*p), key + "." + part,
+                    "an integer in 1.." + std::to_string(kMaxGridValue));
       }
       bounds.push_back(static_cast<int>(i->get()));
     }
@@ -332,12 +399,29 @@ void AppendOverrideProduct(const StudyCase& base, const GridAxes& axes,
   }
 }
 
+// The grid's size must stay below kMaxCases; checked before expanding it
+// (degrees counted for every scheme, an upper bound).
+void CheckGridSize(const Reader& reader, const GridAxes& axes) {
+  double cases = static_cast<double>(axes.tasks.size()) * axes.schemes.size() *
+                 std::max<size_t>(axes.degrees.size(), 1) * axes.knots.size() *
+                 axes.strategies.size() * axes.refines.size();
+  for (const std::vector<OverrideValue>& axis : axes.overrides) {
+    cases *= static_cast<double>(axis.size());
+  }
+  if (cases > kMaxCases) {
+    reader.Fail(1, "knots",
+                "a grid of at most " + toml_reader::FormatValue(kMaxCases) +
+                    " cases, got " + toml_reader::FormatValue(cases));
+  }
+}
+
 // The grid in a fixed order: tasks, schemes, degrees, knots, strategies,
 // refine, then the override axes sorted by key.
 void ExpandGrid(const Reader& reader, const toml::table& root,
                 const GridAxes& axes, const std::string& path,
                 StudySpec* spec) {
   const int tasks_line = LineOf(*root.get("tasks"));
+  const int knots_line = LineOf(*root.get("knots"));
   const fs::path base = fs::path(path).parent_path();
   for (const std::string& task_name : axes.tasks) {
     const TaskSpec task = LoadGridTask(reader, tasks_line, base, task_name);
@@ -346,6 +430,9 @@ void ExpandGrid(const Reader& reader, const toml::table& root,
           scheme_name == "task" ? task.transcription.scheme : scheme_name;
       for (int degree : CaseDegrees(reader, root, axes, scheme, task)) {
         for (int k : axes.knots) {
+          CheckNlpFitsInMemory(*task.model, scheme, degree, k,
+                               EnabledContactCount(task), path, knots_line,
+                               "knots");
           for (const std::string& strategy : axes.strategies) {
             for (const std::string& refine : axes.refines) {
               StudyCase c;
@@ -395,9 +482,15 @@ std::string TaskText(const StudyCase& c) {
   if (c.overrides.empty()) return original;
   toml::table root = toml::parse(original);
   for (const OverrideValue& o : c.overrides) SetDottedKey(root, o.key, o.toml);
+  // One "key" = value line per top-level key (tables inline).
   std::ostringstream text;
-  text << root;
-  return text.str() + "\n";
+  for (const auto& [key, value] : root) {
+    WriteToml(text, toml::value<std::string>(std::string(key.str())));
+    text << " = ";
+    WriteToml(text, value);
+    text << "\n";
+  }
+  return text.str();
 }
 
 std::string CaseId(const StudyCase& c) {
@@ -430,7 +523,10 @@ std::string CaseId(const StudyCase& c) {
 }
 
 StudySpec LoadStudy(const std::string& path) {
-  const std::string text = toml_reader::ReadDocumentFile(path, "study file");
+  return ParseStudy(toml_reader::ReadDocumentFile(path, "study file"), path);
+}
+
+StudySpec ParseStudy(const std::string& text, const std::string& path) {
   const Reader reader(text, path);
   const toml::table root = reader.ParseDocument();
   reader.CheckKeys(
@@ -444,6 +540,7 @@ StudySpec LoadStudy(const std::string& path) {
   ReadOverrideAxes(reader, root, &spec, &axes);
   ReadReferences(reader, root, &spec);
   ReadFigureColumns(reader, root, &spec);
+  CheckGridSize(reader, axes);
   ExpandGrid(reader, root, axes, path, &spec);
   CheckOverrideValues(reader, axes, spec);
   std::set<std::string> ids;

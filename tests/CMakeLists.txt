@@ -3,15 +3,41 @@ include(GoogleTest)
 
 # workbench_add_test(NAME SOURCE... [LIBS lib...]): one GoogleTest executable,
 # its tests registered with CTest and run from the source tree's root so that
-# shipped files are found by relative path.
+# shipped files are found by relative path. Every test carries the CTest
+# label "unit", or "sanitize" when its executable is in
+# WORKBENCH_SANITIZE_TESTS (the sanitizer stage of CI, scripts/sanitize.sh).
 function(workbench_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE workbench_test_support workbench_task
                         ${ARG_LIBS} GTest::gtest_main workbench_warnings)
+  set(labels unit)
+  if(name IN_LIST WORKBENCH_SANITIZE_TESTS)
+    set(labels sanitize)
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       DISCOVERY_TIMEOUT 60)
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
+
+# The tests of the sanitizer stage: file readers, model, collocation, NLP
+# assembly and the command line (scripts/sanitize.sh builds only these and
+# the fuzz targets). The long solver tests are left to the full run.
+set(WORKBENCH_SANITIZE_TESTS
+  dual_test
+  multibody_properties_test
+  dynamics_model_test
+  sparse_nlp_test
+  model_file_test
+  cli_errors_test
+  collocation_scheme_test
+  trajectory_csv_test
+  trajectory_file_test
+  task_file_test
+  transcription_derivatives_test
+  fuzz_regression_test
+  memory_guard_test
+  solver_failure_test
+)
 
 add_library(workbench_test_support INTERFACE)
 target_include_directories(workbench_test_support INTERFACE ${PROJECT_SOURCE_DIR}
@@ -94,6 +120,30 @@ workbench_add_test(error_threshold_test regression/error_threshold_test.cc LIBS 
 workbench_add_test(trajectory_file_test io/trajectory_file_test.cc)
 workbench_add_test(name_table_test common/name_table_test.cc)
 workbench_add_test(solver_test solver/solver_test.cc)
+
+# Reliability: the fuzz targets' regression inputs, the memory guard, solver
+# failures as exit 3, and reproducible studies.
+workbench_add_test(fuzz_regression_test reliability/fuzz_regression_test.cc
+                   LIBS workbench_fuzz_targets)
+workbench_add_test(memory_guard_test reliability/memory_guard_test.cc)
+add_dependencies(memory_guard_test workbench)
+workbench_add_test(solver_failure_test reliability/solver_failure_test.cc)
+add_dependencies(solver_failure_test workbench)
+workbench_add_test(study_determinism_test
+                   reliability/study_determinism_test.cc)
+add_dependencies(study_determinism_test workbench)
+
+# What scripts/sanitize.sh builds for the "sanitize" label.
+add_custom_target(sanitize_tests DEPENDS ${WORKBENCH_SANITIZE_TESTS} workbench)
+
+# scripts/slurm_study.sh on a single-node Slurm started by the test (label
+# "slurm"; skipped when slurm-wlm or munge is not installed).
+add_test(NAME slurm_study_test
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_study_test.sh
+                 $<TARGET_FILE:workbench>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_study_test PROPERTIES LABELS slurm
+                     SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The results page script (docs/results.md)
 find_package(Python3 COMPONENTS Interpreter)

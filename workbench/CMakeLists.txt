@@ -55,6 +55,7 @@ add_library(workbench_task
   guess/physics_simulation.cc
   guess/physics_guess_report.cc
   task/result_folder.cc
+  task/nlp_size_estimate.cc
   analysis/trajectory_analysis.cc
   solver/solver.cc
 )

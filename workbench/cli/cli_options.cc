@@ -11,6 +11,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/meshrefine/refine_loop.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/transcription/transcription.h"
 
@@ -134,6 +135,12 @@ void ApplyMeshOptions(const std::string& program, const po::variables_map& vm,
     task->transcription.degree = degree;
   }
   if (vm.count("knots")) task->knots = ParseKnots(program, knots);
+  if (vm.count("knots") || vm.count("scheme") || vm.count("degree")) {
+    const char* key = vm.count("knots")    ? "--knots"
+                      : vm.count("scheme") ? "--scheme"
+                                           : "--degree";
+    CheckTaskFitsInMemory(*task, program, 0, key);
+  }
 }
 
 TaskSpec LoadTaskArgument(const std::string& program,

@@ -20,6 +20,7 @@
 #include "workbench/common/input_error.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/meshrefine/refine_loop.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 
@@ -179,6 +180,11 @@ int RunRefine(const std::string& program,
                           : "--strategy";
     ThrowInputError(program, 0, key, "expected " + why);
   }
+  // The largest mesh a pass may reach must fit in memory too.
+  CheckNlpFitsInMemory(
+      *task.model, task.transcription.scheme, task.transcription.degree,
+      refine.max_knots, EnabledContactCount(task), program, 0,
+      vm.count("max-knots") ? "--max-knots" : "refine.max_knots");
   std::string out = f.out;
   if (out.empty()) out = "results/" + task.name + "_refined";
   CheckFirstTranscription(task);

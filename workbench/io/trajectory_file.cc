@@ -1,6 +1,7 @@
 #include "workbench/io/trajectory_file.h"
 
 #include <cmath>
+#include <limits>
 #include <system_error>
 
 #include "workbench/common/file_output.h"
@@ -142,7 +143,9 @@ std::vector<CsvPoint> ReadPoints(const CsvTable& table,
           "expected 'knot' or 'collocation', got '" + kinds[row] + "'");
     }
     p.point.is_knot = kinds[row] == "knot";
-    if (segments[row] < 0 || segments[row] != std::floor(segments[row])) {
+    // Range-checked before the int cast.
+    if (segments[row] < 0 || segments[row] != std::floor(segments[row]) ||
+        segments[row] > std::numeric_limits<int>::max() - 1) {
       ThrowInputError(path, line, "segment", "expected a segment index >= 0");
     }
     p.segment = static_cast<int>(segments[row]);
@@ -191,9 +194,11 @@ int DegreeWithPoints(const CollocationScheme& scheme, size_t count) {
   return degree;
 }
 
+// The collocation trajectory of `table`'s rows (ReadPoints).
 CollocationTrajectory BuildTrajectory(
     const CsvTable& table, std::shared_ptr<const CollocationScheme> scheme,
-    const DynamicsModel& model, const std::vector<CsvPoint>& rows) {
+    const DynamicsModel& model) {
+  const std::vector<CsvPoint> rows = ReadPoints(table, model);
   const std::string& path = table.source();
   const int segments = rows.back().segment + 1;
   std::vector<std::vector<int>> segment_points(segments);
@@ -352,8 +357,15 @@ CollocationTrajectory ReadTrajectoryPoints(
     const std::string& path, const DynamicsModel& model,
     std::shared_ptr<const CollocationScheme> scheme) {
   const CsvTable table = ReadTable(path, "");
-  return BuildTrajectory(table, std::move(scheme), model,
-                         ReadPoints(table, model));
+  return BuildTrajectory(table, std::move(scheme), model);
+}
+
+CollocationTrajectory ParseTrajectoryPoints(
+    std::string_view text, const std::string& source,
+    const DynamicsModel& model,
+    std::shared_ptr<const CollocationScheme> scheme) {
+  return BuildTrajectory(CsvTable::Parse(text, source), std::move(scheme),
+                         model);
 }
 
 KnotSamples ReadKnotSamples(const std::string& path, const DynamicsModel& model,

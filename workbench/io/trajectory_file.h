@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "workbench/collocation/collocation_scheme.h"
@@ -59,6 +60,13 @@ void WriteTrajectoryFiles(const DynamicsModel& model,
 // non-finite number, or rows that do not fit the scheme.
 CollocationTrajectory ReadTrajectoryPoints(
     const std::string& path, const DynamicsModel& model,
+    std::shared_ptr<const CollocationScheme> scheme);
+
+// As ReadTrajectoryPoints for trajectory.csv text; `source` names it in
+// messages.
+CollocationTrajectory ParseTrajectoryPoints(
+    std::string_view text, const std::string& source,
+    const DynamicsModel& model,
     std::shared_ptr<const CollocationScheme> scheme);
 
 // The knot rows of a trajectory.csv: times (s) and samples (x, u, lambda;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -31,12 +32,11 @@ std::string ReadWholeFile(const fs::path& path, const std::string& what) {
   return text.str();
 }
 
-const std::string& JsonString(const nlohmann::json& summary,
-                              const std::string& path, const char* key) {
-  if (!summary.contains(key) || !summary[key].is_string()) {
-    ThrowInputError(path, 0, key, "expected a string");
-  }
-  return summary[key].get_ref<const std::string&>();
+// summary.json's string `key`, absent when missing or not a string.
+std::optional<std::string> OptionalString(const nlohmann::json& summary,
+                                          const char* key) {
+  if (!summary.contains(key) || !summary[key].is_string()) return std::nullopt;
+  return summary[key].get<std::string>();
 }
 
 // summary.json's "stages" array (WriteSolution in solve.h), each entry an
@@ -58,23 +58,37 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
       }
       return j[key].get<double>();
     };
+    // A count (knots, iterations, NLP sizes): an integral number in
+    // [0, INT_MAX], never cast out of range.
+    auto count = [&](const char* key) {
+      const double value = number(key);
+      if (!(value >= 0.0 && value <= std::numeric_limits<int>::max() &&
+            value == std::floor(value))) {
+        ThrowInputError(path, 0, where + "." + key, "expected an integer >= 0");
+      }
+      return static_cast<int>(value);
+    };
     SolveStage stage;
-    stage.knots = static_cast<int>(number("knots"));
+    stage.knots = count("knots");
     stage.homotopy = number("homotopy");
     if (!j.contains("status") || !j["status"].is_string()) {
       ThrowInputError(path, 0, where + ".status", "expected a string");
     }
     stage.result.status = j["status"].get<std::string>();
-    stage.result.converged = j.value("converged", false);
-    stage.result.iterations = static_cast<int>(number("iterations"));
+    if (j.contains("converged") && !j["converged"].is_boolean()) {
+      ThrowInputError(path, 0, where + ".converged", "expected true or false");
+    }
+    stage.result.converged =
+        j.contains("converged") && j["converged"].get<bool>();
+    stage.result.iterations = count("iterations");
     stage.result.objective = number("objective");
     stage.result.constraint_violation = number("max_constraint_violation");
     stage.result.wall_time = number("wall_time_s");
     stage.complementarity.normal = number("complementarity_normal_m_N");
     stage.complementarity.friction =
         number("complementarity_friction_N_m_per_s");
-    stage.variables = static_cast<int>(number("variables"));
-    stage.constraints = static_cast<int>(number("constraints"));
+    stage.variables = count("variables");
+    stage.constraints = count("constraints");
     stages.push_back(stage);
   }
   return stages;
@@ -228,6 +242,44 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                       summary.dump(2) + "\n");
 }
 
+SolveSummary ParseSolveSummary(const std::string& text,
+                               const std::string& path) {
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    ThrowInputError(path, 0, "", "expected JSON (" + what + ")");
+  }
+  if (!summary.is_object()) {
+    ThrowInputError(path, 0, "", "expected a JSON object");
+  }
+  SolveSummary result;
+  const std::optional<std::string> scheme = OptionalString(summary, "scheme");
+  if (!scheme) ThrowInputError(path, 0, "scheme", "expected a string");
+  result.scheme = *scheme;
+  result.status = OptionalString(summary, "status").value_or("");
+  if (summary.contains("converged") && summary["converged"].is_boolean()) {
+    result.converged = summary["converged"].get<bool>();
+  }
+  result.stages = ReadStages(summary, path);
+  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
+    result.wall_time = summary["wall_time_s"].get<double>();
+  }
+  if (FindScheme(result.scheme) == nullptr) {
+    ThrowInputError(path, 0, "scheme",
+                    "unknown scheme '" + result.scheme + "'");
+  }
+  result.task_file = OptionalString(summary, "task_file");
+  result.model = OptionalString(summary, "model");
+  result.task = OptionalString(summary, "task").value_or("");
+  if (summary.contains("multipliers_homotopy") &&
+      summary["multipliers_homotopy"].is_number()) {
+    result.multipliers_homotopy = summary["multipliers_homotopy"].get<double>();
+  }
+  return result;
+}
+
 SolveResult ReadSolveResult(const std::string& directory,
                             const std::string& task_file) {
   std::error_code error;
@@ -236,43 +288,29 @@ SolveResult ReadSolveResult(const std::string& directory,
                     "expected a result directory written by workbench solve");
   }
   const std::string summary_path = (fs::path(directory) / "summary.json");
-  nlohmann::json summary;
-  try {
-    summary =
-        nlohmann::json::parse(ReadWholeFile(summary_path, "summary.json"));
-  } catch (const nlohmann::json::exception& e) {
-    std::string what = e.what();
-    ThrowInputError(summary_path, 0, "", "expected JSON (" + what + ")");
-  }
-  if (!summary.is_object()) {
-    ThrowInputError(summary_path, 0, "", "expected a JSON object");
-  }
+  const SolveSummary summary = ParseSolveSummary(
+      ReadWholeFile(summary_path, "summary.json"), summary_path);
   SolveResult result;
   result.directory = directory;
-  result.scheme = JsonString(summary, summary_path, "scheme");
-  if (summary.contains("status") && summary["status"].is_string()) {
-    result.status = summary["status"].get<std::string>();
-  }
-  if (summary.contains("converged") && summary["converged"].is_boolean()) {
-    result.converged = summary["converged"].get<bool>();
-  }
-  result.stages = ReadStages(summary, summary_path);
-  if (summary.contains("wall_time_s") && summary["wall_time_s"].is_number()) {
-    result.wall_time = summary["wall_time_s"].get<double>();
-  }
-  auto scheme = FindScheme(result.scheme);
-  if (scheme == nullptr) {
-    ThrowInputError(summary_path, 0, "scheme",
-                    "unknown scheme '" + result.scheme + "'");
+  result.scheme = summary.scheme;
+  result.status = summary.status;
+  result.converged = summary.converged;
+  result.stages = summary.stages;
+  result.wall_time = summary.wall_time;
+  const auto scheme = FindScheme(result.scheme);
+  if (task_file.empty() && !summary.task_file) {
+    ThrowInputError(summary_path, 0, "task_file", "expected a string");
   }
   const std::string task_path =
-      task_file.empty() ? JsonString(summary, summary_path, "task_file")
-                        : task_file;
+      task_file.empty() ? *summary.task_file : task_file;
   if (!task_file.empty() || fs::is_regular_file(task_path, error)) {
     result.task = LoadTask(task_path);
   } else {
-    const std::string& model = JsonString(summary, summary_path, "model");
-    result.task.name = summary.value("task", "");
+    if (!summary.model) {
+      ThrowInputError(summary_path, 0, "model", "expected a string");
+    }
+    const std::string& model = *summary.model;
+    result.task.name = summary.task;
     result.task.model_name = model;
     result.task.model = FindBuiltinModel(model);
     if (result.task.model == nullptr) {
@@ -292,12 +330,11 @@ SolveResult ReadSolveResult(const std::string& directory,
     auto tracks = std::make_shared<MultiplierTracks>(ParseMultiplierTracksCsv(
         ReadWholeFile(multipliers_path, "multipliers.csv"),
         multipliers_path.string()));
-    if (!summary.contains("multipliers_homotopy") ||
-        !summary["multipliers_homotopy"].is_number()) {
+    if (!summary.multipliers_homotopy) {
       ThrowInputError(summary_path, 0, "multipliers_homotopy",
                       "expected a number beside multipliers.csv");
     }
-    tracks->homotopy = summary["multipliers_homotopy"].get<double>();
+    tracks->homotopy = *summary.multipliers_homotopy;
     result.multipliers = std::move(tracks);
   }
   return result;

@@ -53,6 +53,25 @@ struct SolveResult {
   std::vector<std::string> notes;
 };
 
+// summary.json's fields as ReadSolveResult uses them.
+struct SolveSummary {
+  std::string scheme;  // a known scheme name
+  std::string status;
+  bool converged = false;
+  std::vector<SolveStage> stages;
+  double wall_time = 0.0;                      // [s]
+  std::optional<std::string> task_file;        // "task_file"
+  std::optional<std::string> model;            // "model"
+  std::string task;                            // "task", may be empty
+  std::optional<double> multipliers_homotopy;  // "multipliers_homotopy"
+};
+
+// Parses summary.json text; `path` names it in messages. Throws InputError
+// for malformed JSON, a missing or unknown scheme, or a malformed stage (a
+// count that is not an integer in [0, INT_MAX], a non-boolean converged).
+SolveSummary ParseSolveSummary(const std::string& text,
+                               const std::string& path);
+
 // Reads DIR/summary.json, DIR/trajectory.csv and, when present,
 // DIR/multipliers.csv. `task_file`, if not empty,
 // replaces summary.json's "task_file". When the task file named there no

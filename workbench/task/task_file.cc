@@ -15,6 +15,7 @@
 #include "workbench/meshrefine/refinement_strategy_names.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
+#include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/task.h"
 #include "workbench/task/task_file_parser.h"
 
@@ -48,8 +49,13 @@ TaskSpec TaskFileParser::Parse() {
 
   TranscriptionOptions& tr = spec.transcription;
   ParseHorizon(root, &tr);
-  ParseMesh(Section(root, "mesh"), &spec);
+  const toml::table* mesh = Section(root, "mesh");
+  ParseMesh(mesh, &spec);
   ParseContact(Section(root, "contact"), &spec);
+  // Before anything allocates by the knot count.
+  const toml::node* knots = mesh != nullptr ? mesh->get("knots") : nullptr;
+  CheckTaskFitsInMemory(spec, source(), knots != nullptr ? LineOf(*knots) : 0,
+                        "mesh.knots");
   ParseObjective(Section(root, "objective"), &tr.objective);
   spec.initial = ParseBox(Section(root, "initial"), "initial");
   spec.final = ParseBox(Section(root, "final"), "final");
