@@ -242,8 +242,8 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
                       summary.dump(2) + "\n");
 }
 
-SolveSummary ParseSolveSummary(const std::string& text,
-                               const std::string& path) {
+SummaryJson ParseSolveSummary(const std::string& text,
+                              const std::string& path) {
   nlohmann::json summary;
   try {
     summary = nlohmann::json::parse(text);
@@ -254,7 +254,7 @@ SolveSummary ParseSolveSummary(const std::string& text,
   if (!summary.is_object()) {
     ThrowInputError(path, 0, "", "expected a JSON object");
   }
-  SolveSummary result;
+  SummaryJson result;
   const std::optional<std::string> scheme = OptionalString(summary, "scheme");
   if (!scheme) ThrowInputError(path, 0, "scheme", "expected a string");
   result.scheme = *scheme;
@@ -288,7 +288,7 @@ SolveResult ReadSolveResult(const std::string& directory,
                     "expected a result directory written by workbench solve");
   }
   const std::string summary_path = (fs::path(directory) / "summary.json");
-  const SolveSummary summary = ParseSolveSummary(
+  const SummaryJson summary = ParseSolveSummary(
       ReadWholeFile(summary_path, "summary.json"), summary_path);
   SolveResult result;
   result.directory = directory;

@@ -54,7 +54,7 @@ struct SolveResult {
 };
 
 // summary.json's fields as ReadSolveResult uses them.
-struct SolveSummary {
+struct SummaryJson {
   std::string scheme;  // a known scheme name
   std::string status;
   bool converged = false;
@@ -69,8 +69,7 @@ struct SolveSummary {
 // Parses summary.json text; `path` names it in messages. Throws InputError
 // for malformed JSON, a missing or unknown scheme, or a malformed stage (a
 // count that is not an integer in [0, INT_MAX], a non-boolean converged).
-SolveSummary ParseSolveSummary(const std::string& text,
-                               const std::string& path);
+SummaryJson ParseSolveSummary(const std::string& text, const std::string& path);
 
 // Reads DIR/summary.json, DIR/trajectory.csv and, when present,
 // DIR/multipliers.csv. `task_file`, if not empty,
