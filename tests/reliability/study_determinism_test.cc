@@ -40,10 +40,11 @@ std::string WithoutTimes(const std::string& table) {
   while (std::getline(in, line)) {
     std::vector<std::string> fields = SplitFields(line);
     for (size_t i = 0; i < fields.size() && i < is_time.size(); ++i) {
-      if (is_time[i]) fields[i] = "-";
+      if (is_time[i]) fields[i] = '-';
     }
     for (size_t i = 0; i < fields.size(); ++i) {
-      result += (i ? "," : "") + fields[i];
+      if (i > 0) result += ',';
+      result += fields[i];
     }
     result += "\n";
   }
