@@ -78,7 +78,11 @@ add_subdirectory(meshrefine)
 add_subdirectory(studies)
 add_subdirectory(plots)
 add_subdirectory(workbench/cli)
-add_subdirectory(fuzz)
+# The readers as fuzz targets: libFuzzer executables with WORKBENCH_FUZZ, and
+# the entry points fuzz_regression_test replays the found inputs through.
+if(WORKBENCH_BUILD_TESTS OR WORKBENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(cmake/install.cmake)
 
