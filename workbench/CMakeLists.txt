@@ -60,6 +60,7 @@ add_library(workbench_task
   guess/physics_simulation.cc
   guess/physics_guess_report.cc
   task/result_folder.cc
+  task/nlp_size_estimate.cc
   analysis/trajectory_analysis.cc
   analysis/contact_phases.cc
   solver/solver.cc
