@@ -91,7 +91,10 @@ int main(int argc, char** argv) {
       nlp.num_constraints(), repetitions);
   std::printf("%-28s %7s %7s %8s %12s %12s\n", "block", "count", "affine",
               "inputs", "jacobian_ms", "hessian_ms");
-  for (const auto& [name, group] : groups) {
+  for (const auto& entry : groups) {
+    // Named, not a structured binding: clang 14 cannot capture those.
+    const std::string& name = entry.first;
+    const auto& group = entry.second;
     const auto& first = nlp.constraints()[group.members.front()];
     const double jac = MedianMilliseconds(repetitions, [&] {
       for (int b : group.members) {
