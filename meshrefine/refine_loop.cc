@@ -15,6 +15,8 @@
 #include "workbench/common/name_table.h"
 #include "workbench/common/number_format.h"
 #include "workbench/integrators/replay.h"
+#include "workbench/task/nlp_size_estimate.h"
+#include "workbench/task/polish.h"
 #include "workbench/task/result_folder.h"
 
 namespace workbench::meshrefine {
@@ -91,6 +93,33 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   record->max_replay_drift = report.replay->max_drift;
   record->replay_status = report.replay->ok() ? "ok" : report.replay->message;
   if (record->replay_status.empty()) record->replay_status = "failed";
+}
+
+// A solve with free phase durations (contact/contact_schedule.h) moves
+// its knots: the pass's mesh and the schedule later passes impose are
+// those of its solved knot times (s / T), so refinement splits the solved
+// phases.
+void AdoptSolvedKnotTimes(const TaskSolution& solution, TaskSpec* active,
+                          RefinePass* record) {
+  if (solution.transcription == nullptr || !solution.trajectory.has_value() ||
+      solution.transcription->phase_duration_variables().empty()) {
+    return;
+  }
+  const Transcription& transcription = *solution.transcription;
+  const std::vector<double>& nominal = transcription.mesh();
+  const std::vector<double> solved =
+      MeshOfTrajectory(*solution.trajectory).fractions;
+  ContactSchedule schedule = transcription.options().contact.schedule;
+  for (double& boundary : schedule.boundaries) {
+    for (size_t k = 0; k < nominal.size(); ++k) {
+      if (std::abs(nominal[k] - boundary) <= kScheduleBoundaryTolerance) {
+        boundary = solved[k];
+        break;
+      }
+    }
+  }
+  active->transcription.contact.schedule = schedule;
+  record->mesh.mesh.fractions = solved;
 }
 
 bool SameMesh(const TaskMesh& a, const TaskMesh& b) {
@@ -235,6 +264,10 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   }
 
   RefineResult result;
+  // The task later passes solve: `task`, or its scheduled form once
+  // polished.
+  TaskSpec active = task;
+  const bool polish = options.polish && EnabledContactCount(task) > 0;
   TaskSolution solution = solve_initial(task);
   std::string strategy_name = "initial";
   std::string refinement = "the task's mesh";
@@ -243,7 +276,10 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     const auto measure_start = std::chrono::steady_clock::now();
     RefinePass record =
         RecordSolve(pass, strategy_name, refinement, origins, solution);
-    if (record.converged) Measure(task, options, *solution.trajectory, &record);
+    if (record.converged) {
+      Measure(active, options, *solution.trajectory, &record);
+      AdoptSolvedKnotTimes(solution, &active, &record);
+    }
     record.wall_time = solution.wall_time + SecondsSince(measure_start);
     result.passes.push_back(record);
     if (callbacks.on_pass) callbacks.on_pass(record, solution, result.passes);
@@ -260,6 +296,16 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     }
     result.best_pass = pass;
     result.best = std::move(solution);
+    if (pass == 0 && polish && options.max_passes > 1) {
+      Polish polished = PolishTrajectory(active, *result.best.trajectory,
+                                         options.modes, callbacks.on_stage);
+      active = std::move(polished.task);
+      strategy_name = "polish";
+      refinement =
+          "contact schedule of pass 0: " + ScheduleSummary(polished.schedule);
+      solution = std::move(polished.solution);
+      continue;
+    }
     const double tol = options.settings.tol;
     if (std::isnan(record.max_relative_eta)) {
       result.stop = RefineStop::kErrorFailure;
@@ -308,7 +354,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     const MeshWarmStart warm = options.transfer_multipliers
                                    ? MeshWarmStart::FromSolution(result.best)
                                    : MeshWarmStart(result.best.trajectory);
-    solution = solve_on_mesh(task, plan.next.mesh, warm, options.homotopy);
+    solution = solve_on_mesh(active, plan.next.mesh, warm, options.homotopy);
   }
   result.wall_time = SecondsSince(start);
   return result;
@@ -381,6 +427,18 @@ void WriteRefinePass(const TaskSpec& task, const std::string& directory,
   }
   WriteFileAtomically(fs::path(directory) / "refinement.csv",
                       RefinementCsv(*task.model, passes));
+  // A polished pass's contact schedule beside its result.
+  if (pass.converged && solution.transcription != nullptr &&
+      solution.trajectory.has_value()) {
+    const ContactSchedule& schedule =
+        solution.transcription->options().contact.schedule;
+    if (!schedule.empty()) {
+      WriteFileAtomically(
+          fs::path(directory) / "schedule.csv",
+          ScheduleCsv(schedule, solution.trajectory->end_time() -
+                                    solution.trajectory->start_time()));
+    }
+  }
 }
 
 }  // namespace workbench::meshrefine

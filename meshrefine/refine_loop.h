@@ -6,6 +6,9 @@
 //   pass 0: SolveTask (the task's knot stages and homotopy, as `solve`),
 //     or a caller's solve (RefineCallbacks::solve_initial; `workbench
 //     refine --warm-start DIR` solves the task's mesh from a result);
+//   pass 1 with `polish`: pass 0's contact modes imposed as a schedule
+//     (task/polish.h), solved on pass 0's mesh from its solution; later
+//     passes refine that scheduled task;
 //   pass n: measure e_k per segment (refinement_strategy.h) on the last
 //     converged pass; stop when max_k e_k <= tol; else the strategy's next
 //     mesh, solved by SolveTaskOnMesh warm-started from that pass's
@@ -38,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "workbench/contact/mode_schedule.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/meshrefine/refinement_strategy.h"
 #include "workbench/task/solve.h"
@@ -55,6 +59,11 @@ struct RefineOptions {
   HomotopyPlan homotopy = HomotopyPlan::kLastStepThenAll;
   // Start each refined pass primal-dual (false: primal only).
   bool transfer_multipliers = true;
+  // Pass 1 polishes pass 0 (task/polish.h): its contact modes imposed as
+  // a schedule on its mesh; later passes refine the scheduled task, whose
+  // phase boundaries stay knots. Contact tasks only.
+  bool polish = false;
+  ModeScheduleOptions modes;  // the polish's mode classification
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max

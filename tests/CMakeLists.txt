@@ -88,6 +88,7 @@ workbench_add_test(block_move_test transcription/block_move_test.cc)
 workbench_add_test(sliding_block_test transcription/sliding_block_test.cc)
 workbench_add_test(contact_strategy_test contact/contact_strategy_test.cc)
 workbench_add_test(mode_schedule_test contact/mode_schedule_test.cc)
+workbench_add_test(scheduled_strategy_test contact/scheduled_strategy_test.cc)
 workbench_add_test(transcription_options_test transcription/transcription_options_test.cc)
 workbench_add_test(multiplier_transfer_test transcription/multiplier_transfer_test.cc)
 

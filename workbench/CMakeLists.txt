@@ -35,6 +35,7 @@ add_library(workbench_core
   transcription/multiplier_rows.cc
   contact/contact_strategy.cc
   ${WORKBENCH_CONTACT_STRATEGY_SOURCES}
+  contact/contact_schedule.cc
   contact/mode_schedule.cc
   nlp/ipopt_solver.cc
 )
@@ -54,6 +55,7 @@ target_compile_definitions(workbench_core PRIVATE
 # integrate the dynamics with CVODE).
 add_library(workbench_task
   task/solve.cc
+  task/polish.cc
   task/task_file.cc
   task/task_file_sections.cc
   guess/physics_guess.cc

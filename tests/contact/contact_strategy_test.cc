@@ -1,7 +1,8 @@
 // Conformance of every registered contact strategy (contact_strategy.h):
 // its registry entry, exact NLP derivatives against central finite
 // differences on the walker, and the sliding block (closed form: it
-// decelerates at mu g and stops) solved through its default homotopy.
+// decelerates at mu g and stops) solved through its default homotopy (the
+// scheduled strategy: from a schedule given here).
 
 #include "workbench/contact/contact_strategy.h"
 
@@ -24,6 +25,32 @@ namespace {
 
 class ContactStrategyTest : public ::testing::TestWithParam<std::string> {};
 
+// The scheduled strategy imposes a schedule instead of complementarity:
+// two phases split at knot fraction 0.5, every contact point cycling
+// through the modes so that each mode, each boundary rule and a touchdown
+// appear (contact_schedule.h), with free phase durations.
+ContactSchedule CyclingSchedule(const MultibodyModel& model) {
+  const ScheduledMode modes[] = {
+      ScheduledMode::kFlight, ScheduledMode::kSticking,
+      ScheduledMode::kSlidingForward, ScheduledMode::kSlidingBackward};
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.5, 1.0};
+  schedule.modes.resize(2);
+  for (int c = 0; c < model.contact_count(); ++c) {
+    schedule.contacts.push_back(model.contacts()[c].name);
+    schedule.modes[0].push_back(modes[c % 4]);
+    schedule.modes[1].push_back(modes[(c + 1 + c / 4) % 4]);
+  }
+  return schedule;
+}
+
+void UseScheduleIfScheduled(const ContactSchedule& schedule,
+                            ContactOptions* contact) {
+  if (contact->strategy != kScheduledStrategyName) return;
+  contact->schedule = schedule;
+  contact->gap_shift = false;
+}
+
 TEST_P(ContactStrategyTest, IsRegisteredUnderItsName) {
   const ContactStrategy* strategy = FindContactStrategy(GetParam());
   ASSERT_NE(strategy, nullptr);
@@ -44,6 +71,7 @@ TEST_P(ContactStrategyTest, DerivativesMatchFiniteDifferences) {
   options.objective.control_weight = 0.5;
   options.objective.force_weight = 0.25;
   options.contact.strategy = GetParam();
+  UseScheduleIfScheduled(CyclingSchedule(*multibody), &options.contact);
   const ContactStrategy& strategy = ContactStrategyOf(options.contact);
   if (strategy.has_homotopy()) {
     options.contact.homotopy_value = strategy.DefaultHomotopy().front();
@@ -66,8 +94,16 @@ TEST_P(ContactStrategyTest, DerivativesMatchFiniteDifferences) {
 }
 
 TEST_P(ContactStrategyTest, SlidingBlockStopsAtMuG) {
-  const TaskSpec task = testing::SlidingBlockTask(
+  TaskSpec task = testing::SlidingBlockTask(
       "trapezoidal", 16, DynamicsForm::kImplicit, GetParam());
+  // Scheduled: sliding, then sticking from knot 6 of 16 (0.24 s, not the
+  // stop); the free phase durations move the switch to the stop.
+  ContactSchedule slide_then_stick;
+  slide_then_stick.boundaries = {0.0, 0.4, 1.0};
+  slide_then_stick.contacts = {"bottom"};
+  slide_then_stick.modes = {{ScheduledMode::kSlidingForward},
+                            {ScheduledMode::kSticking}};
+  UseScheduleIfScheduled(slide_then_stick, &task.transcription.contact);
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
   // The closed-form stop, v0 / (mu g) after the start, at x = v0^2 / (2 mu g).

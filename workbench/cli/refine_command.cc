@@ -76,7 +76,7 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 // The flags of `refine`, bound to their option names.
 struct RefineFlags {
   std::string strategy, scheme, knots, out, warm_start, from;
-  double tol = 0.0, max_time = 0.0, reentry = 0.0;
+  double tol = 0.0, max_time = 0.0, reentry = 0.0, min_mode_duration = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
 };
 
@@ -98,6 +98,13 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "its values) down, the first step primal-dual (default: the task's "
       "[refine] reentry, else the last value first)")(
       "merge", "merge neighbouring segments far below the tolerance")(
+      "polish",
+      "pass 1 imposes pass 0's contact modes as a schedule (phases on its "
+      "mesh, no complementarity) and later passes refine inside the "
+      "phases")("min-mode-duration", po::value(&f->min_mode_duration),
+                "with --polish: contact-mode runs shorter than this (s) are "
+                "absorbed by their neighbours (default 0: runs of one "
+                "segment or more stay)")(
       "no-replay", "skip the CVODE replay drift of each pass")(
       "primal-warm-start",
       "start each refined pass from the last pass's primal point only "
@@ -172,6 +179,15 @@ int RunRefine(const std::string& program,
   refine.settings.merge = vm.count("merge") > 0;
   refine.replay = vm.count("no-replay") == 0;
   refine.transfer_multipliers = vm.count("primal-warm-start") == 0;
+  refine.polish = vm.count("polish") > 0;
+  if (vm.count("min-mode-duration")) {
+    if (!std::isfinite(f.min_mode_duration) || f.min_mode_duration < 0.0) {
+      ThrowInputError(program, 0, "--min-mode-duration",
+                      "expected a finite duration >= 0 s, got " +
+                          FormatCsvNumber(f.min_mode_duration));
+    }
+    refine.modes.min_run_duration = f.min_mode_duration;
+  }
   std::string why;
   if (!refine.IsValid(&why)) {
     const char* key = meshrefine::FindRefinementStrategy(refine.strategy)

@@ -228,6 +228,46 @@ class GapFunction {
   std::vector<int> enabled_;
 };
 
+// The normal velocity J_perp(q) v [m/s] of one contact point (the rate of
+// its gap), the touchdown row of a contact schedule (contact_schedule.h).
+// Inputs [q (chain), v (chain)], output 1; linear in v.
+class NormalVelocity {
+ public:
+  NormalVelocity(const MultibodyModel* model, int contact)
+      : model_(model),
+        contact_(contact),
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+  int input_size() const { return 2 * static_cast<int>(chain_->size()); }
+  // Second derivatives pair the chain's rotations with anything.
+  std::vector<int> NonlinearInputs() const {
+    std::vector<int> nonlinear;
+    for (size_t i = 0; i < chain_->size(); ++i) {
+      if (!model_->coordinate_translates_root((*chain_)[i])) {
+        nonlinear.push_back(static_cast<int>(i));
+      }
+    }
+    return nonlinear;
+  }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const int n = model_->dof();
+    const int m = static_cast<int>(chain_->size());
+    const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
+    const Vector2<T> velocity =
+        PointJacobian<T>(*model_, internal::ExpandChain(*chain_, n, z),
+                         point.body, point.position) *
+        internal::ExpandChain(*chain_, n, z + m);
+    const Eigen::Vector2d normal = FloorNormal(model_->floor());
+    out[0] = FromDouble<T>(normal.x()) * velocity.x() +
+             FromDouble<T>(normal.y()) * velocity.y();
+  }
+
+ private:
+  const MultibodyModel* model_;
+  int contact_;
+  const std::vector<int>* chain_;
+};
+
 }  // namespace workbench
 
 #endif  // WORKBENCH_CONTACT_CONTACT_CONSTRAINTS_H_

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "workbench/contact/contact_schedule.h"
 #include "workbench/nlp/sparse_nlp.h"
 #include "workbench/transcription/transcription_options.h"
 
@@ -34,7 +35,20 @@ struct PairBlock {
   // No-slip friction: factor 2 is the sticking product lambda_perp v_t,
   // imposed within +-(the strategy's relaxation).
   bool sticking_extras = false;
+  // The normal pair (inputs [q' chain, lambda_perp]), else the friction
+  // pairs (inputs [q chain, v chain, lambda_perp, lambda_par+,
+  // lambda_par-, gamma] with slip).
+  bool normal = false;
+  // The mode of the block's contact at its point under a contact schedule
+  // (the scheduled strategy); none for the contact-implicit strategies.
+  std::optional<PointContactMode> mode;
+  // Friction pairs: the normal velocity J_perp(q) v [m/s] of the contact
+  // point, on the block's first 2 m inputs (chain q, chain v).
+  std::shared_ptr<const NlpFunction> normal_velocity;
 };
+
+// The strategy that imposes a contact schedule (scheduled_strategy.cc).
+inline constexpr const char* kScheduledStrategyName = "scheduled";
 
 // The objective group of every term a strategy adds to the objective (the
 // penalty's products, the elastic slack), so reports can take it out.

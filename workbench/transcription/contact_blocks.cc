@@ -1,5 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <set>
+#include <string>
 
 #include "workbench/contact/contact_constraints.h"
 #include "workbench/contact/contact_strategy.h"
@@ -47,6 +50,16 @@ void Transcription::AddContacts() {
   for (size_t p = 0; p < points_.size(); ++p) {
     if (points_[p].x >= 0) state_points.push_back(static_cast<int>(p));
   }
+  // Schedule column of each enabled contact (scheduled strategy only; the
+  // options were checked to list every one).
+  const ContactSchedule& schedule = opt.schedule;
+  std::vector<int> schedule_column(ne, -1);
+  for (int e = 0; e < ne && !schedule.empty(); ++e) {
+    const auto at =
+        std::find(schedule.contacts.begin(), schedule.contacts.end(),
+                  mb->contacts()[enabled_[e]].name);
+    schedule_column[e] = static_cast<int>(at - schedule.contacts.begin());
+  }
   std::vector<bool> gap_covered(points_.size(), false);
   for (size_t k = 0; k < state_points.size(); ++k) {
     const int p = state_points[k];
@@ -55,6 +68,7 @@ void Transcription::AddContacts() {
     const bool shifted = opt.gap_shift && k + 1 < state_points.size();
     const int gap_point = shifted ? state_points[k + 1] : p;
     gap_covered[gap_point] = true;
+    std::set<int> sticking_bodies;  // bodies with a v_t = 0 row here
     for (int e = 0; e < ne; ++e) {
       const int c = enabled_[e];
       const std::vector<int>& chain =
@@ -64,18 +78,31 @@ void Transcription::AddContacts() {
         for (int i : chain) v.push_back(first + i);
         return v;
       };
+      std::optional<PointContactMode> mode;
+      std::string mode_key;  // row keys of scheduled rows carry the mode
+      if (schedule_column[e] >= 0) {
+        mode =
+            ModeAtFraction(schedule, schedule_column[e], pt.fraction, pt.side);
+        if (mode->state_rows && mode->state_mode == ScheduledMode::kSticking) {
+          mode->tangent_implied =
+              !sticking_bodies.insert(mb->contacts()[c].body).second;
+        }
+        mode_key = std::string(".") + ScheduledModeKey(mode->mode);
+      }
       // Normal pair: phi(q') _|_ lambda_perp.
       std::vector<int> normal_vars = chain_vars(points_[gap_point].x);
       normal_vars.push_back(pt.contact + e);
-      const PairRows normal = strategy_->AddPairBlock(
-          opt, strategy_variables_,
-          MakePairBlock(NormalPair(mb, c, PairOutput::kFactors),
-                        NormalPair(mb, c, PairOutput::kFactorsAndProducts),
-                        NormalPair(mb, c, PairOutput::kProductSum), normal_vars,
-                        false),
-          &nlp_);
-      TagRows(normal.first_row, normal.count, "normal." + std::to_string(c),
-              pt.fraction, PointScale(pt));
+      PairBlock normal_block = MakePairBlock(
+          NormalPair(mb, c, PairOutput::kFactors),
+          NormalPair(mb, c, PairOutput::kFactorsAndProducts),
+          NormalPair(mb, c, PairOutput::kProductSum), normal_vars, false);
+      normal_block.normal = true;
+      normal_block.mode = mode;
+      const PairRows normal = strategy_->AddPairBlock(opt, strategy_variables_,
+                                                      normal_block, &nlp_);
+      TagRows(normal.first_row, normal.count,
+              "normal." + std::to_string(c) + mode_key, pt.fraction,
+              PointScale(pt));
       contact_blocks_.push_back({normal_vars, c, true});
       // Friction pairs at (q, v).
       std::vector<int> friction_vars = chain_vars(pt.x);
@@ -84,16 +111,28 @@ void Transcription::AddContacts() {
       for (int j = 0; j < per_contact; ++j) {
         friction_vars.push_back(pt.contact + j * ne + e);
       }
-      const PairRows friction = strategy_->AddPairBlock(
-          opt, strategy_variables_,
-          MakePairBlock(
-              FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
-              FrictionPairs(mb, c, opt.slip, PairOutput::kFactorsAndProducts),
-              FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
-              friction_vars, !opt.slip),
-          &nlp_);
+      PairBlock friction_block = MakePairBlock(
+          FrictionPairs(mb, c, opt.slip, PairOutput::kFactors),
+          FrictionPairs(mb, c, opt.slip, PairOutput::kFactorsAndProducts),
+          FrictionPairs(mb, c, opt.slip, PairOutput::kProductSum),
+          friction_vars, !opt.slip);
+      friction_block.mode = mode;
+      if (mode.has_value() && mode->touchdown) {
+        const NormalVelocity rate(mb, c);
+        friction_block.normal_velocity = Wrap("touchdown", rate.input_size(), 1,
+                                              rate, rate.NonlinearInputs());
+      }
+      PairRows friction = strategy_->AddPairBlock(opt, strategy_variables_,
+                                                  friction_block, &nlp_);
+      if (mode.has_value() && mode->touchdown && friction.count > 0) {
+        // The touchdown row follows the factor rows.
+        --friction.count;
+        TagRows(friction.first_row + friction.count, 1,
+                "touchdown." + std::to_string(c), pt.fraction, PointScale(pt));
+      }
       TagRows(friction.first_row, friction.count,
-              "friction." + std::to_string(c), pt.fraction, PointScale(pt));
+              "friction." + std::to_string(c) + mode_key, pt.fraction,
+              PointScale(pt));
       contact_blocks_.push_back({friction_vars, c, false});
     }
   }

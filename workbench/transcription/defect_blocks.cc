@@ -92,14 +92,15 @@ void Transcription::AddDefects() {
         LinearCombinationFunctor f;
         f.terms = Localize(terms, blocks, width, 0);
         f.width = width;
-        f.h.fixed = options_.duration * fraction;
-        f.h.fraction = fraction;
+        const TimeScale length = TimeScaleOf(mesh_[s], mesh_[s + 1]);
+        f.h.fixed = length.fixed;
+        f.h.fraction = length.fraction;
         std::vector<int> nonlinear;
         bool linear = true;
-        if (duration_var_ >= 0) {
+        if (length.var >= 0) {
           f.h.t_local = static_cast<int>(vars.size());
           nonlinear.push_back(f.h.t_local);
-          vars.push_back(duration_var_);
+          vars.push_back(length.var);
           linear = false;
         }
         const int inputs = static_cast<int>(vars.size());

@@ -191,9 +191,11 @@ void Transcription::AddDynamics() {
     for (size_t i = 0; i < ids.size(); ++i) {
       const PointLayout& p = points_[ids[i]];
       // Knots are shared: the dynamics of a knot belong to the segment that
-      // starts there (or, for the last knot, to the last segment).
+      // starts there (or, for the last knot, to the last segment; or to its
+      // own segment, for the earlier copy of a phase boundary knot).
       if (!p.collocated) continue;
-      if (p.is_knot && i + 1 == ids.size() && s + 1 < segment_points_.size()) {
+      if (p.is_knot && i + 1 == ids.size() && s + 1 < segment_points_.size() &&
+          segment_points_[s + 1].front() == ids.back()) {
         continue;
       }
       if (mb != nullptr && options_.form == DynamicsForm::kImplicit &&
@@ -255,12 +257,13 @@ void Transcription::AddDynamics() {
       f.x_terms = Localize(x_terms, blocks, width, 0);
       const bool uses_h = std::any_of(all_state.begin(), all_state.end(),
                                       [](const Term& t) { return t.hpow > 0; });
-      f.h.fixed = options_.duration * (f1 - f0);
-      f.h.fraction = f1 - f0;
-      if (uses_h && duration_var_ >= 0) {
+      const TimeScale scale = TimeScaleOf(f0, f1);
+      f.h.fixed = scale.fixed;
+      f.h.fraction = scale.fraction;
+      if (uses_h && scale.var >= 0) {
         f.h.t_local = static_cast<int>(vars.size());
         nonlinear.push_back(f.h.t_local);
-        vars.push_back(duration_var_);
+        vars.push_back(scale.var);
       }
       f.u_offset = static_cast<int>(vars.size());
       Append(&vars, Range(p.u, nu_));

@@ -7,6 +7,7 @@ namespace workbench {
 
 void Transcription::TagRows(int first_row, int count, std::string key,
                             double fraction, double scale) {
+  if (count == 0) return;  // a block without rows (a scheduled flight)
   row_tags_.push_back({first_row, count, std::move(key), fraction, scale});
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "workbench/transcription/block_terms.h"
@@ -19,6 +20,10 @@ struct PointEffortFunctor {
   double control_weight;
   double weight;
   int t_local;  // -1: fixed horizon
+  // Phase durations instead of T: weight * sum_j c_j T_pj (local inputs
+  // from phase_local, coefficients phase_coefficients).
+  int phase_local = -1;
+  std::vector<double> phase_coefficients;
   template <typename T>
   void operator()(const T* z, T* out) const {
     T sum = FromDouble<T>(0.0);
@@ -31,6 +36,13 @@ struct PointEffortFunctor {
     }
     sum *= FromDouble<T>(weight);
     if (t_local >= 0) sum *= z[t_local];
+    if (phase_local >= 0) {
+      T time = FromDouble<T>(0.0);
+      for (size_t j = 0; j < phase_coefficients.size(); ++j) {
+        time += FromDouble<T>(phase_coefficients[j]) * z[phase_local + j];
+      }
+      sum *= time;
+    }
     out[0] = sum;
   }
 };
@@ -84,6 +96,22 @@ void Transcription::AddObjective() {
           obj.force_weight * we * force_scale_ * force_scale_;
     }
   }
+  // With phase durations, each point's quadrature weight per phase
+  // duration: sum over its segments of w_i (f1 - f0) / (b_{p+1} - b_p).
+  std::vector<Eigen::VectorXd> phase_weights(points_.size());
+  for (size_t s = 0; s < segment_points_.size() && !phase_vars_.empty(); ++s) {
+    const TimeScale scale = TimeScaleOf(mesh_[s], mesh_[s + 1]);
+    const int phase = static_cast<int>(
+        std::find(phase_vars_.begin(), phase_vars_.end(), scale.var) -
+        phase_vars_.begin());
+    const std::vector<double> w = scheme_->QuadratureWeights(degrees_[s]);
+    const std::vector<int>& ids = segment_points_[s];
+    for (size_t i = 0; i < ids.size(); ++i) {
+      Eigen::VectorXd& row = phase_weights[ids[i]];
+      if (row.size() == 0) row = Eigen::VectorXd::Zero(phase_vars_.size());
+      row[phase] += w[i] * scale.fraction;
+    }
+  }
   for (size_t p = 0; p < points_.size(); ++p) {
     const PointLayout& pt = points_[p];
     double weight = obj.integral ? PointScale(pt) : (pt.is_knot ? 1.0 : 0.0);
@@ -97,37 +125,47 @@ void Transcription::AddObjective() {
       Append(&vars, Range(pt.contact, contact_width_));
       f.force_weights = force_weights;
     }
-    if (obj.integral && duration_var_ >= 0) {
+    if (obj.integral && !phase_vars_.empty() && pt.quadrature > 0.0) {
+      f.weight = 1.0;
+      f.phase_local = static_cast<int>(vars.size());
+      Append(&vars, phase_vars_);
+      f.phase_coefficients.assign(
+          phase_weights[p].data(),
+          phase_weights[p].data() + phase_weights[p].size());
+    } else if (obj.integral && duration_var_ >= 0) {
       f.t_local = static_cast<int>(vars.size());
       vars.push_back(duration_var_);
     } else if (obj.integral) {
       f.weight *= options_.duration;
     }
     const int inputs = static_cast<int>(vars.size());
-    // A sum of squares: separable and quadratic unless the free horizon
-    // multiplies it.
-    const bool fixed_horizon = f.t_local < 0;
+    // A sum of squares: separable and quadratic unless a free horizon or
+    // phase durations multiply it.
+    const bool fixed_horizon = f.t_local < 0 && f.phase_local < 0;
     nlp_.AddObjectiveTerm(
         Wrap("effort", inputs, 1, f, {}, false, fixed_horizon, fixed_horizon),
         vars, 1.0, "effort");
   }
   if (obj.control_rate_weight > 0.0 && nu_ > 0) {
     for (size_t p = 0; p + 1 < points_.size(); ++p) {
+      // The two copies of a phase boundary knot: controls may jump there.
+      if (points_[p + 1].side == BoundarySide::kAfter) continue;
       std::vector<int> vars = Range(points_[p].u, nu_);
       Append(&vars, Range(points_[p + 1].u, nu_));
       ControlRateFunctor f;
       f.nu = nu_;
       f.weight = obj.control_rate_weight;
-      const double fraction = points_[p + 1].fraction - points_[p].fraction;
-      f.dt.fixed = options_.duration * fraction;
-      f.dt.fraction = fraction;
-      if (duration_var_ >= 0) {
+      const TimeScale scale =
+          TimeScaleOf(points_[p].fraction, points_[p + 1].fraction);
+      f.dt.fixed = scale.fixed;
+      f.dt.fraction = scale.fraction;
+      if (scale.var >= 0) {
         f.dt.t_local = static_cast<int>(vars.size());
-        vars.push_back(duration_var_);
+        vars.push_back(scale.var);
       }
       const int inputs = static_cast<int>(vars.size());
       // Quadratic at a fixed horizon (dt constant).
-      const bool fixed_horizon = duration_var_ < 0;
+      const bool fixed_horizon = scale.var < 0;
       nlp_.AddObjectiveTerm(
           Wrap("control_rate", inputs, 1, f, {}, false, false, fixed_horizon),
           vars, 1.0, "control_rate");

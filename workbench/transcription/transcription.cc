@@ -10,7 +10,28 @@
 #include "workbench/transcription/block_terms.h"
 
 namespace workbench {
+using transcription_internal::Append;
 using transcription_internal::kOptions;
+using transcription_internal::LinearCombinationFunctor;
+using transcription_internal::Range;
+using transcription_internal::Wrap;
+
+namespace {
+
+// sum_p T_p - T (T fixed, or the last input).
+struct PhaseSum {
+  int phases;
+  bool free;
+  double fixed;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    T sum = FromDouble<T>(-fixed);
+    for (int p = 0; p < phases; ++p) sum += z[p];
+    if (free) sum -= z[phases];
+    out[0] = sum;
+  }
+};
+}  // namespace
 
 Transcription::Transcription(std::shared_ptr<const DynamicsModel> model,
                              const TranscriptionOptions& options)
@@ -89,6 +110,12 @@ void Transcription::BuildPoints() {
     const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
     const double f0 = mesh_[s], f1 = mesh_[s + 1];
     std::vector<int> ids = {knot_points_.back()};
+    if (s > 0 && IsInteriorBoundary(options_.contact.schedule, f0)) {
+      // The later phase starts at a copy of the knot.
+      points_[ids[0]].side = BoundarySide::kBefore;
+      ids[0] = add_point(f0, true, true, pts.front().collocated, true);
+      points_[ids[0]].side = BoundarySide::kAfter;
+    }
     if (pts.front().collocated && points_[ids[0]].a < 0) {
       // A mixed mesh may need the shared knot collocated after the fact.
       points_[ids[0]].collocated = true;
@@ -113,6 +140,72 @@ void Transcription::BuildPoints() {
     duration_var_ = nlp_.AddVariables(1, options_.min_duration,
                                       options_.max_duration, options_.duration);
   }
+  AddPhaseDurations();
+}
+
+void Transcription::AddPhaseDurations() {
+  // One state at each boundary knot: x(after) - x(before) = 0.
+  for (size_t p = 1; p < points_.size(); ++p) {
+    if (points_[p].side != BoundarySide::kAfter) continue;
+    std::vector<int> vars = Range(points_[p - 1].x, nx_);
+    Append(&vars, Range(points_[p].x, nx_));
+    LinearCombinationFunctor difference;
+    difference.terms = {{0, 0, -1.0}, {nx_, 0, 1.0}};
+    difference.width = nx_;
+    const int row = nlp_.AddConstraint(
+        Wrap("phase_continuity", 2 * nx_, nx_, difference, {}, true), vars,
+        Eigen::VectorXd::Zero(nx_), Eigen::VectorXd::Zero(nx_),
+        "phase_continuity");
+    TagRows(row, nx_, "phase_continuity", points_[p].fraction, 1.0);
+  }
+  const ContactSchedule& schedule = options_.contact.schedule;
+  if (schedule.empty() || !schedule.free_durations) return;
+  std::vector<int> vars;
+  for (int p = 0; p < schedule.phases(); ++p) {
+    const double nominal = options_.duration * (schedule.boundaries[p + 1] -
+                                                schedule.boundaries[p]);
+    phase_vars_.push_back(nlp_.AddVariables(1, kMinPhaseScale * nominal,
+                                            kMaxPhaseScale * nominal, nominal));
+    vars.push_back(phase_vars_.back());
+  }
+  // sum_p T_p - T = 0, T the horizon (fixed, or its variable).
+  const int phases = schedule.phases();
+  const bool free = duration_var_ >= 0;
+  if (free) vars.push_back(duration_var_);
+  const double fixed = free ? 0.0 : options_.duration;
+
+  nlp_.AddConstraint(
+      MakeNlpFunction("phase_durations", static_cast<int>(vars.size()), 1,
+                      PhaseSum{phases, free, fixed}, {}, /*linear=*/true),
+      vars, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1),
+      "phase_durations");
+}
+
+Transcription::TimeScale Transcription::TimeScaleOf(double f0,
+                                                    double f1) const {
+  TimeScale scale;
+  scale.fixed = options_.duration * (f1 - f0);
+  if (!phase_vars_.empty()) {
+    const ContactSchedule& schedule = options_.contact.schedule;
+    const int p = PhaseAtFraction(schedule, 0.5 * (f0 + f1));
+    scale.var = phase_vars_[p];
+    scale.fraction =
+        (f1 - f0) / (schedule.boundaries[p + 1] - schedule.boundaries[p]);
+  } else if (duration_var_ >= 0) {
+    scale.var = duration_var_;
+    scale.fraction = f1 - f0;
+  }
+  return scale;
+}
+
+double Transcription::TimeAt(const Eigen::VectorXd& z, double fraction) const {
+  if (phase_vars_.empty()) return fraction * Duration(z);
+  const ContactSchedule& schedule = options_.contact.schedule;
+  const int p = PhaseAtFraction(schedule, fraction);
+  double start = 0.0;
+  for (int q = 0; q < p; ++q) start += z[phase_vars_[q]];
+  const double b0 = schedule.boundaries[p], b1 = schedule.boundaries[p + 1];
+  return start + z[phase_vars_[p]] * (fraction - b0) / (b1 - b0);
 }
 
 void Transcription::ApplyBoundsAndBoxes() {
@@ -180,6 +273,11 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
     z[duration_var_] =
         std::clamp(duration, options_.min_duration, options_.max_duration);
   }
+  const ContactSchedule& schedule = options_.contact.schedule;
+  for (size_t p = 0; p < phase_vars_.size(); ++p) {
+    z[phase_vars_[p]] =
+        duration * (schedule.boundaries[p + 1] - schedule.boundaries[p]);
+  }
   const MultibodyModel* mb = model_->multibody();
   const int ne = static_cast<int>(enabled_.size());
   for (const PointLayout& p : points_) {
@@ -242,7 +340,7 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
   for (size_t p = 0; p < points_.size(); ++p) {
     const PointLayout& pt = points_[p];
     TrajectoryPoint& o = out[p];
-    o.time = pt.fraction * duration;
+    o.time = TimeAt(z, pt.fraction);
     o.is_knot = pt.is_knot;
     o.collocated = pt.collocated;
     o.u = z.segment(pt.u, nu_);
@@ -254,7 +352,9 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
   // Derived states and interpolated forces, then state derivatives.
   for (size_t s = 0; s < segment_points_.size(); ++s) {
     const std::vector<int>& ids = segment_points_[s];
-    const double h = duration * (mesh_[s + 1] - mesh_[s]);
+    const TimeScale scale = TimeScaleOf(mesh_[s], mesh_[s + 1]);
+    const double h = scale.var >= 0 ? z[scale.var] * scale.fraction
+                                    : duration * (mesh_[s + 1] - mesh_[s]);
     const std::vector<CollocationPoint> pts = scheme_->Points(degrees_[s]);
     for (size_t i = 0; i < ids.size(); ++i) {
       const PointLayout& pt = points_[ids[i]];
@@ -298,7 +398,7 @@ CollocationTrajectory Transcription::Unpack(const Eigen::VectorXd& z) const {
     }
   }
   std::vector<double> knot_times;
-  for (double f : mesh_) knot_times.push_back(f * duration);
+  for (double f : mesh_) knot_times.push_back(TimeAt(z, f));
   return CollocationTrajectory(scheme_, knot_times, degrees_, segment_points_,
                                out, nq_);
 }

@@ -45,6 +45,10 @@ class Transcription {
     int contact = -1;  // first contact variable; -1 when forces are derived
     int a = -1;        // first acceleration variable, -1 if not collocated
     double quadrature = 0.0;  // weight in integral objectives (times T)
+    // Under a contact schedule a phase boundary knot is two points with one
+    // state (contact_schedule.h): the end of the earlier phase (kBefore)
+    // and the start of the later one (kAfter).
+    BoundarySide side = BoundarySide::kJoined;
   };
 
   // Builds the NLP. Throws InputError for options the model or scheme
@@ -69,6 +73,14 @@ class Transcription {
   int contact_variables_per_point() const { return contact_width_; }
   double force_scale() const { return force_scale_; }
   int duration_variable() const { return duration_var_; }
+  // The phase durations T_p (s) of a schedule with free durations
+  // (ContactSchedule::free_durations), one per phase; empty otherwise.
+  const std::vector<int>& phase_duration_variables() const {
+    return phase_vars_;
+  }
+  // Time (s) of the mesh point at fraction f of the mesh at `z`: f T, or
+  // with phase durations sum_{q<p} T_q + T_p (f - b_p) / (b_{p+1} - b_p).
+  double TimeAt(const Eigen::VectorXd& z, double fraction) const;
   // The complementarity strategy and the variables it shares.
   const ContactStrategy& contact_strategy() const { return *strategy_; }
   const StrategyVariables& strategy_variables() const {
@@ -167,6 +179,17 @@ class Transcription {
   // The weight a point's multipliers scale with: its quadrature weight, or
   // the objective's stand-in for a point outside the quadrature.
   double PointScale(const PointLayout& point) const;
+  // The length of the interval [f0, f1] of one segment: z[var] * fraction
+  // when a variable scales it (the free horizon T, or the phase duration
+  // T_p of its phase), else `fixed` (s).
+  struct TimeScale {
+    int var = -1;
+    double fraction = 0.0;
+    double fixed = 0.0;
+  };
+  TimeScale TimeScaleOf(double f0, double f1) const;
+  // Phase durations and sum_p T_p = T (AddContacts' schedule).
+  void AddPhaseDurations();
   std::vector<std::pair<std::string, std::pair<int, int>>> VariableBlocks(
       size_t index) const;
 
@@ -185,6 +208,7 @@ class Transcription {
   int contact_width_ = 0;
   double force_scale_ = 1.0;
   int duration_var_ = -1;
+  std::vector<int> phase_vars_;
   int nx_ = 0, nq_ = 0, nu_ = 0, na_ = 0;
   struct ContactBlock {
     std::vector<int> vars;

@@ -1,5 +1,6 @@
 #include "workbench/transcription/transcription_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -81,6 +82,47 @@ std::optional<OptionsProblem> ContactProblem(const TranscriptionOptions& o,
   return std::nullopt;
 }
 
+// The scheduled strategy takes a schedule of every enabled contact point,
+// with slip (its sliding modes), forces at every point with a state (the
+// modes constrain them there) and the gap at the force's own point.
+std::optional<OptionsProblem> ScheduleOptionsProblem(
+    const TranscriptionOptions& o, const MultibodyModel* mb) {
+  const ContactOptions& c = o.contact;
+  const bool scheduled = c.strategy == kScheduledStrategyName;
+  if (!scheduled) {
+    if (c.schedule.empty()) return std::nullopt;
+    return Problem("contact.schedule",
+                   "a contact schedule is imposed by the '" +
+                       std::string(kScheduledStrategyName) +
+                       "' strategy only, not '" + c.strategy + "'");
+  }
+  if (c.schedule.empty()) {
+    return Problem("contact.schedule",
+                   "the scheduled strategy needs a contact schedule (from a "
+                   "solved result: workbench refine --polish)");
+  }
+  if (auto why = ScheduleProblem(c.schedule, EffectiveMesh(o))) {
+    return Problem("contact.schedule", *why);
+  }
+  if (!c.slip || !c.at_collocation_points || c.gap_shift) {
+    return Problem("contact.schedule",
+                   "the scheduled strategy expects slip = true, forces at "
+                   "collocation points and gap_shift = false");
+  }
+  if (mb == nullptr) return std::nullopt;
+  const std::set<std::string> disabled(c.disabled.begin(), c.disabled.end());
+  for (int k = 0; k < mb->contact_count(); ++k) {
+    const std::string& name = mb->contacts()[k].name;
+    if (disabled.count(name)) continue;
+    if (std::find(c.schedule.contacts.begin(), c.schedule.contacts.end(),
+                  name) == c.schedule.contacts.end()) {
+      return Problem("contact.schedule",
+                     "no modes for contact point '" + name + "'");
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::vector<double> EffectiveMesh(const TranscriptionOptions& options) {
@@ -143,7 +185,7 @@ std::optional<OptionsProblem> FindOptionsProblem(const TranscriptionOptions& o,
   if (const MultibodyModel* mb = model.multibody()) {
     if (auto problem = ContactProblem(o, *mb)) return problem;
   }
-  return std::nullopt;
+  return ScheduleOptionsProblem(o, model.multibody());
 }
 
 bool TranscriptionOptions::IsValid(const DynamicsModel& model,

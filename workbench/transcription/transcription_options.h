@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "workbench/contact/contact_schedule.h"
+
 namespace workbench {
 
 // How the dynamics are imposed at each collocation point, with the
@@ -44,6 +46,10 @@ struct ContactOptions {
   // Newtons per unit of a contact-force variable; 0 selects the model's
   // weight m g (forces in body weights, for conditioning).
   double force_scale = 0.0;
+  // The phases and modes the "scheduled" strategy imposes instead of the
+  // complementarity pairs (contact/contact_schedule.h); empty for every
+  // other strategy.
+  ContactSchedule schedule;
 };
 
 struct ObjectiveOptions {

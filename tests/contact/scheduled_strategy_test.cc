@@ -1,0 +1,179 @@
+// The contact schedule (contact/contact_schedule.h) and the scheduled
+// strategy that imposes it: mode rules at phase boundaries, validation of
+// schedules against the mesh, and the sliding block (closed form: it
+// decelerates at mu g from v0 and stops at t = v0 / (mu g)) solved with a
+// schedule whose switch is not at the stop, which the free phase durations
+// move to the closed-form stop time.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "tests/support/sliding_block.h"
+#include "workbench/common/input_error.h"
+#include "workbench/contact/contact_schedule.h"
+#include "workbench/contact/contact_strategy.h"
+#include "workbench/task/solve.h"
+#include "workbench/transcription/transcription.h"
+
+namespace workbench {
+namespace {
+
+using testing::kBlockFriction;
+using testing::kBlockGravity;
+using testing::kBlockInitialSpeed;
+using testing::kBlockMass;
+
+ContactSchedule TwoPhases(ScheduledMode first, ScheduledMode second) {
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.4, 1.0};
+  schedule.contacts = {"bottom"};
+  schedule.modes = {{first}, {second}};
+  return schedule;
+}
+
+TEST(ContactScheduleTest, BoundaryPointsTakeTheMoreConstrainingMode) {
+  using M = ScheduledMode;
+  struct Case {
+    M before, after, boundary;
+    bool touchdown;
+  };
+  const Case cases[] = {
+      {M::kFlight, M::kSticking, M::kSticking, true},
+      {M::kFlight, M::kSlidingForward, M::kSlidingForward, true},
+      {M::kSticking, M::kFlight, M::kSticking, false},
+      {M::kSlidingBackward, M::kFlight, M::kSlidingBackward, false},
+      {M::kSticking, M::kSlidingForward, M::kSticking, false},
+      {M::kSlidingForward, M::kSticking, M::kSticking, false},
+      {M::kSlidingForward, M::kSlidingBackward, M::kSticking, false},
+  };
+  for (const Case& c : cases) {
+    const ContactSchedule schedule = TwoPhases(c.before, c.after);
+    const PointContactMode at = ModeAtFraction(schedule, 0, 0.4);
+    EXPECT_EQ(at.mode, c.boundary)
+        << ScheduledModeKey(c.before) << " -> " << ScheduledModeKey(c.after);
+    EXPECT_EQ(at.touchdown, c.touchdown) << ScheduledModeKey(c.before);
+    // Inside the phases: their own mode, no touchdown.
+    EXPECT_EQ(ModeAtFraction(schedule, 0, 0.2).mode, c.before);
+    EXPECT_EQ(ModeAtFraction(schedule, 0, 0.7).mode, c.after);
+    EXPECT_FALSE(ModeAtFraction(schedule, 0, 0.7).touchdown);
+    // The horizon's ends belong to one phase.
+    EXPECT_EQ(ModeAtFraction(schedule, 0, 0.0).mode, c.before);
+    EXPECT_EQ(ModeAtFraction(schedule, 0, 1.0).mode, c.after);
+  }
+}
+
+TEST(ContactScheduleTest, ModeKeysRoundTrip) {
+  for (ScheduledMode mode :
+       {ScheduledMode::kFlight, ScheduledMode::kSticking,
+        ScheduledMode::kSlidingForward, ScheduledMode::kSlidingBackward}) {
+    EXPECT_EQ(ScheduledModeFromKey(ScheduledModeKey(mode)), mode);
+  }
+  EXPECT_FALSE(ScheduledModeFromKey("sliding").has_value());
+}
+
+TEST(ContactScheduleTest, ProblemsNameWhatWasExpected) {
+  const std::vector<double> mesh = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0};
+  ContactSchedule schedule =
+      TwoPhases(ScheduledMode::kSlidingForward, ScheduledMode::kSticking);
+  EXPECT_FALSE(ScheduleProblem(schedule, mesh).has_value());
+  schedule.boundaries[1] = 0.5;
+  ASSERT_TRUE(ScheduleProblem(schedule, mesh).has_value());
+  EXPECT_NE(ScheduleProblem(schedule, mesh)->find("not one"),
+            std::string::npos);
+  schedule.boundaries = {0.0, 0.4};
+  EXPECT_NE(ScheduleProblem(schedule, mesh)->find("from 0 to 1"),
+            std::string::npos);
+  schedule = TwoPhases(ScheduledMode::kFlight, ScheduledMode::kSticking);
+  schedule.modes.pop_back();
+  EXPECT_NE(ScheduleProblem(schedule, mesh)->find("one row of modes"),
+            std::string::npos);
+}
+
+TEST(ContactScheduleTest, TranscriptionRejectsAScheduleItCannotImpose) {
+  TaskSpec task = testing::SlidingBlockTask(
+      "trapezoidal", 16, DynamicsForm::kImplicit, kScheduledStrategyName);
+  TranscriptionOptions options = task.transcription;
+  options.knots = 16;
+  options.contact.gap_shift = false;
+  std::string why;
+  // No schedule.
+  EXPECT_FALSE(options.IsValid(*task.model, &why));
+  EXPECT_NE(why.find("contact.schedule"), std::string::npos) << why;
+  // A schedule with a contact-implicit strategy.
+  options.contact.schedule =
+      TwoPhases(ScheduledMode::kSlidingForward, ScheduledMode::kSticking);
+  options.contact.strategy = "relaxed";
+  EXPECT_FALSE(options.IsValid(*task.model, &why));
+  EXPECT_NE(why.find("'relaxed'"), std::string::npos) << why;
+  // The shifted gap.
+  options.contact.strategy = kScheduledStrategyName;
+  options.contact.gap_shift = true;
+  EXPECT_FALSE(options.IsValid(*task.model, &why));
+  EXPECT_NE(why.find("gap_shift"), std::string::npos) << why;
+  options.contact.gap_shift = false;
+  EXPECT_TRUE(options.IsValid(*task.model, &why)) << why;
+  // A boundary off the mesh (16 knots: fractions k / 15).
+  options.contact.schedule.boundaries[1] = 0.41;
+  EXPECT_FALSE(options.IsValid(*task.model, &why));
+  EXPECT_THROW(Transcription(task.model, options), InputError);
+}
+
+// The sliding block on 16 knots with the schedule sliding, then sticking
+// from knot 6 (0.24 s).
+TaskSpec SlideThenStickTask() {
+  TaskSpec task = testing::SlidingBlockTask(
+      "trapezoidal", 16, DynamicsForm::kImplicit, kScheduledStrategyName);
+  task.transcription.contact.gap_shift = false;
+  task.transcription.contact.schedule =
+      TwoPhases(ScheduledMode::kSlidingForward, ScheduledMode::kSticking);
+  return task;
+}
+
+// Sliding from 0 to 0.24 s (knot 6 of 16), sticking after: the free
+// phase durations move the switch to the stop, v0 / (mu g) = 0.4077 s, and
+// the trapezoid reproduces the closed form x = v0 t - mu g t^2 / 2 at
+// every knot (x is quadratic and v linear in t on both phases).
+TEST(ScheduledStrategyTest, FreePhaseDurationsFindTheClosedFormStop) {
+  TaskSpec task = SlideThenStickTask();
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
+  const Transcription& transcription = *solution.transcription;
+  ASSERT_EQ(transcription.phase_duration_variables().size(), 2u);
+  const double stop = kBlockInitialSpeed / (kBlockFriction * kBlockGravity);
+  const double sliding =
+      solution.z[transcription.phase_duration_variables()[0]];
+  EXPECT_NEAR(sliding, stop, 1e-7 * stop);  // s
+  EXPECT_NEAR(transcription.Duration(solution.z), 0.6, 1e-12);
+  // A smooth NLP: tens of iterations, even from the held guess.
+  EXPECT_LT(solution.stages.back().result.iterations, 100);
+  for (const TrajectoryPoint& p : solution.trajectory->points()) {
+    const double t = std::min(p.time, stop);
+    const double x =
+        kBlockInitialSpeed * t - 0.5 * kBlockFriction * kBlockGravity * t * t;
+    EXPECT_NEAR(p.x[0], x, 1e-7) << "t = " << p.time;  // m
+    if (p.time < stop - 1e-9) {
+      // Coulomb friction on the cone's edge, against the slip (N).
+      EXPECT_NEAR(p.lambda[1], -kBlockFriction * kBlockMass * kBlockGravity,
+                  1e-6);
+    } else {
+      EXPECT_NEAR(p.x[3], 0.0, 1e-7);  // m/s, at rest (Ipopt tol 1e-9)
+    }
+  }
+}
+
+// With the durations fixed at the schedule's (switch at 0.24 s), the block
+// cannot be at rest at the switch (it decelerates at mu g at most): the
+// NLP is infeasible, which is why the durations are variables by default.
+TEST(ScheduledStrategyTest, FixedSwitchOffTheStopIsInfeasible) {
+  TaskSpec task = SlideThenStickTask();
+  task.transcription.contact.schedule.free_durations = false;
+  task.ipopt.max_iterations = 200;
+  const TaskSolution solution = SolveTask(task);
+  EXPECT_FALSE(solution.converged);
+  EXPECT_TRUE(solution.transcription->phase_duration_variables().empty());
+}
+
+}  // namespace
+}  // namespace workbench

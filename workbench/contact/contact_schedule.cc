@@ -1,0 +1,201 @@
+#include "workbench/contact/contact_schedule.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "workbench/common/name_table.h"
+#include "workbench/common/number_format.h"
+
+namespace workbench {
+namespace {
+
+const NameTable<ScheduledMode>& ScheduledModeKeys() {
+  static const NameTable<ScheduledMode> keys(
+      {{ScheduledMode::kFlight, "flight"},
+       {ScheduledMode::kSticking, "sticking"},
+       {ScheduledMode::kSlidingForward, "sliding_forward"},
+       {ScheduledMode::kSlidingBackward, "sliding_backward"}});
+  return keys;
+}
+
+bool InContact(ScheduledMode mode) { return mode != ScheduledMode::kFlight; }
+
+// The mode of a boundary point between phases of modes `before` and
+// `after`: in contact over flight, sticking over sliding (and between
+// opposite slips, which pass through v_t = 0).
+ScheduledMode BoundaryMode(ScheduledMode before, ScheduledMode after) {
+  if (!InContact(before)) return after;
+  if (!InContact(after)) return before;
+  return before == after ? before : ScheduledMode::kSticking;
+}
+
+// Integral of the piecewise-linear slip velocity of `point` over samples
+// [first, last] (m).
+double SlipIntegral(const ContactSamples& samples, int point, int first,
+                    int last) {
+  double integral = 0.0;
+  for (int i = first; i < last; ++i) {
+    integral += 0.5 * (samples.times[i + 1] - samples.times[i]) *
+                (samples.slips[point][i] + samples.slips[point][i + 1]);
+  }
+  return integral;
+}
+
+}  // namespace
+
+const char* ScheduledModeKey(ScheduledMode mode) {
+  return ScheduledModeKeys().Name(mode, "flight");
+}
+
+std::optional<ScheduledMode> ScheduledModeFromKey(const std::string& key) {
+  return ScheduledModeKeys().Find(key);
+}
+
+int PhaseAtFraction(const ContactSchedule& schedule, double fraction) {
+  // The last phase starting at or before the fraction.
+  int phase = 0;
+  while (phase + 1 < schedule.phases() &&
+         fraction >=
+             schedule.boundaries[phase + 1] - kScheduleBoundaryTolerance) {
+    ++phase;
+  }
+  return phase;
+}
+
+bool IsInteriorBoundary(const ContactSchedule& schedule, double fraction) {
+  const std::vector<double>& b = schedule.boundaries;
+  for (size_t p = 1; p + 1 < b.size(); ++p) {
+    if (std::abs(fraction - b[p]) <= kScheduleBoundaryTolerance) return true;
+  }
+  return false;
+}
+
+PointContactMode ModeAtFraction(const ContactSchedule& schedule, int contact,
+                                double fraction, BoundarySide side) {
+  const int phase = PhaseAtFraction(schedule, fraction);
+  PointContactMode point;
+  point.mode = point.state_mode = schedule.modes[phase][contact];
+  if (phase == 0 || !IsInteriorBoundary(schedule, fraction)) return point;
+  const ScheduledMode before = schedule.modes[phase - 1][contact];
+  const ScheduledMode joined = BoundaryMode(before, point.mode);
+  point.state_mode = joined;
+  switch (side) {
+    case BoundarySide::kJoined:
+      point.mode = joined;
+      break;
+    case BoundarySide::kBefore:
+      point.mode = point.state_mode = before;
+      point.state_rows = false;
+      return point;
+    case BoundarySide::kAfter:
+      break;
+  }
+  point.touchdown = !InContact(before) && InContact(point.mode);
+  return point;
+}
+
+std::optional<std::string> ScheduleProblem(const ContactSchedule& schedule,
+                                           const std::vector<double>& mesh) {
+  const std::vector<double>& b = schedule.boundaries;
+  if (b.size() < 2 || b.front() != 0.0 || b.back() != 1.0) {
+    return "expected phase boundaries from 0 to 1 (fractions t / T)";
+  }
+  for (size_t p = 1; p < b.size(); ++p) {
+    if (!(b[p] > b[p - 1])) return "expected increasing phase boundaries";
+  }
+  if (schedule.modes.size() + 1 != b.size()) {
+    return "expected one row of modes per phase (" +
+           std::to_string(b.size() - 1) + "), got " +
+           std::to_string(schedule.modes.size());
+  }
+  for (const std::vector<ScheduledMode>& row : schedule.modes) {
+    if (row.size() != schedule.contacts.size()) {
+      return "expected one mode per contact point (" +
+             std::to_string(schedule.contacts.size()) + ") in every phase";
+    }
+  }
+  const std::set<std::string> names(schedule.contacts.begin(),
+                                    schedule.contacts.end());
+  if (names.size() != schedule.contacts.size()) {
+    return "expected each contact point once";
+  }
+  for (double boundary : b) {
+    const bool is_knot =
+        std::any_of(mesh.begin(), mesh.end(), [&](double knot) {
+          return std::abs(knot - boundary) <= kScheduleBoundaryTolerance;
+        });
+    if (!is_knot) {
+      return "expected every phase boundary at a knot; " +
+             FormatSignificant(boundary, 12) + " (t / T) is not one";
+    }
+  }
+  return std::nullopt;
+}
+
+ContactSchedule ScheduleFromModes(const ModeSchedule& modes,
+                                  const ContactSamples& samples) {
+  ContactSchedule schedule;
+  const double t0 = modes.knot_times.front();
+  const double span = modes.knot_times.back() - t0;
+  for (const ContactPhase& phase : modes.phases) {
+    schedule.boundaries.push_back((phase.t_start - t0) / span);
+    std::vector<ScheduledMode> row;
+    for (size_t c = 0; c < phase.modes.size(); ++c) {
+      switch (phase.modes[c]) {
+        case ContactMode::kFlight:
+          row.push_back(ScheduledMode::kFlight);
+          break;
+        case ContactMode::kSticking:
+          row.push_back(ScheduledMode::kSticking);
+          break;
+        case ContactMode::kSliding:
+          row.push_back(SlipIntegral(samples, static_cast<int>(c),
+                                     samples.knot_samples[phase.knot_start],
+                                     samples.knot_samples[phase.knot_end]) >=
+                                0.0
+                            ? ScheduledMode::kSlidingForward
+                            : ScheduledMode::kSlidingBackward);
+          break;
+      }
+    }
+    schedule.modes.push_back(row);
+  }
+  schedule.boundaries.push_back(1.0);
+  schedule.contacts = samples.names;
+  return schedule;
+}
+
+std::string ScheduleCsv(const ContactSchedule& schedule, double duration) {
+  std::string csv = "phase,t_start,t_end";
+  for (const std::string& name : schedule.contacts) csv += ",mode." + name;
+  csv += "\n";
+  for (int p = 0; p < schedule.phases(); ++p) {
+    csv += std::to_string(p) + "," +
+           FormatSignificant(schedule.boundaries[p] * duration, 12) + "," +
+           FormatSignificant(schedule.boundaries[p + 1] * duration, 12);
+    for (ScheduledMode mode : schedule.modes[p]) {
+      csv += std::string(",") + ScheduledModeKey(mode);
+    }
+    csv += "\n";
+  }
+  return csv;
+}
+
+std::string ScheduleSummary(const ContactSchedule& schedule) {
+  std::string text = std::to_string(schedule.phases()) + " phases";
+  std::string switches;
+  for (size_t c = 0; c < schedule.contacts.size(); ++c) {
+    int count = 0;
+    for (int p = 1; p < schedule.phases(); ++p) {
+      count += schedule.modes[p][c] != schedule.modes[p - 1][c];
+    }
+    if (count == 0) continue;
+    switches += (switches.empty() ? "" : ", ") + schedule.contacts[c] + " " +
+                std::to_string(count);
+  }
+  if (!switches.empty()) text += "; switches per point: " + switches;
+  return text;
+}
+
+}  // namespace workbench

@@ -1,0 +1,56 @@
+#include "workbench/task/polish.h"
+
+#include "workbench/io/csv_table.h"
+#include "workbench/io/trajectory_file.h"
+
+namespace workbench {
+
+ContactSamples ContactSamplesOfTrajectory(
+    const DynamicsModel& model, const CollocationTrajectory& trajectory) {
+  // The samples as trajectory.csv holds them: the classification reads the
+  // same columns `workbench analyze` reads.
+  return ReadContactSamples(CsvTable::Parse(
+      TrajectoryPointsCsv(model, trajectory), "solved trajectory"));
+}
+
+TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule) {
+  TaskSpec scheduled = task;
+  ContactOptions& contact = scheduled.transcription.contact;
+  contact.strategy = kScheduledStrategyName;
+  contact.schedule = schedule;
+  contact.gap_shift = false;
+  contact.homotopy_value.reset();
+  scheduled.homotopy.clear();
+  return scheduled;
+}
+
+TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory) {
+  TaskMesh mesh;
+  mesh.scheme = trajectory.scheme().name();
+  const std::vector<double>& t = trajectory.knot_times();
+  for (double time : t) {
+    mesh.fractions.push_back((time - t.front()) / (t.back() - t.front()));
+  }
+  mesh.fractions.front() = 0.0;
+  mesh.fractions.back() = 1.0;
+  mesh.degrees = trajectory.degrees();
+  return mesh;
+}
+
+Polish PolishTrajectory(
+    const TaskSpec& task, const CollocationTrajectory& solved,
+    const ModeScheduleOptions& options,
+    const std::function<void(const SolveStage&)>& on_stage) {
+  Polish polish;
+  const ContactSamples samples =
+      ContactSamplesOfTrajectory(*task.model, solved);
+  polish.modes = BuildModeSchedule(samples, options);
+  polish.schedule = ScheduleFromModes(polish.modes, samples);
+  polish.task = ScheduledTask(task, polish.schedule);
+  polish.solution =
+      SolveTaskOnMesh(polish.task, MeshOfTrajectory(solved),
+                      MeshWarmStart(solved), HomotopyPlan::kAllSteps, on_stage);
+  return polish;
+}
+
+}  // namespace workbench

@@ -1,0 +1,53 @@
+#ifndef WORKBENCH_TASK_POLISH_H_
+#define WORKBENCH_TASK_POLISH_H_
+
+// Mode-scheduled polish of a contact-implicit solution (DIRCON-style:
+// Posa, Kuindersma, Tedrake, ICRA 2016): the contact modes of the solved
+// trajectory (contact/mode_schedule.h), as phases on its mesh
+// (contact/contact_schedule.h), imposed by the "scheduled" strategy instead
+// of the complementarity pairs, and the task solved again on the same mesh
+// from the solution. The polished NLP is smooth inside every phase, so
+// mesh refinement of it converges at the scheme's order; refined meshes
+// keep the phase boundaries as knots.
+
+#include <functional>
+
+#include "workbench/contact/contact_schedule.h"
+#include "workbench/contact/mode_schedule.h"
+#include "workbench/model/dynamics_model.h"
+#include "workbench/task/solve.h"
+#include "workbench/task/task.h"
+#include "workbench/transcription/trajectory.h"
+
+namespace workbench {
+
+// The contact samples of a solved trajectory of `model`, read as
+// `workbench analyze` reads them from trajectory.csv (its phases.csv is
+// BuildModeSchedule of them).
+ContactSamples ContactSamplesOfTrajectory(
+    const DynamicsModel& model, const CollocationTrajectory& trajectory);
+
+// `task` with `schedule` imposed: the scheduled strategy, each force paired
+// with the gap at its own point, no homotopy.
+TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule);
+
+// The task's mesh as the trajectory has it: its scheme, knot fractions and
+// degrees.
+TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory);
+
+// ScheduledTask(task, schedule of `solved`) solved on `solved`'s mesh,
+// warm-started from it (primal). Never throws for solver failures.
+struct Polish {
+  ModeSchedule modes;
+  ContactSchedule schedule;
+  TaskSpec task;  // the scheduled task
+  TaskSolution solution;
+};
+Polish PolishTrajectory(
+    const TaskSpec& task, const CollocationTrajectory& solved,
+    const ModeScheduleOptions& options,
+    const std::function<void(const SolveStage&)>& on_stage = nullptr);
+
+}  // namespace workbench
+
+#endif  // WORKBENCH_TASK_POLISH_H_
