@@ -14,6 +14,7 @@ add_library(workbench_core
   common/toml_reader.cc
   model/multibody_model.cc
   model/multibody_algorithms.cc
+  model/chain_kinematics.cc
   model/model_file.cc
   model/dynamics_model.cc
   nlp/sparse_nlp.cc

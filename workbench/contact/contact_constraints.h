@@ -26,11 +26,14 @@
 // constraints are the gap pair, the cone mu lambda_perp +- lambda_par >= 0
 // and the sticking condition lambda_perp_c v_t,c = 0.
 
+#include <array>
 #include <vector>
 
 #include "workbench/autodiff/scalar_types.h"
+#include "workbench/model/chain_kinematics.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/model/multibody_model.h"
+#include "workbench/nlp/feature_chain_rule.h"
 
 namespace workbench {
 
@@ -61,13 +64,18 @@ VectorX<T> ExpandChain(const std::vector<int>& chain, int n, const T* values) {
 }  // namespace internal
 
 // Normal pair: (phi_c(q'), lambda_perp). Inputs [q' (chain), lambda_perp].
+// Closed-form derivatives (feature_chain_rule.h with s = phi_c, whose
+// gradient and Hessian are n^T of eqs. K.1-K.3 of chain_kinematics.h) when
+// the chain has no prismatic joint.
 class NormalPair {
  public:
   NormalPair(const MultibodyModel* model, int contact, PairOutput output)
       : model_(model),
         contact_(contact),
         output_(output),
-        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)),
+        analytic_(ChainKinematicsSupported(*model,
+                                           model->contacts()[contact].body)) {}
   const std::vector<int>& chain() const { return *chain_; }
   int input_size() const { return static_cast<int>(chain_->size()) + 1; }
   int pair_count() const { return 1; }
@@ -90,7 +98,25 @@ class NormalPair {
     const T gap = FromDouble<T>(normal.x()) * p.x() +
                   FromDouble<T>(normal.y()) *
                       (p.y() - FromDouble<T>(model_->floor().height));
-    const T& force = z[chain_->size()];
+    Outputs(gap, z[chain_->size()], out);
+  }
+
+  bool HasAnalyticDerivatives() const { return analytic_; }
+  void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
+    GapFeature gap(*this, z);
+    FeatureJacobian<2>(gap.feature, z + gap.feature.size, output_size(),
+                       Outer{this}, c, jacobian);
+  }
+  void AnalyticHessian(const double* z, const double* w,
+                       double* hessian) const {
+    GapFeature gap(*this, z);
+    FeatureHessian<2>(gap.feature, z + gap.feature.size, output_size(),
+                      Outer{this}, w, hessian);
+  }
+
+ private:
+  template <typename T>
+  void Outputs(const T& gap, const T& force, T* out) const {
     if (output_ == PairOutput::kFactorsAndProducts) {
       out[0] = gap;
       out[1] = gap * force;
@@ -98,13 +124,46 @@ class NormalPair {
     }
     out[0] = output_ == PairOutput::kFactors ? gap : gap * force;
   }
+  // g of feature_chain_rule.h: features [phi_c, lambda_perp].
+  struct Outer {
+    const NormalPair* pair;
+    template <typename T>
+    void operator()(const T* y, T* out) const {
+      pair->Outputs(y[0], y[1], out);
+    }
+  };
+  // phi_c and its derivatives on the chain at z.
+  struct GapFeature {
+    GapFeature(const NormalPair& pair, const double* z);
+    std::array<double, kMaxChainCoordinates> gradient;
+    std::array<double, kMaxChainCoordinates * kMaxChainCoordinates> hessian;
+    ScalarFeature feature;
+  };
 
- private:
   const MultibodyModel* model_;
   int contact_;
   PairOutput output_;
   const std::vector<int>* chain_;
+  bool analytic_;
 };
+
+inline NormalPair::GapFeature::GapFeature(const NormalPair& pair,
+                                          const double* z) {
+  const MultibodyModel& model = *pair.model_;
+  const MultibodyModel::ContactPoint& point = model.contacts()[pair.contact_];
+  const ChainPoint p(model, point.body, point.position,
+                     [z](int k) { return z[k]; });
+  const Eigen::Vector2d normal = FloorNormal(model.floor());
+  const int m = p.size();
+  for (int i = 0; i < m; ++i) {
+    gradient[i] = normal.dot(p.First(i));
+    for (int j = 0; j < m; ++j) {
+      hessian[j * m + i] = normal.dot(p.Derivative({i, j}));
+    }
+  }
+  feature = {m, normal.dot(p.position()) - normal.y() * model.floor().height,
+             gradient.data(), hessian.data()};
+}
 
 // Friction pairs. Inputs [q (chain), v (chain), variables]:
 //   slip:    [lambda_perp, lambda_par+, lambda_par-, gamma], pairs
@@ -121,7 +180,9 @@ class FrictionPairs {
         contact_(contact),
         slip_(slip),
         output_(output),
-        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)),
+        analytic_(ChainKinematicsSupported(*model,
+                                           model->contacts()[contact].body)) {}
   const std::vector<int>& chain() const { return *chain_; }
   int variables() const { return slip_ ? 4 : 2; }
   int input_size() const {
@@ -167,7 +228,39 @@ class FrictionPairs {
     const Eigen::Vector2d tangent = FloorTangent(model_->floor());
     const T slip = FromDouble<T>(tangent.x()) * velocity.x() +
                    FromDouble<T>(tangent.y()) * velocity.y();
-    const T* vars = z + 2 * m;
+    Outputs(slip, z + 2 * m, out);
+  }
+
+  // Closed form (feature_chain_rule.h with s = v_t = t^T sum_j dp/dq_j v_j,
+  // differentiated by eqs. K.1-K.3) when the chain has no prismatic joint.
+  bool HasAnalyticDerivatives() const { return analytic_; }
+  void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
+    const SlipFeature slip(*this, z);
+    const double* vars = z + slip.feature.size;
+    if (slip_) {
+      FeatureJacobian<5>(slip.feature, vars, output_size(), Outer{this}, c,
+                         jacobian);
+    } else {
+      FeatureJacobian<3>(slip.feature, vars, output_size(), Outer{this}, c,
+                         jacobian);
+    }
+  }
+  void AnalyticHessian(const double* z, const double* w,
+                       double* hessian) const {
+    const SlipFeature slip(*this, z);
+    const double* vars = z + slip.feature.size;
+    if (slip_) {
+      FeatureHessian<5>(slip.feature, vars, output_size(), Outer{this}, w,
+                        hessian);
+    } else {
+      FeatureHessian<3>(slip.feature, vars, output_size(), Outer{this}, w,
+                        hessian);
+    }
+  }
+
+ private:
+  template <typename T>
+  void Outputs(const T& slip, const T* vars, T* out) const {
     const T mu = FromDouble<T>(model_->friction());
     if (!slip_) {
       if (output_ == PairOutput::kFactors ||
@@ -201,14 +294,69 @@ class FrictionPairs {
         break;
     }
   }
+  // g of feature_chain_rule.h: features [v_t, variables].
+  struct Outer {
+    const FrictionPairs* pairs;
+    template <typename T>
+    void operator()(const T* y, T* out) const {
+      pairs->Outputs(y[0], y + 1, out);
+    }
+  };
+  // v_t and its derivatives on [q (chain), v (chain)] at z.
+  struct SlipFeature {
+    SlipFeature(const FrictionPairs& pairs, const double* z);
+    static constexpr int kMax = 2 * kMaxChainCoordinates;
+    std::array<double, kMax> gradient;
+    std::array<double, kMax * kMax> hessian;
+    ScalarFeature feature;
+  };
 
- private:
   const MultibodyModel* model_;
   int contact_;
   bool slip_;
   PairOutput output_;
   const std::vector<int>* chain_;
+  bool analytic_;
 };
+
+// dv_t/dv_j = t^T dp/dq_j, dv_t/dq_i = sum_j t^T d2p/dq_i dq_j v_j,
+// d2v_t/dq_i dv_j = t^T d2p/dq_i dq_j,
+// d2v_t/dq_i dq_k = sum_j t^T d3p/dq_i dq_k dq_j v_j, d2v_t/dv2 = 0.
+inline FrictionPairs::SlipFeature::SlipFeature(const FrictionPairs& pairs,
+                                               const double* z) {
+  const MultibodyModel& model = *pairs.model_;
+  const MultibodyModel::ContactPoint& point = model.contacts()[pairs.contact_];
+  const ChainPoint p(model, point.body, point.position,
+                     [z](int k) { return z[k]; });
+  const Eigen::Vector2d tangent = FloorTangent(model.floor());
+  const int m = p.size();
+  const int k2 = 2 * m;
+  const double* v = z + m;
+  double slip = 0.0;
+  for (int j = 0; j < m; ++j) {
+    gradient[m + j] = tangent.dot(p.First(j));
+    slip += gradient[m + j] * v[j];
+  }
+  for (int i = 0; i < m; ++i) {
+    double dq = 0.0;
+    for (int j = 0; j < m; ++j) {
+      const double dij = tangent.dot(p.Derivative({i, j}));
+      dq += dij * v[j];
+      hessian[(m + j) * k2 + i] = dij;
+      hessian[i * k2 + m + j] = dij;
+      hessian[(m + j) * k2 + m + i] = 0.0;
+    }
+    gradient[i] = dq;
+    for (int l = 0; l < m; ++l) {
+      double dql = 0.0;
+      for (int j = 0; j < m; ++j) {
+        dql += tangent.dot(p.Derivative({i, l, j})) * v[j];
+      }
+      hessian[l * k2 + i] = dql;
+    }
+  }
+  feature = {k2, slip, gradient.data(), hessian.data()};
+}
 
 // The gap phi(q) >= 0 of the enabled contacts at a point that carries no
 // contact forces (C.0.1m). Input q (n), output ne.

@@ -1,6 +1,7 @@
 #ifndef WORKBENCH_NLP_NLP_FUNCTION_H_
 #define WORKBENCH_NLP_NLP_FUNCTION_H_
 
+#include <concepts>
 #include <memory>
 #include <string>
 #include <utility>
@@ -14,8 +15,8 @@ namespace workbench {
 // SparseNlp assembles objective and constraints (the "components fill local
 // blocks, the framework assembles" pattern). Its first and second
 // derivatives come from forward-mode AD with the scalar types of
-// WORKBENCH_FOR_EACH_SCALAR; its structure is declared, never read off
-// numeric values.
+// WORKBENCH_FOR_EACH_SCALAR, or from its own closed form; its structure is
+// declared, never read off numeric values.
 class NlpFunction {
  public:
   virtual ~NlpFunction() = default;
@@ -43,10 +44,32 @@ class NlpFunction {
   // Entries declared false must have a zero derivative everywhere.
   virtual bool DependsOn(int /*output*/, int /*input*/) const { return true; }
 
+  // Closed-form derivatives, which SparseNlp uses instead of AD when
+  // HasAnalyticDerivatives() (AD stays the reference they are tested
+  // against). AnalyticJacobian writes c(z) (m) and adds dc/dz (m x n,
+  // column major) into `jacobian`; AnalyticHessian adds the Hessian (n x n,
+  // column major) of sum_r w_r c_r at z into `hessian`, exact on every pair
+  // with a nonlinear input. The caller zeroes both matrices.
+  virtual bool HasAnalyticDerivatives() const { return false; }
+  virtual void AnalyticJacobian(const double* /*z*/, double* /*c*/,
+                                double* /*jacobian*/) const {}
+  virtual void AnalyticHessian(const double* /*z*/, const double* /*w*/,
+                               double* /*hessian*/) const {}
+
 #define WORKBENCH_DECLARE_NLP_EVALUATE(T) \
   virtual void Evaluate(const T* z, T* c) const = 0;
   WORKBENCH_FOR_EACH_SCALAR(WORKBENCH_DECLARE_NLP_EVALUATE)
 #undef WORKBENCH_DECLARE_NLP_EVALUATE
+};
+
+// A functor that supplies its own derivatives (see
+// NlpFunction::HasAnalyticDerivatives).
+template <typename Functor>
+concept AnalyticFunctor = requires(const Functor& f, const double* z,
+                                   double* out) {
+  { f.HasAnalyticDerivatives() } -> std::convertible_to<bool>;
+  f.AnalyticJacobian(z, out, out);
+  f.AnalyticHessian(z, z, out);
 };
 
 // Wraps a functor written once for every scalar type:
@@ -54,6 +77,8 @@ class NlpFunction {
 //   struct Defect {
 //     template <typename T> void operator()(const T* z, T* c) const;
 //   };
+//
+// and forwards its closed-form derivatives when it is an AnalyticFunctor.
 template <typename Functor>
 class FunctorNlpFunction final : public NlpFunction {
  public:
@@ -79,6 +104,24 @@ class FunctorNlpFunction final : public NlpFunction {
   bool IsLinear() const override { return linear_; }
   bool IsSeparable() const override { return separable_; }
   bool IsQuadratic() const override { return quadratic_; }
+  bool HasAnalyticDerivatives() const override {
+    if constexpr (AnalyticFunctor<Functor>) {
+      return functor_.HasAnalyticDerivatives();
+    }
+    return false;
+  }
+  void AnalyticJacobian(const double* z, double* c,
+                        double* jacobian) const override {
+    if constexpr (AnalyticFunctor<Functor>) {
+      functor_.AnalyticJacobian(z, c, jacobian);
+    }
+  }
+  void AnalyticHessian(const double* z, const double* w,
+                       double* hessian) const override {
+    if constexpr (AnalyticFunctor<Functor>) {
+      functor_.AnalyticHessian(z, w, hessian);
+    }
+  }
 
 #define WORKBENCH_DEFINE_NLP_EVALUATE(T) \
   void Evaluate(const T* z, T* c) const override { functor_(z, c); }

@@ -33,7 +33,7 @@ int ChunkCount(int n) { return (n + kJetChunk - 1) / kJetChunk; }
 // Per-thread buffers reused by every block evaluation (no allocation once
 // they have grown to the largest block).
 struct Scratch {
-  std::vector<double> z, weights, values;
+  std::vector<double> z, weights, values, analytic_hessian;
   Eigen::MatrixXd dense;
 };
 Scratch& LocalScratch() {
@@ -61,6 +61,11 @@ void GatherInto(const double* x, const std::vector<int>& variables,
   for (size_t i = 0; i < variables.size(); ++i) (*z)[i] = x[variables[i]];
 }
 
+// The block's Jacobian (m x n) at z, column major: closed form when the
+// function supplies it, else by Jet1 chunks. Returns the entry (r, i) as
+// [i * m + r] of a per-thread buffer.
+const double* BlockJacobianValues(const NlpFunction& function, const double* z);
+
 // Jacobian (m x n) of the block at z into `jacobian` by Jet1 chunks;
 // writes c(z) into `value` when given.
 void JacobianInto(const NlpFunction& function, const double* z,
@@ -85,6 +90,26 @@ void JacobianInto(const NlpFunction& function, const double* z,
       for (int r = 0; r < m; ++r) value[r] = cj[r].a;
     }
   }
+}
+
+const double* BlockJacobianValues(const NlpFunction& function,
+                                  const double* z) {
+  const int n = function.input_size();
+  const int m = function.output_size();
+  thread_local std::vector<double> c, jacobian;
+  if (function.HasAnalyticDerivatives()) {
+    jacobian.assign(static_cast<size_t>(m) * n, 0.0);
+    c.resize(m);
+    function.AnalyticJacobian(z, c.data(), jacobian.data());
+    return jacobian.data();
+  }
+  thread_local Eigen::MatrixXd dense;
+  jacobian.resize(static_cast<size_t>(m) * n);
+  JacobianInto(function, z, &dense, nullptr);
+  for (int i = 0; i < n; ++i) {
+    for (int r = 0; r < m; ++r) jacobian[i * m + r] = dense(r, i);
+  }
+  return jacobian.data();
 }
 
 }  // namespace
@@ -467,12 +492,12 @@ double SparseNlp::Objective(const double* x) const {
 void SparseNlp::ObjectiveGradient(const double* x, double* gradient) const {
   std::fill(gradient, gradient + num_variables(), 0.0);
   Scratch& scratch = LocalScratch();
-  thread_local Eigen::MatrixXd jacobian;
   for (const Block& term : objective_) {
     GatherInto(x, term.variables, &scratch.z);
-    JacobianInto(*term.function, scratch.z.data(), &jacobian, nullptr);
+    const double* jacobian =
+        BlockJacobianValues(*term.function, scratch.z.data());
     for (size_t i = 0; i < term.variables.size(); ++i) {
-      gradient[term.variables[i]] += term.weight * jacobian(0, i);
+      gradient[term.variables[i]] += term.weight * jacobian[i];
     }
   }
 }
@@ -502,11 +527,11 @@ void SparseNlp::AddBlockJacobian(int b, const double* x, double* values) const {
     return;
   }
   Scratch& scratch = LocalScratch();
-  thread_local Eigen::MatrixXd jacobian;
   GatherInto(x, block.variables, &scratch.z);
-  JacobianInto(*block.function, scratch.z.data(), &jacobian, nullptr);
+  const double* jac = BlockJacobianValues(*block.function, scratch.z.data());
+  const int m = block.function->output_size();
   for (const JacobianEntry& e : structure.jacobian) {
-    values[e.value_index] += jacobian(e.output, e.input);
+    values[e.value_index] += jac[e.input * m + e.output];
   }
 }
 
@@ -539,8 +564,17 @@ void SparseNlp::AccumulateHessian(const Block& block,
   }
   Scratch& scratch = LocalScratch();
   const int n = block.function->input_size();
-  if (scratch.dense.rows() < n) scratch.dense.resize(n, n);
   GatherInto(x, block.variables, &scratch.z);
+  if (block.function->HasAnalyticDerivatives()) {
+    std::vector<double>& h = scratch.analytic_hessian;
+    h.assign(static_cast<size_t>(n) * n, 0.0);
+    block.function->AnalyticHessian(scratch.z.data(), weights, h.data());
+    for (const HessianEntry& e : structure.hessian) {
+      values[e.value_index] += h[e.input_b * n + e.input_a];
+    }
+    return;
+  }
+  if (scratch.dense.rows() < n) scratch.dense.resize(n, n);
   WeightedHessianForwardOverReverse(
       WeightedHessianInputs(*block.function, scratch.z.data(), weights,
                             structure.ordered,
