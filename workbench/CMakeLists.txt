@@ -15,6 +15,7 @@ add_library(workbench_core
   model/multibody_model.cc
   model/multibody_algorithms.cc
   model/chain_kinematics.cc
+  model/chain_dynamics.cc
   model/model_file.cc
   model/dynamics_model.cc
   nlp/sparse_nlp.cc
@@ -30,6 +31,7 @@ add_library(workbench_core
   transcription/transcription_options.cc
   transcription/transcription.cc
   transcription/dynamics_blocks.cc
+  transcription/dynamics_terms.cc
   transcription/defect_blocks.cc
   transcription/contact_blocks.cc
   transcription/objective_blocks.cc

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <initializer_list>
 
@@ -76,6 +77,30 @@ class ChainPoint {
       if (k > last) last = k;
     }
     return PerpPower(arm_[last], static_cast<int>(ks.size()));
+  }
+  // Sums over rotating coordinates i, j (x by chain position; l = -1 for
+  // none) from which eq. K.3 contracts with rates:
+  //   sum_i x_i d^{n+1}p/dq_i dq_l.. = P^{n+1} MaxArmSum(x, max(l, ..)),
+  //   MaxArmSum(x, l) = sum_i x_i (p - o_max(i, l)),
+  //   MaxArmSum2(x, l) = sum_ij x_i x_j (p - o_max(i, j, l)).
+  Eigen::Vector2d MaxArmSum(const double* x, int l) const {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int i = 0; i < size_; ++i) {
+      if (kind_[i] == kRotates) sum += x[i] * arm_[std::max(i, l)];
+    }
+    return sum;
+  }
+  Eigen::Vector2d MaxArmSum2(const double* x, int l) const {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int i = 0; i < size_; ++i) {
+      if (kind_[i] != kRotates) continue;
+      for (int j = 0; j < size_; ++j) {
+        if (kind_[j] == kRotates) {
+          sum += x[i] * x[j] * arm_[std::max(std::max(i, j), l)];
+        }
+      }
+    }
+    return sum;
   }
 
  private:

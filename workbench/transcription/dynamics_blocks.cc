@@ -5,13 +5,17 @@
 
 #include "workbench/common/time_window.h"
 #include "workbench/contact/contact_constraints.h"
+#include "workbench/model/chain_dynamics.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/transcription/block_terms.h"
+#include "workbench/transcription/dynamics_terms.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench {
 using transcription_internal::Append;
+using transcription_internal::ContactForceTerm;
 using transcription_internal::DistinctBlocks;
+using transcription_internal::InverseDynamicsTerm;
 using transcription_internal::Localize;
 using transcription_internal::LocalTerm;
 using transcription_internal::Range;
@@ -95,40 +99,6 @@ struct PointDynamicsFunctor {
   }
 };
 
-// The implicit dynamics of one point split into terms (summed into the same
-// rows): RNEA(q, v, a) - B u - J_push^T F_push here, and one
-// ContactForceTerm per contact point, so the Hessian of each term costs only
-// its own inputs.
-// M(q) a + C(q, v) v + g(q) - J_p(q)^T f_push (eq. 3.3.1 without the
-// actuation and contact terms, which are added to the same rows by their
-// own terms). Inputs [q_r, v_r, a]: q and v without the root translations,
-// on which none of these terms depends (translation and Galilean
-// invariance, MultibodyModel::coordinate_translates_root); they are passed
-// as zeros.
-struct InverseDynamicsTerm {
-  const MultibodyModel* model;
-  std::vector<int> coordinates;  // q_r / v_r entries: model coordinates
-  std::vector<std::tuple<int, Eigen::Vector2d, Eigen::Vector2d>> pushes;
-  template <typename T>
-  void operator()(const T* z, T* out) const {
-    const int n = model->dof();
-    const int r = static_cast<int>(coordinates.size());
-    VectorX<T> q = VectorX<T>::Constant(n, FromDouble<T>(0.0));
-    VectorX<T> v = q;
-    for (int k = 0; k < r; ++k) {
-      q[coordinates[k]] = z[k];
-      v[coordinates[k]] = z[r + k];
-    }
-    const Eigen::Map<const VectorX<T>> a(z + 2 * r, n);
-    VectorX<T> tau = InverseDynamics<T>(*model, q, v, a);
-    for (const auto& [body, point, force] : pushes) {
-      tau -= PointJacobian<T>(*model, q, body, point).transpose() *
-             Vector2<T>(FromDouble<T>(force.x()), FromDouble<T>(force.y()));
-    }
-    for (int i = 0; i < n; ++i) out[i] = tau[i];
-  }
-};
-
 // -B u: the actuated coordinates' rows of eq. 3.3.1, affine (no Hessian,
 // a constant Jacobian). Inputs u.
 struct ActuationTerm {
@@ -137,47 +107,6 @@ struct ActuationTerm {
     for (int j = 0; j < size; ++j) out[j] = -z[j];
   }
   int size;
-};
-
-// -J_c(q)^T s (n lambda_perp + t lambda_par) of one contact point, the
-// forces a weighted sum of one or two points' variables. Outputs are the
-// rows of the contact body's chain coordinates (J_c is zero on the others);
-// inputs the chain coordinates that do not translate the root (J_c does not
-// depend on those), then the force variables.
-struct ContactForceTerm {
-  const MultibodyModel* model;
-  int contact;
-  bool slip;
-  double force_scale;
-  std::vector<double> weights;   // per source, each `slip ? 3 : 2` inputs
-  std::vector<int> coordinates;  // configuration inputs: model coordinates
-  template <typename T>
-  void operator()(const T* z, T* out) const {
-    const int n = model->dof();
-    const MultibodyModel::ContactPoint& point = model->contacts()[contact];
-    const std::vector<int>& chain = model->chain_coordinates(point.body);
-    const int m = static_cast<int>(chain.size());
-    const int r = static_cast<int>(coordinates.size());
-    VectorX<T> q = VectorX<T>::Constant(n, FromDouble<T>(0.0));
-    for (int k = 0; k < r; ++k) q[coordinates[k]] = z[k];
-    const int width = slip ? 3 : 2;
-    T normal = FromDouble<T>(0.0), tangential = FromDouble<T>(0.0);
-    for (size_t k = 0; k < weights.size(); ++k) {
-      const T* vars = z + r + width * k;
-      const T w = FromDouble<T>(weights[k] * force_scale);
-      normal += w * vars[0];
-      tangential += slip ? w * (vars[1] - vars[2]) : w * vars[1];
-    }
-    const Eigen::Vector2d nd = FloorNormal(model->floor());
-    const Eigen::Vector2d td = FloorTangent(model->floor());
-    const Vector2<T> force(
-        FromDouble<T>(nd.x()) * normal + FromDouble<T>(td.x()) * tangential,
-        FromDouble<T>(nd.y()) * normal + FromDouble<T>(td.y()) * tangential);
-    const VectorX<T> generalized =
-        PointJacobian<T>(*model, q, point.body, point.position).transpose() *
-        force;
-    for (int k = 0; k < m; ++k) out[k] = -generalized[chain[k]];
-  }
 };
 
 }  // namespace
@@ -305,7 +234,7 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
   const MultibodyModel* mb = model_->multibody();
   const PointLayout& p = points_[ids[i]];
   const int n = nq_;
-  InverseDynamicsTerm body{mb, {}, {}};
+  InverseDynamicsTerm body{mb, {}, {}, ChainDynamicsSupported(*mb)};
   for (int k = 0; k < n; ++k) {
     if (!mb->coordinate_translates_root(k)) body.coordinates.push_back(k);
   }
@@ -351,7 +280,14 @@ void Transcription::AddImplicitDynamics(const std::vector<int>& ids, int i,
     const std::vector<int>& chain =
         mb->chain_coordinates(mb->contacts()[c].body);
     const int m = static_cast<int>(chain.size());
-    ContactForceTerm term{mb, c, slip, force_scale_, {}, {}};
+    ContactForceTerm term{
+        mb,
+        c,
+        slip,
+        force_scale_,
+        {},
+        {},
+        ChainKinematicsSupported(*mb, mb->contacts()[c].body)};
     std::vector<int> term_vars, rows;
     for (int k : chain) {
       rows.push_back(row + k);
