@@ -26,6 +26,7 @@ set(WORKBENCH_SANITIZE_TESTS
   dual_test
   multibody_properties_test
   dynamics_model_test
+  chain_dynamics_test
   sparse_nlp_test
   model_file_test
   cli_errors_test
@@ -53,6 +54,7 @@ workbench_add_test(taped_dual_test autodiff/taped_dual_test.cc)
 # Model
 workbench_add_test(multibody_properties_test model/multibody_properties_test.cc)
 workbench_add_test(dynamics_model_test model/dynamics_model_test.cc)
+workbench_add_test(chain_dynamics_test model/chain_dynamics_test.cc)
 
 # NLP
 workbench_add_test(sparse_nlp_test nlp/sparse_nlp_test.cc)
@@ -88,6 +90,7 @@ workbench_add_test(block_move_test transcription/block_move_test.cc)
 workbench_add_test(sliding_block_test transcription/sliding_block_test.cc)
 workbench_add_test(contact_strategy_test contact/contact_strategy_test.cc)
 workbench_add_test(mode_schedule_test contact/mode_schedule_test.cc)
+workbench_add_test(contact_constraints_test contact/contact_constraints_test.cc)
 workbench_add_test(transcription_options_test transcription/transcription_options_test.cc)
 workbench_add_test(multiplier_transfer_test transcription/multiplier_transfer_test.cc)
 
@@ -111,6 +114,7 @@ workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc LIB
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)
 workbench_add_test(transcription_derivatives_test transcription/transcription_derivatives_test.cc)
+workbench_add_test(dynamics_terms_test transcription/dynamics_terms_test.cc)
 
 # Studies and error-threshold regression tests
 workbench_add_test(study_test studies/study_test.cc LIBS workbench_studies workbench_plots)
