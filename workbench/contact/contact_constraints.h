@@ -103,13 +103,13 @@ class NormalPair {
 
   bool HasAnalyticDerivatives() const { return analytic_; }
   void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
-    GapFeature gap(*this, z);
+    const GapFeature gap(*this, z, false);
     FeatureJacobian<2>(gap.feature, z + gap.feature.size, output_size(),
                        Outer{this}, c, jacobian);
   }
   void AnalyticHessian(const double* z, const double* w,
                        double* hessian) const {
-    GapFeature gap(*this, z);
+    const GapFeature gap(*this, z, true);
     FeatureHessian<2>(gap.feature, z + gap.feature.size, output_size(),
                       Outer{this}, w, hessian);
   }
@@ -134,7 +134,7 @@ class NormalPair {
   };
   // phi_c and its derivatives on the chain at z.
   struct GapFeature {
-    GapFeature(const NormalPair& pair, const double* z);
+    GapFeature(const NormalPair& pair, const double* z, bool with_hessian);
     std::array<double, kMaxChainCoordinates> gradient;
     std::array<double, kMaxChainCoordinates * kMaxChainCoordinates> hessian;
     ScalarFeature feature;
@@ -147,8 +147,9 @@ class NormalPair {
   bool analytic_;
 };
 
+// The Hessian only when `with_hessian`.
 inline NormalPair::GapFeature::GapFeature(const NormalPair& pair,
-                                          const double* z) {
+                                          const double* z, bool with_hessian) {
   const MultibodyModel& model = *pair.model_;
   const MultibodyModel::ContactPoint& point = model.contacts()[pair.contact_];
   const ChainPoint p(model, point.body, point.position,
@@ -157,6 +158,7 @@ inline NormalPair::GapFeature::GapFeature(const NormalPair& pair,
   const int m = p.size();
   for (int i = 0; i < m; ++i) {
     gradient[i] = normal.dot(p.First(i));
+    if (!with_hessian) continue;
     for (int j = 0; j < m; ++j) {
       hessian[j * m + i] = normal.dot(p.Derivative({i, j}));
     }
@@ -235,7 +237,7 @@ class FrictionPairs {
   // differentiated by eqs. K.1-K.3) when the chain has no prismatic joint.
   bool HasAnalyticDerivatives() const { return analytic_; }
   void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
-    const SlipFeature slip(*this, z);
+    const SlipFeature slip(*this, z, false);
     const double* vars = z + slip.feature.size;
     if (slip_) {
       FeatureJacobian<5>(slip.feature, vars, output_size(), Outer{this}, c,
@@ -247,7 +249,7 @@ class FrictionPairs {
   }
   void AnalyticHessian(const double* z, const double* w,
                        double* hessian) const {
-    const SlipFeature slip(*this, z);
+    const SlipFeature slip(*this, z, true);
     const double* vars = z + slip.feature.size;
     if (slip_) {
       FeatureHessian<5>(slip.feature, vars, output_size(), Outer{this}, w,
@@ -304,7 +306,7 @@ class FrictionPairs {
   };
   // v_t and its derivatives on [q (chain), v (chain)] at z.
   struct SlipFeature {
-    SlipFeature(const FrictionPairs& pairs, const double* z);
+    SlipFeature(const FrictionPairs& pairs, const double* z, bool with_hessian);
     static constexpr int kMax = 2 * kMaxChainCoordinates;
     std::array<double, kMax> gradient;
     std::array<double, kMax * kMax> hessian;
@@ -319,11 +321,14 @@ class FrictionPairs {
   bool analytic_;
 };
 
-// dv_t/dv_j = t^T dp/dq_j, dv_t/dq_i = sum_j t^T d2p/dq_i dq_j v_j,
-// d2v_t/dq_i dv_j = t^T d2p/dq_i dq_j,
-// d2v_t/dq_i dq_k = sum_j t^T d3p/dq_i dq_k dq_j v_j, d2v_t/dv2 = 0.
+// dv_t/dv_j = t^T dp/dq_j, dv_t/dq_i = sum_j t^T d2p/dq_i dq_j v_j
+// = -t^T S1(v, i), d2v_t/dq_i dv_j = t^T d2p/dq_i dq_j,
+// d2v_t/dq_i dq_l = sum_j t^T d3p/dq_i dq_l dq_j v_j = t^T P^3 S1(v, max(i,
+// l)), d2v_t/dv2 = 0 (eq. K.3; S1 = ChainPoint::MaxArmSum, zero unless i and l
+// rotate). The Hessian only when `with_hessian`.
 inline FrictionPairs::SlipFeature::SlipFeature(const FrictionPairs& pairs,
-                                               const double* z) {
+                                               const double* z,
+                                               bool with_hessian) {
   const MultibodyModel& model = *pairs.model_;
   const MultibodyModel::ContactPoint& point = model.contacts()[pairs.contact_];
   const ChainPoint p(model, point.body, point.position,
@@ -333,29 +338,29 @@ inline FrictionPairs::SlipFeature::SlipFeature(const FrictionPairs& pairs,
   const int k2 = 2 * m;
   const double* v = z + m;
   double slip = 0.0;
+  // t^T S1(v, l) per rotating l, and t^T P^3 S1(v, l).
+  std::array<double, kMaxChainCoordinates> s1, s3;
   for (int j = 0; j < m; ++j) {
     gradient[m + j] = tangent.dot(p.First(j));
     slip += gradient[m + j] * v[j];
+    if (!p.rotates(j)) continue;
+    const Eigen::Vector2d sum = p.MaxArmSum(v, j);
+    s1[j] = tangent.dot(sum);
+    s3[j] = tangent.dot(PerpPower(sum, 3));
   }
+  for (int i = 0; i < m; ++i) gradient[i] = p.rotates(i) ? -s1[i] : 0.0;
+  feature = {k2, slip, gradient.data(), hessian.data()};
+  if (!with_hessian) return;
   for (int i = 0; i < m; ++i) {
-    double dq = 0.0;
     for (int j = 0; j < m; ++j) {
       const double dij = tangent.dot(p.Derivative({i, j}));
-      dq += dij * v[j];
       hessian[(m + j) * k2 + i] = dij;
       hessian[i * k2 + m + j] = dij;
       hessian[(m + j) * k2 + m + i] = 0.0;
-    }
-    gradient[i] = dq;
-    for (int l = 0; l < m; ++l) {
-      double dql = 0.0;
-      for (int j = 0; j < m; ++j) {
-        dql += tangent.dot(p.Derivative({i, l, j})) * v[j];
-      }
-      hessian[l * k2 + i] = dql;
+      hessian[j * k2 + i] =
+          p.rotates(i) && p.rotates(j) ? s3[std::max(i, j)] : 0.0;
     }
   }
-  feature = {k2, slip, gradient.data(), hessian.data()};
 }
 
 // The gap phi(q) >= 0 of the enabled contacts at a point that carries no

@@ -34,40 +34,51 @@ struct ScalarFeature {
 namespace internal {
 inline constexpr int kMaxFeatureOutputs = 8;
 
-// g and its first and second feature derivatives: out[r].a.a = g_r,
-// out[r].a.v[f] = g_r,f, out[r].v[f].v[h] = g_r,fh.
+inline void CheckFeatureOutputs(int outputs) {
+  if (outputs > kMaxFeatureOutputs) {
+    throw std::logic_error("feature chain rule: too many outputs");
+  }
+}
+
+// g and its second feature derivatives: out[r].a.a = g_r, out[r].a.v[f] =
+// g_r,f, out[r].v[f].v[h] = g_r,fh.
 template <int F, typename Outer>
 std::array<FeatureDual<F>, kMaxFeatureOutputs> EvaluateOuter(
     const ScalarFeature& s, const double* rest, int outputs,
     const Outer& outer) {
-  if (outputs > kMaxFeatureOutputs) {
-    throw std::logic_error("feature chain rule: too many outputs");
-  }
+  CheckFeatureOutputs(outputs);
   std::array<FeatureDual<F>, F> y;
   for (int f = 0; f < F; ++f) {
     const double value = f == 0 ? s.value : rest[f - 1];
     y[f] = FeatureDual<F>(Dual<double, F>(value, f));
     y[f].v[f] = Dual<double, F>(1.0);
   }
-  std::array<FeatureDual<F>, kMaxFeatureOutputs> out{};
+  std::array<FeatureDual<F>, kMaxFeatureOutputs> out;
   outer(y.data(), out.data());
   return out;
 }
 }  // namespace internal
 
-// c (outputs) and the Jacobian (outputs x n, column major) by eq. F.1.
+// c (outputs) and the Jacobian (outputs x n, column major) by eq. F.1, g's
+// first derivatives by one first-order dual evaluation.
 template <int F, typename Outer>
 void FeatureJacobian(const ScalarFeature& s, const double* rest, int outputs,
                      const Outer& outer, double* c, double* jacobian) {
-  const auto out = internal::EvaluateOuter<F>(s, rest, outputs, outer);
+  internal::CheckFeatureOutputs(outputs);
+  std::array<Dual<double, F>, F> y;
+  for (int f = 0; f < F; ++f) {
+    y[f] = Dual<double, F>(f == 0 ? s.value : rest[f - 1], f);
+  }
+  std::array<Dual<double, F>, internal::kMaxFeatureOutputs> out;
+  outer(y.data(), out.data());
   const int k = s.size;
   for (int r = 0; r < outputs; ++r) {
-    c[r] = out[r].a.a;
+    c[r] = out[r].a;
     for (int i = 0; i < k; ++i) {
-      jacobian[i * outputs + r] = out[r].a.v[0] * s.gradient[i];
+      jacobian[i * outputs + r] = out[r].v[0] * s.gradient[i];
     }
     for (int f = 1; f < F; ++f) {
-      jacobian[(k + f - 1) * outputs + r] = out[r].a.v[f];
+      jacobian[(k + f - 1) * outputs + r] = out[r].v[f];
     }
   }
 }

@@ -19,9 +19,11 @@ namespace workbench {
 //
 // Finalize() builds the sparsity of the constraint Jacobian and of the
 // lower triangle of the Hessian of the Lagrangian once, from the blocks'
-// variable lists and declared structure. Derivatives are exact: Jacobians by
-// ceres::Jet chunks, Hessians by forward over reverse (taped_dual.h) with
-// second-order directions on each block's nonlinear inputs only.
+// variable lists and declared structure. Derivatives are exact: a block's
+// own closed form where it supplies one (NlpFunction::
+// HasAnalyticDerivatives), else Jacobians by ceres::Jet chunks and Hessians
+// by forward over reverse (taped_dual.h) with second-order directions on
+// each block's nonlinear inputs only.
 class SparseNlp {
  public:
   struct Block {
@@ -144,7 +146,8 @@ class SparseNlp {
 // (TapedJet2), what SparseNlp uses.
 enum class HessianMode { kForwardOverForward, kForwardOverReverse };
 
-// Dense derivatives of one block at z (exposed for tests):
+// Dense derivatives of one block at z by AD, whether or not the block has a
+// closed form (exposed for tests):
 // jacobian (m x n) by Jet1 chunks, and the Hessian (n x n) of
 // sum_r w_r c_r(z), exact on every pair with a declared nonlinear input
 // (zero elsewhere).

@@ -24,9 +24,21 @@ struct InverseDynamicsScratch {
   InverseDynamicsJacobian jacobian;
   InverseDynamicsHessian hessian;
 };
-InverseDynamicsScratch& LocalInverseDynamicsScratch() {
-  thread_local InverseDynamicsScratch scratch;
-  return scratch;
+// The scratch with q, v (zeros on the root translations) and a from the
+// term's inputs z.
+InverseDynamicsScratch& LocalState(const InverseDynamicsTerm& term,
+                                   const double* z) {
+  thread_local InverseDynamicsScratch s;
+  const int n = term.model->dof();
+  const int r = static_cast<int>(term.coordinates.size());
+  s.q.setZero(n);
+  s.v.setZero(n);
+  for (int k = 0; k < r; ++k) {
+    s.q[term.coordinates[k]] = z[k];
+    s.v[term.coordinates[k]] = z[r + k];
+  }
+  s.a = Eigen::Map<const Eigen::VectorXd>(z + 2 * r, n);
+  return s;
 }
 
 }  // namespace
@@ -35,14 +47,7 @@ void InverseDynamicsTerm::AnalyticJacobian(const double* z, double* c,
                                            double* jacobian) const {
   const int n = model->dof();
   const int r = static_cast<int>(coordinates.size());
-  InverseDynamicsScratch& s = LocalInverseDynamicsScratch();
-  s.q.setZero(n);
-  s.v.setZero(n);
-  for (int k = 0; k < r; ++k) {
-    s.q[coordinates[k]] = z[k];
-    s.v[coordinates[k]] = z[r + k];
-  }
-  s.a = Eigen::Map<const Eigen::VectorXd>(z + 2 * r, n);
+  InverseDynamicsScratch& s = LocalState(*this, z);
   InverseDynamicsJacobian& d = s.jacobian;
   ComputeInverseDynamicsJacobian(*model, s.q, s.v, s.a, &d);
   for (const auto& [body, point, force] : pushes) {
@@ -73,14 +78,7 @@ void InverseDynamicsTerm::AnalyticHessian(const double* z, const double* w,
   const int n = model->dof();
   const int r = static_cast<int>(coordinates.size());
   const int inputs = 2 * r + n;
-  InverseDynamicsScratch& s = LocalInverseDynamicsScratch();
-  s.q.setZero(n);
-  s.v.setZero(n);
-  for (int k = 0; k < r; ++k) {
-    s.q[coordinates[k]] = z[k];
-    s.v[coordinates[k]] = z[r + k];
-  }
-  s.a = Eigen::Map<const Eigen::VectorXd>(z + 2 * r, n);
+  InverseDynamicsScratch& s = LocalState(*this, z);
   s.w = Eigen::Map<const Eigen::VectorXd>(w, n);
   InverseDynamicsHessian& h = s.hessian;
   ComputeInverseDynamicsHessian(*model, s.q, s.v, s.a, s.w, &h);
@@ -145,29 +143,38 @@ TermForce ForceOf(const ContactForceTerm& term, const double* vars) {
   return f;
 }
 
-// Chain position -> configuration input of a ContactForceTerm (-1: none).
-std::array<int, kMaxChainCoordinates> ConfigurationInputs(
-    const ContactForceTerm& term, const std::vector<int>& chain) {
-  std::array<int, kMaxChainCoordinates> input;
-  input.fill(-1);
-  for (size_t k = 0; k < chain.size(); ++k) {
-    for (size_t i = 0; i < term.coordinates.size(); ++i) {
-      if (term.coordinates[i] == chain[k]) input[k] = static_cast<int>(i);
+// The contact point of a ContactForceTerm at its inputs z, and the input of
+// each chain position (-1: a root translation, not an input).
+struct ForceTermPoint {
+  ForceTermPoint(const ContactForceTerm& term, const double* z)
+      : input(ConfigurationInputs(term)),
+        p(*term.model, term.model->contacts()[term.contact].body,
+          term.model->contacts()[term.contact].position,
+          [&](int k) { return input[k] >= 0 ? z[input[k]] : 0.0; }) {}
+  static std::array<int, kMaxChainCoordinates> ConfigurationInputs(
+      const ContactForceTerm& term) {
+    const std::vector<int>& chain = term.model->chain_coordinates(
+        term.model->contacts()[term.contact].body);
+    std::array<int, kMaxChainCoordinates> input;
+    input.fill(-1);
+    for (size_t k = 0; k < chain.size(); ++k) {
+      for (size_t i = 0; i < term.coordinates.size(); ++i) {
+        if (term.coordinates[i] == chain[k]) input[k] = static_cast<int>(i);
+      }
     }
+    return input;
   }
-  return input;
-}
+  std::array<int, kMaxChainCoordinates> input;
+  ChainPoint p;
+};
 
 }  // namespace
 
 void ContactForceTerm::AnalyticJacobian(const double* z, double* c,
                                         double* jacobian) const {
-  const MultibodyModel::ContactPoint& point = model->contacts()[contact];
-  const std::vector<int>& chain = model->chain_coordinates(point.body);
-  const std::array<int, kMaxChainCoordinates> input =
-      ConfigurationInputs(*this, chain);
-  const ChainPoint p(*model, point.body, point.position,
-                     [&](int k) { return input[k] >= 0 ? z[input[k]] : 0.0; });
+  const ForceTermPoint point(*this, z);
+  const ChainPoint& p = point.p;
+  const std::array<int, kMaxChainCoordinates>& input = point.input;
   const int m = p.size();
   const int r = static_cast<int>(coordinates.size());
   const TermForce f = ForceOf(*this, z + r);
@@ -186,12 +193,9 @@ void ContactForceTerm::AnalyticJacobian(const double* z, double* c,
 
 void ContactForceTerm::AnalyticHessian(const double* z, const double* w,
                                        double* hessian) const {
-  const MultibodyModel::ContactPoint& point = model->contacts()[contact];
-  const std::vector<int>& chain = model->chain_coordinates(point.body);
-  const std::array<int, kMaxChainCoordinates> input =
-      ConfigurationInputs(*this, chain);
-  const ChainPoint p(*model, point.body, point.position,
-                     [&](int k) { return input[k] >= 0 ? z[input[k]] : 0.0; });
+  const ForceTermPoint point(*this, z);
+  const ChainPoint& p = point.p;
+  const std::array<int, kMaxChainCoordinates>& input = point.input;
   const int m = p.size();
   const int r = static_cast<int>(coordinates.size());
   const int inputs = r + static_cast<int>(weights.size()) * (slip ? 3 : 2);
