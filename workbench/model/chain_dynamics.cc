@@ -104,13 +104,19 @@ void ComputeInverseDynamicsHessian(const MultibodyModel& model,
       u += c.First(k) * wc[k];
     }
     acc -= c.MaxArmSum2(v.data(), -1);
-    // Per rotating l: u_l, A_l and V_l of D.4.
+    // Per rotating l: the sums S1(w, l), S1(qdd, l), S1(qd, l), S2(qd, l),
+    // and u_l, A_l, V_l of D.4 from them.
+    std::array<Eigen::Vector2d, kMaxChainCoordinates> s1_w, s1_a, s1_v, s2_v;
     std::array<Eigen::Vector2d, kMaxChainCoordinates> u_l, acc_l, vel_l;
     for (int l = 0; l < m; ++l) {
       if (!c.rotates(l)) continue;
-      u_l[l] = -c.MaxArmSum(wc.data(), l);
-      acc_l[l] = -c.MaxArmSum(a.data(), l) + P3(c.MaxArmSum2(v.data(), l));
-      vel_l[l] = -c.MaxArmSum(v.data(), l);
+      s1_w[l] = c.MaxArmSum(wc.data(), l);
+      s1_a[l] = c.MaxArmSum(a.data(), l);
+      s1_v[l] = c.MaxArmSum(v.data(), l);
+      s2_v[l] = c.MaxArmSum2(v.data(), l);
+      u_l[l] = -s1_w[l];
+      acc_l[l] = -s1_a[l] + P3(s2_v[l]);
+      vel_l[l] = -s1_v[l];
     }
     const double mass = body.mass;
     for (int l = 0; l < m; ++l) {
@@ -122,10 +128,9 @@ void ComputeInverseDynamicsHessian(const MultibodyModel& model,
           continue;
         }
         const int last = std::max(l, j);
-        const Eigen::Vector2d u_lj = P3(c.MaxArmSum(wc.data(), last));
-        const Eigen::Vector2d acc_lj =
-            P3(c.MaxArmSum(a.data(), last)) + c.MaxArmSum2(v.data(), last);
-        const Eigen::Vector2d vel_lj = P3(c.MaxArmSum(v.data(), last));
+        const Eigen::Vector2d u_lj = P3(s1_w[last]);
+        const Eigen::Vector2d acc_lj = P3(s1_a[last]) + s2_v[last];
+        const Eigen::Vector2d vel_lj = P3(s1_v[last]);
         const Eigen::Vector2d d_lj = -c.arm(last);
         out->qq(chain[l], chain[j]) +=
             mass * (u_lj.dot(acc) + u_l[l].dot(acc_l[j]) +
