@@ -2,8 +2,9 @@
 #define WORKBENCH_TRANSCRIPTION_DYNAMICS_TERMS_H_
 
 // The terms of the implicit dynamics rows of a multibody model (internal to
-// the transcription, not installed): evaluated by AD for every scalar type,
-// with closed-form derivatives where chain_kinematics.h applies.
+// the transcription; tests use them directly): evaluated by AD for every
+// scalar type, with closed-form derivatives where chain_kinematics.h
+// applies (chain_dynamics.h for the inverse dynamics).
 
 #include <Eigen/Core>
 #include <tuple>
