@@ -1,11 +1,12 @@
 #ifndef WORKBENCH_MODEL_CHAIN_DYNAMICS_H_
 #define WORKBENCH_MODEL_CHAIN_DYNAMICS_H_
 
-// Inverse dynamics of a planar tree of floating, revolute and fixed joints
-// with closed-form first and second derivatives, in double. Projecting each
-// body's Newton-Euler equations on its CoM Jacobian J_b (2 x n, eqs.
-// K.1-K.2 of chain_kinematics.h for the point c_b) and its angular
-// Jacobian rho (1 on rotating coordinates of its chain):
+// Inverse dynamics of a planar tree of revolute and fixed joints below a
+// floating or revolute root, with closed-form first and second derivatives,
+// in double. Projecting each body's Newton-Euler equations on its CoM
+// Jacobian J_b (2 x n, eqs. K.1-K.2 of chain_kinematics.h for the point
+// c_b) and its angular Jacobian rho (1 on rotating coordinates of its
+// chain):
 //
 //   tau = sum_b m_b J_b^T (A_b + g e_y) + I_b rho_b^T (rho_b qdd)     (D.1)
 //   A_b = J_b qdd + sum_ij d2c_b/dq_i dq_j qd_i qd_j                  (D.2)
@@ -35,7 +36,8 @@
 
 namespace workbench {
 
-// True when every body's chain has no prismatic joint (ChainPoint).
+// True when ChainPoint covers every body's chain
+// (ChainKinematicsSupported).
 bool ChainDynamicsSupported(const MultibodyModel& model);
 
 struct InverseDynamicsJacobian {

@@ -8,7 +8,13 @@ bool ChainKinematicsSupported(const MultibodyModel& model, int body) {
     return false;
   }
   for (int b : model.chain(body)) {
-    if (model.bodies()[b].joint_type == JointType::kPrismatic) return false;
+    const MultibodyModel::Body& link = model.bodies()[b];
+    if (link.joint_type == JointType::kPrismatic) return false;
+    // A floating joint below the root translates in the world frame, not
+    // rigidly with its parent: eqs. K.2-K.3 assume rigid rotation.
+    if (link.joint_type == JointType::kFloating && link.parent >= 0) {
+      return false;
+    }
   }
   return true;
 }

@@ -2,11 +2,11 @@
 #define WORKBENCH_MODEL_CHAIN_KINEMATICS_H_
 
 // Closed-form derivatives of every order of a point p fixed in a body of a
-// planar chain of floating, revolute and fixed joints (no prismatic joint),
-// in double, without allocation. With the chain coordinates q_1..q_m in
-// root-to-body order, o_k the world position of the frame origin of the
-// body that coordinate k rotates, and P(x, y) = (-y, x) the rotation by
-// pi/2:
+// planar chain of revolute and fixed joints below a floating or revolute
+// root (no prismatic joint), in double, without allocation. With the chain
+// coordinates q_1..q_m in root-to-body order, o_k the world position of the
+// frame origin of the body that coordinate k rotates, and P(x, y) = (-y, x)
+// the rotation by pi/2:
 //
 //   dp/dq_k = e_x, e_y               (k translates the root)      (K.1)
 //   dp/dq_k = P (p - o_k)            (k rotates)                  (K.2)
@@ -29,8 +29,9 @@ namespace workbench {
 
 inline constexpr int kMaxChainCoordinates = 16;
 
-// True when ChainPoint covers the chain of `body`: no prismatic joint and
-// at most kMaxChainCoordinates coordinates.
+// True when ChainPoint covers the chain of `body`: no prismatic joint, a
+// floating joint only at the root, at most kMaxChainCoordinates
+// coordinates.
 bool ChainKinematicsSupported(const MultibodyModel& model, int body);
 
 // P^n v.
