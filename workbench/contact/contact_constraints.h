@@ -26,11 +26,14 @@
 // constraints are the gap pair, the cone mu lambda_perp +- lambda_par >= 0
 // and the sticking condition lambda_perp_c v_t,c = 0.
 
+#include <array>
 #include <vector>
 
 #include "workbench/autodiff/scalar_types.h"
+#include "workbench/model/chain_kinematics.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/model/multibody_model.h"
+#include "workbench/nlp/feature_chain_rule.h"
 
 namespace workbench {
 
@@ -58,16 +61,53 @@ VectorX<T> ExpandChain(const std::vector<int>& chain, int n, const T* values) {
   for (size_t k = 0; k < chain.size(); ++k) full[chain[k]] = values[k];
   return full;
 }
+
+// d(t . p_c)/dt = t . J_c(q) v [m/s] of contact point `contact` along
+// `direction` (the floor's tangent: the slip; its normal: the gap rate),
+// from [q (chain), v (chain)] at z.
+template <typename T>
+T PointVelocityAlong(const MultibodyModel& model, int contact,
+                     const std::vector<int>& chain,
+                     const Eigen::Vector2d& direction, const T* z) {
+  const int n = model.dof();
+  const int m = static_cast<int>(chain.size());
+  const MultibodyModel::ContactPoint& point = model.contacts()[contact];
+  const Vector2<T> velocity =
+      PointJacobian<T>(model, ExpandChain(chain, n, z), point.body,
+                       point.position) *
+      ExpandChain(chain, n, z + m);
+  return FromDouble<T>(direction.x()) * velocity.x() +
+         FromDouble<T>(direction.y()) * velocity.y();
+}
+
+// Chain inputs a point velocity depends on nonlinearly: every coordinate
+// but the root translations (J_c(q) v is linear in v and independent of
+// them).
+inline std::vector<int> RotationInputs(const MultibodyModel& model,
+                                       const std::vector<int>& chain) {
+  std::vector<int> nonlinear;
+  for (size_t i = 0; i < chain.size(); ++i) {
+    if (!model.coordinate_translates_root(chain[i])) {
+      nonlinear.push_back(static_cast<int>(i));
+    }
+  }
+  return nonlinear;
+}
 }  // namespace internal
 
 // Normal pair: (phi_c(q'), lambda_perp). Inputs [q' (chain), lambda_perp].
+// Closed-form derivatives (feature_chain_rule.h with s = phi_c, whose
+// gradient and Hessian are n^T of eqs. K.1-K.3 of chain_kinematics.h) when
+// the chain has no prismatic joint.
 class NormalPair {
  public:
   NormalPair(const MultibodyModel* model, int contact, PairOutput output)
       : model_(model),
         contact_(contact),
         output_(output),
-        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)),
+        analytic_(ChainKinematicsSupported(*model,
+                                           model->contacts()[contact].body)) {}
   const std::vector<int>& chain() const { return *chain_; }
   int input_size() const { return static_cast<int>(chain_->size()) + 1; }
   int pair_count() const { return 1; }
@@ -90,7 +130,25 @@ class NormalPair {
     const T gap = FromDouble<T>(normal.x()) * p.x() +
                   FromDouble<T>(normal.y()) *
                       (p.y() - FromDouble<T>(model_->floor().height));
-    const T& force = z[chain_->size()];
+    Outputs(gap, z[chain_->size()], out);
+  }
+
+  bool HasAnalyticDerivatives() const { return analytic_; }
+  void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
+    const GapFeature gap(*this, z, false);
+    FeatureJacobian<2>(gap.feature, z + gap.feature.size, output_size(),
+                       Outer{this}, c, jacobian);
+  }
+  void AnalyticHessian(const double* z, const double* w,
+                       double* hessian) const {
+    const GapFeature gap(*this, z, true);
+    FeatureHessian<2>(gap.feature, z + gap.feature.size, output_size(),
+                      Outer{this}, w, hessian);
+  }
+
+ private:
+  template <typename T>
+  void Outputs(const T& gap, const T& force, T* out) const {
     if (output_ == PairOutput::kFactorsAndProducts) {
       out[0] = gap;
       out[1] = gap * force;
@@ -98,13 +156,48 @@ class NormalPair {
     }
     out[0] = output_ == PairOutput::kFactors ? gap : gap * force;
   }
+  // g of feature_chain_rule.h: features [phi_c, lambda_perp].
+  struct Outer {
+    const NormalPair* pair;
+    template <typename T>
+    void operator()(const T* y, T* out) const {
+      pair->Outputs(y[0], y[1], out);
+    }
+  };
+  // phi_c and its derivatives on the chain at z.
+  struct GapFeature {
+    GapFeature(const NormalPair& pair, const double* z, bool with_hessian);
+    std::array<double, kMaxChainCoordinates> gradient;
+    std::array<double, kMaxChainCoordinates * kMaxChainCoordinates> hessian;
+    ScalarFeature feature;
+  };
 
- private:
   const MultibodyModel* model_;
   int contact_;
   PairOutput output_;
   const std::vector<int>* chain_;
+  bool analytic_;
 };
+
+// The Hessian only when `with_hessian`.
+inline NormalPair::GapFeature::GapFeature(const NormalPair& pair,
+                                          const double* z, bool with_hessian) {
+  const MultibodyModel& model = *pair.model_;
+  const MultibodyModel::ContactPoint& point = model.contacts()[pair.contact_];
+  const ChainPoint p(model, point.body, point.position,
+                     [z](int k) { return z[k]; });
+  const Eigen::Vector2d normal = FloorNormal(model.floor());
+  const int m = p.size();
+  for (int i = 0; i < m; ++i) {
+    gradient[i] = normal.dot(p.First(i));
+    if (!with_hessian) continue;
+    for (int j = 0; j < m; ++j) {
+      hessian[j * m + i] = normal.dot(p.Derivative({i, j}));
+    }
+  }
+  feature = {m, normal.dot(p.position()) - normal.y() * model.floor().height,
+             gradient.data(), hessian.data()};
+}
 
 // Friction pairs. Inputs [q (chain), v (chain), variables]:
 //   slip:    [lambda_perp, lambda_par+, lambda_par-, gamma], pairs
@@ -121,7 +214,9 @@ class FrictionPairs {
         contact_(contact),
         slip_(slip),
         output_(output),
-        chain_(&model->chain_coordinates(model->contacts()[contact].body)) {}
+        chain_(&model->chain_coordinates(model->contacts()[contact].body)),
+        analytic_(ChainKinematicsSupported(*model,
+                                           model->contacts()[contact].body)) {}
   const std::vector<int>& chain() const { return *chain_; }
   int variables() const { return slip_ ? 4 : 2; }
   int input_size() const {
@@ -142,12 +237,7 @@ class FrictionPairs {
   // every nonzero second derivative.
   std::vector<int> NonlinearInputs() const {
     const int m = static_cast<int>(chain_->size());
-    std::vector<int> nonlinear;
-    for (int i = 0; i < m; ++i) {
-      if (!model_->coordinate_translates_root((*chain_)[i])) {
-        nonlinear.push_back(i);
-      }
-    }
+    std::vector<int> nonlinear = internal::RotationInputs(*model_, *chain_);
     if (slip_) {
       for (int j = 1; j < 4; ++j) nonlinear.push_back(2 * m + j);
     } else {
@@ -157,17 +247,42 @@ class FrictionPairs {
   }
   template <typename T>
   void operator()(const T* z, T* out) const {
-    const int n = model_->dof();
     const int m = static_cast<int>(chain_->size());
-    const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
-    const Vector2<T> velocity =
-        PointJacobian<T>(*model_, internal::ExpandChain(*chain_, n, z),
-                         point.body, point.position) *
-        internal::ExpandChain(*chain_, n, z + m);
-    const Eigen::Vector2d tangent = FloorTangent(model_->floor());
-    const T slip = FromDouble<T>(tangent.x()) * velocity.x() +
-                   FromDouble<T>(tangent.y()) * velocity.y();
-    const T* vars = z + 2 * m;
+    const T slip = internal::PointVelocityAlong(
+        *model_, contact_, *chain_, FloorTangent(model_->floor()), z);
+    Outputs(slip, z + 2 * m, out);
+  }
+
+  // Closed form (feature_chain_rule.h with s = v_t = t^T sum_j dp/dq_j v_j,
+  // differentiated by eqs. K.1-K.3) when the chain has no prismatic joint.
+  bool HasAnalyticDerivatives() const { return analytic_; }
+  void AnalyticJacobian(const double* z, double* c, double* jacobian) const {
+    const SlipFeature slip(*this, z, false);
+    const double* vars = z + slip.feature.size;
+    if (slip_) {
+      FeatureJacobian<5>(slip.feature, vars, output_size(), Outer{this}, c,
+                         jacobian);
+    } else {
+      FeatureJacobian<3>(slip.feature, vars, output_size(), Outer{this}, c,
+                         jacobian);
+    }
+  }
+  void AnalyticHessian(const double* z, const double* w,
+                       double* hessian) const {
+    const SlipFeature slip(*this, z, true);
+    const double* vars = z + slip.feature.size;
+    if (slip_) {
+      FeatureHessian<5>(slip.feature, vars, output_size(), Outer{this}, w,
+                        hessian);
+    } else {
+      FeatureHessian<3>(slip.feature, vars, output_size(), Outer{this}, w,
+                        hessian);
+    }
+  }
+
+ private:
+  template <typename T>
+  void Outputs(const T& slip, const T* vars, T* out) const {
     const T mu = FromDouble<T>(model_->friction());
     if (!slip_) {
       if (output_ == PairOutput::kFactors ||
@@ -201,14 +316,72 @@ class FrictionPairs {
         break;
     }
   }
+  // g of feature_chain_rule.h: features [v_t, variables].
+  struct Outer {
+    const FrictionPairs* pairs;
+    template <typename T>
+    void operator()(const T* y, T* out) const {
+      pairs->Outputs(y[0], y + 1, out);
+    }
+  };
+  // v_t and its derivatives on [q (chain), v (chain)] at z.
+  struct SlipFeature {
+    SlipFeature(const FrictionPairs& pairs, const double* z, bool with_hessian);
+    static constexpr int kMax = 2 * kMaxChainCoordinates;
+    std::array<double, kMax> gradient;
+    std::array<double, kMax * kMax> hessian;
+    ScalarFeature feature;
+  };
 
- private:
   const MultibodyModel* model_;
   int contact_;
   bool slip_;
   PairOutput output_;
   const std::vector<int>* chain_;
+  bool analytic_;
 };
+
+// dv_t/dv_j = t^T dp/dq_j, dv_t/dq_i = sum_j t^T d2p/dq_i dq_j v_j
+// = -t^T S1(v, i), d2v_t/dq_i dv_j = t^T d2p/dq_i dq_j,
+// d2v_t/dq_i dq_l = sum_j t^T d3p/dq_i dq_l dq_j v_j = t^T P^3 S1(v, max(i,
+// l)), d2v_t/dv2 = 0 (eq. K.3; S1 = ChainPoint::MaxArmSum, zero unless i and l
+// rotate). The Hessian only when `with_hessian`.
+inline FrictionPairs::SlipFeature::SlipFeature(const FrictionPairs& pairs,
+                                               const double* z,
+                                               bool with_hessian) {
+  const MultibodyModel& model = *pairs.model_;
+  const MultibodyModel::ContactPoint& point = model.contacts()[pairs.contact_];
+  const ChainPoint p(model, point.body, point.position,
+                     [z](int k) { return z[k]; });
+  const Eigen::Vector2d tangent = FloorTangent(model.floor());
+  const int m = p.size();
+  const int k2 = 2 * m;
+  const double* v = z + m;
+  double slip = 0.0;
+  // t^T S1(v, l) per rotating l, and t^T P^3 S1(v, l).
+  std::array<double, kMaxChainCoordinates> s1, s3;
+  for (int j = 0; j < m; ++j) {
+    gradient[m + j] = tangent.dot(p.First(j));
+    slip += gradient[m + j] * v[j];
+    if (!p.rotates(j)) continue;
+    const Eigen::Vector2d sum = p.MaxArmSum(v, j);
+    s1[j] = tangent.dot(sum);
+    s3[j] = tangent.dot(PerpPower(sum, 3));
+  }
+  for (int i = 0; i < m; ++i) gradient[i] = p.rotates(i) ? -s1[i] : 0.0;
+  feature = {k2, slip, gradient.data(), hessian.data()};
+  if (!with_hessian) return;
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const double dij = tangent.dot(p.Derivative({i, j}));
+      hessian[(m + j) * k2 + i] = dij;
+      hessian[i * k2 + m + j] = dij;
+      hessian[(m + j) * k2 + m + i] = 0.0;
+      hessian[j * k2 + i] =
+          p.rotates(i) && p.rotates(j) ? s3[std::max(i, j)] : 0.0;
+    }
+  }
+}
 
 // The gap phi(q) >= 0 of the enabled contacts at a point that carries no
 // contact forces (C.0.1m). Input q (n), output ne.
@@ -240,26 +413,12 @@ class NormalVelocity {
   int input_size() const { return 2 * static_cast<int>(chain_->size()); }
   // Second derivatives pair the chain's rotations with anything.
   std::vector<int> NonlinearInputs() const {
-    std::vector<int> nonlinear;
-    for (size_t i = 0; i < chain_->size(); ++i) {
-      if (!model_->coordinate_translates_root((*chain_)[i])) {
-        nonlinear.push_back(static_cast<int>(i));
-      }
-    }
-    return nonlinear;
+    return internal::RotationInputs(*model_, *chain_);
   }
   template <typename T>
   void operator()(const T* z, T* out) const {
-    const int n = model_->dof();
-    const int m = static_cast<int>(chain_->size());
-    const MultibodyModel::ContactPoint& point = model_->contacts()[contact_];
-    const Vector2<T> velocity =
-        PointJacobian<T>(*model_, internal::ExpandChain(*chain_, n, z),
-                         point.body, point.position) *
-        internal::ExpandChain(*chain_, n, z + m);
-    const Eigen::Vector2d normal = FloorNormal(model_->floor());
-    out[0] = FromDouble<T>(normal.x()) * velocity.x() +
-             FromDouble<T>(normal.y()) * velocity.y();
+    out[0] = internal::PointVelocityAlong(*model_, contact_, *chain_,
+                                          FloorNormal(model_->floor()), z);
   }
 
  private:
