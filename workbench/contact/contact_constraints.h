@@ -72,10 +72,9 @@ T PointVelocityAlong(const MultibodyModel& model, int contact,
   const int n = model.dof();
   const int m = static_cast<int>(chain.size());
   const MultibodyModel::ContactPoint& point = model.contacts()[contact];
-  const Vector2<T> velocity =
-      PointJacobian<T>(model, ExpandChain(chain, n, z), point.body,
-                       point.position) *
-      ExpandChain(chain, n, z + m);
+  const Vector2<T> velocity = PointJacobian<T>(model, ExpandChain(chain, n, z),
+                                               point.body, point.position) *
+                              ExpandChain(chain, n, z + m);
   return FromDouble<T>(direction.x()) * velocity.x() +
          FromDouble<T>(direction.y()) * velocity.y();
 }
