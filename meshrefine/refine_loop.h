@@ -44,6 +44,7 @@
 #include "workbench/contact/mode_schedule.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/meshrefine/refinement_strategy.h"
+#include "workbench/task/polish.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 
@@ -63,7 +64,8 @@ struct RefineOptions {
   // a schedule on its mesh; later passes refine the scheduled task, whose
   // phase boundaries stay knots. Contact tasks only.
   bool polish = false;
-  ModeScheduleOptions modes;  // the polish's mode classification
+  // The polish's mode classification (task/polish.h: by force alone).
+  ModeScheduleOptions modes = PolishModeOptions();
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max

@@ -1,5 +1,7 @@
 #include "workbench/task/polish.h"
 
+#include <limits>
+
 #include "workbench/io/csv_table.h"
 #include "workbench/io/trajectory_file.h"
 
@@ -11,6 +13,12 @@ ContactSamples ContactSamplesOfTrajectory(
   // same columns `workbench analyze` reads.
   return ReadContactSamples(CsvTable::Parse(
       TrajectoryPointsCsv(model, trajectory), "solved trajectory"));
+}
+
+ModeScheduleOptions PolishModeOptions() {
+  ModeScheduleOptions options;
+  options.thresholds.gap = -std::numeric_limits<double>::infinity();
+  return options;
 }
 
 TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule) {

@@ -27,6 +27,14 @@ namespace workbench {
 ContactSamples ContactSamplesOfTrajectory(
     const DynamicsModel& model, const CollocationTrajectory& trajectory);
 
+// The classification a polish reads modes with: by the normal force alone
+// (lambda_perp >= 1 N is in contact; mode_schedule.h's default thresholds
+// otherwise). A point on the floor without force (a foot grazing the floor
+// at speed, as contact-implicit walker plans do) is in flight, whose rows
+// (phi >= 0, no force) allow it; read as in contact it would be sticking
+// or sliding on the cone's edge, which its motion contradicts.
+ModeScheduleOptions PolishModeOptions();
+
 // `task` with `schedule` imposed: the scheduled strategy, each force paired
 // with the gap at its own point, no homotopy.
 TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule);
