@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -173,6 +174,51 @@ TEST(ScheduledStrategyTest, FixedSwitchOffTheStopIsInfeasible) {
   const TaskSolution solution = SolveTask(task);
   EXPECT_FALSE(solution.converged);
   EXPECT_TRUE(solution.transcription->phase_duration_variables().empty());
+}
+
+// A ball drop with a plastic impact: the block falls from 0.5 m moving at
+// 1 m/s, flight then sticking from 0.3 s (knot 6 of 13). Closed form: it
+// lands at t* = sqrt(2 h / g) = 0.3193 s, x = 1 m/s t*, with velocity (1,
+// -sqrt(2 g h)) m/s, and the plastic sticking impact stops it: impulse
+// (Lambda_par, Lambda_perp) = (-m 1 m/s, m sqrt(2 g h)) = (-2, 6.264) N s,
+// inside the cone (mu = 0.5). Trapezoidal knots are exact on free fall.
+TEST(ScheduledStrategyTest, BallDropLandsThroughAPlasticImpact) {
+  TaskSpec task = testing::SlidingBlockTask(
+      "trapezoidal", 13, DynamicsForm::kImplicit, kScheduledStrategyName);
+  constexpr double kHeight = 0.5, kForward = 1.0;  // m, m/s
+  Eigen::VectorXd x0(6);
+  x0 << 0, kHeight, 0, kForward, 0, 0;
+  task.transcription.initial_lower = task.transcription.initial_upper = x0;
+  task.initial = {x0, x0, x0};
+  task.transcription.contact.gap_shift = false;
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.5, 1.0};
+  schedule.contacts = {"bottom"};
+  schedule.modes = {{ScheduledMode::kFlight}, {ScheduledMode::kSticking}};
+  task.transcription.contact.schedule = schedule;
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
+  const Transcription& transcription = *solution.transcription;
+  const double landing = std::sqrt(2.0 * kHeight / kBlockGravity);  // s
+  EXPECT_NEAR(solution.z[transcription.phase_duration_variables()[0]], landing,
+              1e-7);
+  ASSERT_EQ(transcription.impacts().size(), 1u);
+  const int impulses = transcription.impacts()[0].impulses;
+  const double scale = transcription.force_scale();  // N per variable unit
+  EXPECT_NEAR(scale * solution.z[impulses],
+              kBlockMass * std::sqrt(2.0 * kBlockGravity * kHeight),
+              1e-6);  // N s
+  EXPECT_NEAR(scale * solution.z[impulses + 1], -kBlockMass * kForward,
+              1e-6);  // N s
+  for (const TrajectoryPoint& p : solution.trajectory->points()) {
+    const double t = std::min(p.time, landing);
+    EXPECT_NEAR(p.x[0], kForward * t, 1e-7) << "t = " << p.time;  // m
+    EXPECT_NEAR(p.x[1], kHeight - 0.5 * kBlockGravity * t * t, 1e-7);
+    if (p.time > landing + 1e-9) {
+      EXPECT_NEAR(p.x[3], 0.0, 1e-7);  // m/s, at rest after the impact
+      EXPECT_NEAR(p.x[4], 0.0, 1e-7);
+    }
+  }
 }
 
 }  // namespace

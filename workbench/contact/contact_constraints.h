@@ -27,6 +27,7 @@
 // and the sticking condition lambda_perp_c v_t,c = 0.
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "workbench/autodiff/scalar_types.h"
@@ -424,6 +425,66 @@ class NormalVelocity {
   const MultibodyModel* model_;
   int contact_;
   const std::vector<int>* chain_;
+};
+
+// Plastic impact at a touchdown knot of a contact schedule
+// (contact_schedule.h; Hurmuzlu, Marghitu, IJRR 1994; DIRCON's impact map,
+// Posa, Kuindersma, Tedrake, ICRA 2016):
+//
+//   M(q) (v+ - v-) - s sum_c J_c(q)^T (Lambda_perp,c n + Lambda_par,c t) = 0
+//
+// with q the knot's configuration, v- and v+ the velocities before and
+// after, n and t the floor's normal and tangent, Lambda the impulses of the
+// points touching down in units of s [N] times seconds (s = force_scale),
+// and J_perp,c v+ = 0 (plastic: the touchdown row) imposed by the schedule.
+// Inputs [q (n), v+ (n), v- (n), (Lambda_perp, Lambda_par) per point],
+// outputs n; linear in the velocities and impulses.
+class PlasticImpact {
+ public:
+  PlasticImpact(const MultibodyModel* model, std::vector<int> contacts,
+                double impulse_scale)
+      : model_(model),
+        contacts_(std::move(contacts)),
+        impulse_scale_(impulse_scale) {}
+  int input_size() const {
+    return 3 * model_->dof() + 2 * static_cast<int>(contacts_.size());
+  }
+  int output_size() const { return model_->dof(); }
+  // Second derivatives pair q with anything.
+  std::vector<int> NonlinearInputs() const {
+    std::vector<int> nonlinear(model_->dof());
+    for (int i = 0; i < model_->dof(); ++i) nonlinear[i] = i;
+    return nonlinear;
+  }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const int n = model_->dof();
+    const Eigen::Map<const VectorX<T>> q(z, n), after(z + n, n),
+        before(z + 2 * n, n);
+    VectorX<T> residual = MassMatrix<T>(*model_, q) * (after - before);
+    const Eigen::Vector2d normal = FloorNormal(model_->floor());
+    const Eigen::Vector2d tangent = FloorTangent(model_->floor());
+    const T* impulses = z + 3 * n;
+    for (size_t c = 0; c < contacts_.size(); ++c) {
+      const MultibodyModel::ContactPoint& point =
+          model_->contacts()[contacts_[c]];
+      const Eigen::Matrix<T, 2, Eigen::Dynamic> jacobian =
+          PointJacobian<T>(*model_, q, point.body, point.position);
+      Vector2<T> impulse;
+      for (int a = 0; a < 2; ++a) {
+        impulse[a] = FromDouble<T>(impulse_scale_) *
+                     (FromDouble<T>(normal[a]) * impulses[2 * c] +
+                      FromDouble<T>(tangent[a]) * impulses[2 * c + 1]);
+      }
+      residual -= jacobian.transpose() * impulse;
+    }
+    for (int i = 0; i < n; ++i) out[i] = residual[i];
+  }
+
+ private:
+  const MultibodyModel* model_;
+  std::vector<int> contacts_;
+  double impulse_scale_;
 };
 
 }  // namespace workbench

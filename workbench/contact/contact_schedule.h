@@ -26,11 +26,15 @@
 // over flight (it is on the floor at touchdown and at lift-off) and
 // sticking over sliding (the slip starts or ends at zero).
 //
-// Touchdown is impact-free: the normal velocity vanishes at the first
-// point in contact. A plastic impact map (M (v+ - v-) = J^T Lambda) would
-// need two velocities at one knot; without it, phi = 0 at consecutive
-// trapezoidal knots makes the normal velocity alternate in sign (the
-// trapezoidal ringing) unless it starts at zero, so the plan lands softly.
+// Touchdown: J_perp v = 0 at the first point in contact (without it, phi
+// = 0 at consecutive trapezoidal knots lets the normal velocity alternate
+// in sign, the trapezoidal ringing). With plastic impacts (the default)
+// that point is the later copy of its boundary knot, whose velocity v+
+// follows from the earlier copy's v- by the impact map M (v+ - v-) = J^T
+// Lambda (contact_constraints.h: PlasticImpact), with the impulse Lambda
+// of each point touching down in the friction cone, Lambda_perp >= 0 and
+// |Lambda_par| <= mu Lambda_perp. Without (plastic_impacts = false) the
+// velocity is continuous and the plan lands softly.
 
 #include <optional>
 #include <string>
@@ -64,6 +68,9 @@ struct ContactSchedule {
   // sum_p T_p = T. Between kMinPhaseScale and kMaxPhaseScale times the
   // phase's length in `boundaries`. False keeps the boundaries fixed.
   bool free_durations = true;
+  // Touchdowns through a plastic impact (the velocity jumps, header);
+  // false: impact-free touchdowns (the velocity is continuous).
+  bool plastic_impacts = true;
 
   bool empty() const { return boundaries.empty(); }
   int phases() const { return static_cast<int>(modes.size()); }

@@ -53,13 +53,7 @@ void Transcription::AddContacts() {
   // Schedule column of each enabled contact (scheduled strategy only; the
   // options were checked to list every one).
   const ContactSchedule& schedule = opt.schedule;
-  std::vector<int> schedule_column(ne, -1);
-  for (int e = 0; e < ne && !schedule.empty(); ++e) {
-    const auto at =
-        std::find(schedule.contacts.begin(), schedule.contacts.end(),
-                  mb->contacts()[enabled_[e]].name);
-    schedule_column[e] = static_cast<int>(at - schedule.contacts.begin());
-  }
+  const std::vector<int> schedule_column = ScheduleColumns();
   std::vector<bool> gap_covered(points_.size(), false);
   for (size_t k = 0; k < state_points.size(); ++k) {
     const int p = state_points[k];

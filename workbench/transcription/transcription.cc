@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "workbench/common/input_error.h"
+#include "workbench/contact/contact_constraints.h"
 #include "workbench/model/multibody_algorithms.h"
 #include "workbench/transcription/block_terms.h"
 
@@ -29,6 +30,16 @@ struct PhaseSum {
     for (int p = 0; p < phases; ++p) sum += z[p];
     if (free) sum -= z[phases];
     out[0] = sum;
+  }
+};
+
+// mu Lambda_perp -+ Lambda_par >= 0 (so Lambda_perp >= 0).
+struct ImpulseCone {
+  double mu;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    out[0] = FromDouble<T>(mu) * z[0] - z[1];
+    out[1] = FromDouble<T>(mu) * z[0] + z[1];
   }
 };
 }  // namespace
@@ -143,20 +154,78 @@ void Transcription::BuildPoints() {
   AddPhaseDurations();
 }
 
+std::vector<int> Transcription::ScheduleColumns() const {
+  const ContactSchedule& schedule = options_.contact.schedule;
+  const MultibodyModel* mb = model_->multibody();
+  std::vector<int> columns(enabled_.size(), -1);
+  for (size_t e = 0; e < enabled_.size() && mb != nullptr; ++e) {
+    const auto at =
+        std::find(schedule.contacts.begin(), schedule.contacts.end(),
+                  mb->contacts()[enabled_[e]].name);
+    if (at != schedule.contacts.end()) {
+      columns[e] = static_cast<int>(at - schedule.contacts.begin());
+    }
+  }
+  return columns;
+}
+
+void Transcription::AddBoundaryKnotRows(int after) {
+  const PointLayout& pa = points_[after];
+  const PointLayout& pb = points_[after - 1];
+  const ContactSchedule& schedule = options_.contact.schedule;
+  std::vector<int> touching;  // model contacts touching down here
+  const std::vector<int> columns = ScheduleColumns();
+  for (size_t e = 0; e < enabled_.size(); ++e) {
+    if (columns[e] >= 0 && schedule.plastic_impacts &&
+        ModeAtFraction(schedule, columns[e], pa.fraction, BoundarySide::kAfter)
+            .touchdown) {
+      touching.push_back(enabled_[e]);
+    }
+  }
+  // x(after) - x(before) = 0, or only q with an impact.
+  const int continuous = touching.empty() ? nx_ : nq_;
+  std::vector<int> vars = Range(pb.x, continuous);
+  Append(&vars, Range(pa.x, continuous));
+  LinearCombinationFunctor difference;
+  difference.terms = {{0, 0, -1.0}, {continuous, 0, 1.0}};
+  difference.width = continuous;
+  const int row =
+      nlp_.AddConstraint(Wrap("phase_continuity", 2 * continuous, continuous,
+                              difference, {}, true),
+                         vars, Eigen::VectorXd::Zero(continuous),
+                         Eigen::VectorXd::Zero(continuous), "phase_continuity");
+  TagRows(row, continuous, "phase_continuity", pa.fraction, 1.0);
+  if (touching.empty()) return;
+  // The impact map on [q, v+, v-, impulses]; impulses in the cone.
+  const MultibodyModel* mb = model_->multibody();
+  const int k = static_cast<int>(touching.size());
+  Impact impact{after, touching, -1};
+  impact.impulses = nlp_.AddVariables(2 * k, -kInfinity, kInfinity, 0.0);
+  std::vector<int> map_vars = Range(pa.x, nq_);
+  Append(&map_vars, Range(pa.x + nq_, nq_));
+  Append(&map_vars, Range(pb.x + nq_, nq_));
+  Append(&map_vars, Range(impact.impulses, 2 * k));
+  const PlasticImpact map(mb, touching, force_scale_);
+  const int map_row = nlp_.AddConstraint(
+      Wrap("impact", map.input_size(), nq_, map, map.NonlinearInputs()),
+      map_vars, Eigen::VectorXd::Zero(nq_), Eigen::VectorXd::Zero(nq_),
+      "impact");
+  TagRows(map_row, nq_, "impact", pa.fraction, 1.0);
+
+  for (int c = 0; c < k; ++c) {
+    nlp_.AddConstraint(
+        Wrap("impulse_cone", 2, 2, ImpulseCone{mb->friction()}, {}, true),
+        Range(impact.impulses + 2 * c, 2), Eigen::VectorXd::Zero(2),
+        Eigen::VectorXd::Constant(2, kInfinity), "impact");
+  }
+  impacts_.push_back(impact);
+}
+
 void Transcription::AddPhaseDurations() {
-  // One state at each boundary knot: x(after) - x(before) = 0.
   for (size_t p = 1; p < points_.size(); ++p) {
-    if (points_[p].side != BoundarySide::kAfter) continue;
-    std::vector<int> vars = Range(points_[p - 1].x, nx_);
-    Append(&vars, Range(points_[p].x, nx_));
-    LinearCombinationFunctor difference;
-    difference.terms = {{0, 0, -1.0}, {nx_, 0, 1.0}};
-    difference.width = nx_;
-    const int row = nlp_.AddConstraint(
-        Wrap("phase_continuity", 2 * nx_, nx_, difference, {}, true), vars,
-        Eigen::VectorXd::Zero(nx_), Eigen::VectorXd::Zero(nx_),
-        "phase_continuity");
-    TagRows(row, nx_, "phase_continuity", points_[p].fraction, 1.0);
+    if (points_[p].side == BoundarySide::kAfter) {
+      AddBoundaryKnotRows(static_cast<int>(p));
+    }
   }
   const ContactSchedule& schedule = options_.contact.schedule;
   if (schedule.empty() || !schedule.free_durations) return;

@@ -78,6 +78,16 @@ class Transcription {
   const std::vector<int>& phase_duration_variables() const {
     return phase_vars_;
   }
+  // The plastic impacts of a schedule (ContactSchedule::plastic_impacts):
+  // per touchdown knot, its later copy (a point index), the model contact
+  // indices touching down there and the first of their impulse variables
+  // [Lambda_perp, Lambda_par] per contact, in force_scale() times seconds.
+  struct Impact {
+    int point = -1;
+    std::vector<int> contacts;
+    int impulses = -1;
+  };
+  const std::vector<Impact>& impacts() const { return impacts_; }
   // Time (s) of the mesh point at fraction f of the mesh at `z`: f T, or
   // with phase durations sum_{q<p} T_q + T_p (f - b_p) / (b_{p+1} - b_p).
   double TimeAt(const Eigen::VectorXd& z, double fraction) const;
@@ -188,8 +198,13 @@ class Transcription {
     double fixed = 0.0;
   };
   TimeScale TimeScaleOf(double f0, double f1) const;
-  // Phase durations and sum_p T_p = T (AddContacts' schedule).
+  // Phase durations and sum_p T_p = T (AddContacts' schedule), and the
+  // rows joining the two copies of each boundary knot: one state, or one
+  // configuration and the plastic impact map at a touchdown.
   void AddPhaseDurations();
+  void AddBoundaryKnotRows(int after);
+  // Schedule column of each enabled contact (-1 without a schedule).
+  std::vector<int> ScheduleColumns() const;
   std::vector<std::pair<std::string, std::pair<int, int>>> VariableBlocks(
       size_t index) const;
 
@@ -209,6 +224,7 @@ class Transcription {
   double force_scale_ = 1.0;
   int duration_var_ = -1;
   std::vector<int> phase_vars_;
+  std::vector<Impact> impacts_;
   int nx_ = 0, nq_ = 0, nu_ = 0, na_ = 0;
   struct ContactBlock {
     std::vector<int> vars;
