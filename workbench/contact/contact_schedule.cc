@@ -71,6 +71,20 @@ bool IsInteriorBoundary(const ContactSchedule& schedule, double fraction) {
   return false;
 }
 
+bool IsImpactKnot(const ContactSchedule& schedule, double fraction) {
+  if (!schedule.plastic_impacts || !IsInteriorBoundary(schedule, fraction)) {
+    return false;
+  }
+  const int phase = PhaseAtFraction(schedule, fraction);
+  for (size_t c = 0; c < schedule.contacts.size(); ++c) {
+    if (!InContact(schedule.modes[phase - 1][c]) &&
+        InContact(schedule.modes[phase][c])) {
+      return true;
+    }
+  }
+  return false;
+}
+
 PointContactMode ModeAtFraction(const ContactSchedule& schedule, int contact,
                                 double fraction, BoundarySide side) {
   const int phase = PhaseAtFraction(schedule, fraction);
@@ -87,8 +101,15 @@ PointContactMode ModeAtFraction(const ContactSchedule& schedule, int contact,
     case BoundarySide::kBefore:
       point.mode = point.state_mode = before;
       point.state_rows = false;
+      point.velocity_rows = IsImpactKnot(schedule, fraction);
       return point;
     case BoundarySide::kAfter:
+      if (IsImpactKnot(schedule, fraction)) {
+        // The velocity rows of the later phase only.
+        point.state_mode = point.mode;
+        point.touchdown = InContact(point.mode);
+        return point;
+      }
       break;
   }
   point.touchdown = !InContact(before) && InContact(point.mode);

@@ -88,7 +88,12 @@ struct PointContactMode {
   ScheduledMode mode = ScheduledMode::kFlight;        // the forces' mode
   ScheduledMode state_mode = ScheduledMode::kFlight;  // the state rows' mode
   bool state_rows = true;  // false on the earlier copy of a boundary knot
-  bool touchdown = false;  // first point in contact after a flight phase
+  // v_t = 0 while the state's mode sticks: with the state rows, and on the
+  // earlier copy of an impact knot too (its velocity is not the later's).
+  bool velocity_rows = true;
+  // J_perp v = 0: the first point in contact after a flight phase, and at
+  // an impact knot every point in contact after it (plastic impact).
+  bool touchdown = false;
   // Sticking, and another sticking point of the same body at the same mesh
   // point already imposes v_t = 0: two points of one body on the floor
   // move with one tangential velocity (their offset is along the floor),
@@ -124,6 +129,11 @@ PointContactMode ModeAtFraction(const ContactSchedule& schedule, int contact,
 
 // True when `fraction` is a boundary between two phases (not 0 or 1).
 bool IsInteriorBoundary(const ContactSchedule& schedule, double fraction);
+
+// True when `fraction` is an impact knot: a boundary where some point
+// touches down, with plastic impacts. Every point in contact after it takes
+// an impulse there (a foot on the floor is jolted by the other's landing).
+bool IsImpactKnot(const ContactSchedule& schedule, double fraction);
 
 // The first problem with `schedule` on knot fractions `mesh` (a message
 // saying what was expected), or none: boundaries from 0 to 1 increasing,

@@ -75,7 +75,7 @@ class ScheduledStrategy final : public ContactStrategy {
     if (gamma_zero) nlp->SetBounds(gamma, 0.0, 0.0);
     // v_t = 0 on the state: gamma + v_t = 0 with gamma = 0, else both slip
     // rows (gamma = +-v_t).
-    if (at.state_rows && at.state_mode == ScheduledMode::kSticking &&
+    if (at.velocity_rows && at.state_mode == ScheduledMode::kSticking &&
         !at.tangent_implied) {
       equal(1);
       if (!gamma_zero) equal(2);

@@ -77,7 +77,8 @@ void Transcription::AddContacts() {
       if (schedule_column[e] >= 0) {
         mode =
             ModeAtFraction(schedule, schedule_column[e], pt.fraction, pt.side);
-        if (mode->state_rows && mode->state_mode == ScheduledMode::kSticking) {
+        if (mode->velocity_rows &&
+            mode->state_mode == ScheduledMode::kSticking) {
           mode->tangent_implied =
               !sticking_bodies.insert(mb->contacts()[c].body).second;
         }

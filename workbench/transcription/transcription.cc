@@ -173,13 +173,16 @@ void Transcription::AddBoundaryKnotRows(int after) {
   const PointLayout& pa = points_[after];
   const PointLayout& pb = points_[after - 1];
   const ContactSchedule& schedule = options_.contact.schedule;
-  std::vector<int> touching;  // model contacts touching down here
-  const std::vector<int> columns = ScheduleColumns();
-  for (size_t e = 0; e < enabled_.size(); ++e) {
-    if (columns[e] >= 0 && schedule.plastic_impacts &&
-        ModeAtFraction(schedule, columns[e], pa.fraction, BoundarySide::kAfter)
-            .touchdown) {
-      touching.push_back(enabled_[e]);
+  // At an impact knot, every point in contact after it takes an impulse.
+  std::vector<int> touching;
+  if (IsImpactKnot(schedule, pa.fraction)) {
+    const std::vector<int> columns = ScheduleColumns();
+    for (size_t e = 0; e < enabled_.size(); ++e) {
+      if (columns[e] >= 0 && ModeAtFraction(schedule, columns[e], pa.fraction,
+                                            BoundarySide::kAfter)
+                                     .mode != ScheduledMode::kFlight) {
+        touching.push_back(enabled_[e]);
+      }
     }
   }
   // x(after) - x(before) = 0, or only q with an impact.

@@ -79,9 +79,10 @@ class Transcription {
     return phase_vars_;
   }
   // The plastic impacts of a schedule (ContactSchedule::plastic_impacts):
-  // per touchdown knot, its later copy (a point index), the model contact
-  // indices touching down there and the first of their impulse variables
-  // [Lambda_perp, Lambda_par] per contact, in force_scale() times seconds.
+  // per impact knot, its later copy (a point index), the model contact
+  // indices in contact after it (touching down or already on the floor)
+  // and the first of their impulse variables [Lambda_perp, Lambda_par] per
+  // contact, in force_scale() times seconds.
   struct Impact {
     int point = -1;
     std::vector<int> contacts;
