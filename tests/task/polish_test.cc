@@ -10,8 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "tests/support/sliding_block.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/solve.h"
 
@@ -71,7 +75,18 @@ TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   options.max_passes = 3;
   options.polish = true;
   options.replay = false;
-  const meshrefine::RefineResult result = meshrefine::RefineTask(task, options);
+  // The result folder after every pass, as `workbench refine` writes it.
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "polish_test_refine";
+  std::filesystem::remove_all(out);
+  meshrefine::RefineCallbacks callbacks;
+  callbacks.on_pass = [&](const meshrefine::RefinePass& pass,
+                          const TaskSolution& solution,
+                          const std::vector<meshrefine::RefinePass>& passes) {
+    meshrefine::WriteRefinePass(task, out.string(), pass, solution, passes);
+  };
+  const meshrefine::RefineResult result =
+      meshrefine::RefineTask(task, options, callbacks);
   ASSERT_GE(result.passes.size(), 2u);
   EXPECT_EQ(result.passes[1].strategy, "polish");
   ASSERT_TRUE(result.passes[1].converged) << result.passes[1].status;
@@ -85,6 +100,15 @@ TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   bool has_stop = false;
   for (double f : fractions) has_stop |= std::abs(f * 0.6 - kStop) <= 1e-6;
   EXPECT_TRUE(has_stop);
+  // schedule.csv beside the polished result: its two phases, the switch at
+  // the stop (s).
+  const CsvTable schedule = CsvTable::Read((out / "schedule.csv").string());
+  ASSERT_EQ(schedule.rows(), 2);
+  EXPECT_EQ(schedule.Unit("t_end"), "s");
+  EXPECT_NEAR(schedule.Numbers("t_end")[0], kStop, 1e-6);
+  EXPECT_EQ(schedule.Text("mode.bottom"),
+            (std::vector<std::string>{"sliding_forward", "sticking"}));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -188,7 +188,7 @@ ContactSchedule ScheduleFromModes(const ModeSchedule& modes,
 }
 
 std::string ScheduleCsv(const ContactSchedule& schedule, double duration) {
-  std::string csv = "phase,t_start,t_end";
+  std::string csv = "phase,t_start [s],t_end [s]";
   for (const std::string& name : schedule.contacts) csv += ",mode." + name;
   csv += "\n";
   for (int p = 0; p < schedule.phases(); ++p) {
