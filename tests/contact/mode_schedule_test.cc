@@ -294,6 +294,38 @@ TEST(ModeScheduleTest, ShiftedGapRuleAtTouchdownAndLiftOff) {
   EXPECT_EQ(SegmentLetters(by_gap, 0), "ffffssssff");
 }
 
+TEST(ModeScheduleTest, ForceAtNextGapReadsEachGapWithItsOwnForce) {
+  // The same foot under ModeScheduleOptions::force_at_next_gap, by force
+  // alone (gap threshold -inf, as a polish reads): knot k is classified by
+  // knot k - 1's force. Knot 3's 100 N lands on knot 4 (sticking from
+  // knot 4, where the gap is 0), knot 8's 0 N on knot 9: knots 4-8 are in
+  // contact, knots 0-3 and 9-10 in flight. Ties (segments 3 and 8, between
+  // a flight and a contact knot) go to flight: the gap closes in segment 3
+  // and opens in segment 8, so the foot touches down at knot 4 and lifts
+  // off at knot 8.
+  ContactSamples s = Mesh(10, 0.1, 0);
+  AddPoint("foot", "fffpssssgff", &s);
+  ModeScheduleOptions shifted;
+  shifted.thresholds.gap = -std::numeric_limits<double>::infinity();
+  shifted.force_at_next_gap = true;
+  const ModeSchedule schedule = BuildModeSchedule(s, shifted);
+  EXPECT_EQ(schedule.points[0].sample_modes[3], ContactMode::kFlight);
+  EXPECT_EQ(schedule.points[0].sample_modes[4], ContactMode::kSticking);
+  EXPECT_EQ(schedule.points[0].sample_modes[8], ContactMode::kSticking);
+  EXPECT_EQ(schedule.points[0].sample_modes[9], ContactMode::kFlight);
+  EXPECT_EQ(SegmentLetters(schedule, 0), "ffffssssff");
+  // The last knot reads the larger of its own and the previous force (eq.
+  // 4.3.1h pairs the final force with its own gap): loaded only at knot
+  // 10, or only at knot 9, it is in contact either way.
+  ContactSamples end_loaded = Mesh(10, 0.1, 0);
+  AddPoint("foot", "ffffffffffs", &end_loaded);
+  AddPoint("hand", "fffffffffsf", &end_loaded);
+  const ModeSchedule at_end = BuildModeSchedule(end_loaded, shifted);
+  EXPECT_EQ(at_end.points[0].sample_modes[10], ContactMode::kSticking);
+  EXPECT_EQ(at_end.points[1].sample_modes[10], ContactMode::kSticking);
+  EXPECT_EQ(at_end.points[1].sample_modes[9], ContactMode::kFlight);
+}
+
 TEST(ModeScheduleTest, ThresholdsDecideTheSchedule) {
   // A point hovering 0.5 mm above the floor, unloaded, in segments 3-6:
   // touching for the 1 mm default, in flight for a 0.1 mm threshold.

@@ -92,6 +92,62 @@ TEST(ContactScheduleTest, ProblemsNameWhatWasExpected) {
             std::string::npos);
 }
 
+TEST(ContactScheduleTest, ReversingSlidesSplitWhereTheSlipCrossesZero) {
+  // Trapezoidal samples at the knots 0, 0.25, ..., 1 s (horizon 1 s, so
+  // times are fractions), one phase over the horizon, slip threshold 5e-3
+  // m/s. Expected splits, from the linear slip between samples:
+  //   a: 0.4 -> -0.6 m/s in segment 0: zero at 0.25 * 0.4 / 1.0 = 0.1, not
+  //      a knot (a new one), forward before, backward after;
+  //   c: 0.5, 0.5, then 2e-3 (below the threshold, at rest) at knot 0.5 and
+  //      -0.5 after: zero at 0.5 + 0.25 * 2e-3 / 0.502, within 5 % of the
+  //      segment of knot 0.5 at rest, so the split snaps to that knot;
+  //   b sticks in every phase; d slides forward throughout (no reversal).
+  ContactSamples samples;
+  samples.times = {0.0, 0.25, 0.5, 0.75, 1.0};
+  samples.knot_samples = {0, 1, 2, 3, 4};
+  samples.names = {"a", "b", "c", "d"};
+  samples.gaps.assign(4, std::vector<double>(5, 0.0));
+  samples.normal_forces.assign(4, std::vector<double>(5, 100.0));
+  samples.slips = {{0.4, -0.6, -1.0, -1.0, -0.5},
+                   {0.0, 0.0, 0.0, 0.0, 0.0},
+                   {0.5, 0.5, 2e-3, -0.5, -0.5},
+                   {0.3, 0.2, 0.1, 0.2, 0.3}};
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 1.0};
+  schedule.contacts = samples.names;
+  schedule.modes = {{ScheduledMode::kSlidingBackward, ScheduledMode::kSticking,
+                     ScheduledMode::kSlidingBackward,
+                     ScheduledMode::kSlidingForward}};
+  const std::vector<double> mesh = samples.times;
+  std::vector<double> knots;
+  const ContactSchedule split =
+      SplitSlipReversals(schedule, samples, mesh, 5e-3, &knots);
+  ASSERT_EQ(split.phases(), 3);
+  EXPECT_DOUBLE_EQ(split.boundaries[1], 0.1);
+  EXPECT_DOUBLE_EQ(split.boundaries[2], 0.5);
+  ASSERT_EQ(knots.size(), 1u);
+  EXPECT_DOUBLE_EQ(knots[0], 0.1);
+  const ScheduledMode fwd = ScheduledMode::kSlidingForward;
+  const ScheduledMode bwd = ScheduledMode::kSlidingBackward;
+  const ScheduledMode stick = ScheduledMode::kSticking;
+  const std::vector<std::vector<ScheduledMode>> expected = {
+      {fwd, stick, fwd, fwd}, {bwd, stick, fwd, fwd}, {bwd, stick, bwd, fwd}};
+  EXPECT_EQ(split.modes, expected);
+  // On the mesh with the new knot the schedule is valid, and v_t = 0 holds
+  // on both new boundaries (opposite slides meet at rest).
+  std::vector<double> refined = {0.0, 0.1, 0.25, 0.5, 0.75, 1.0};
+  EXPECT_FALSE(ScheduleProblem(split, refined).has_value());
+  EXPECT_TRUE(ScheduleProblem(split, mesh).has_value());
+  EXPECT_EQ(ModeAtFraction(split, 0, 0.1).state_mode, stick);
+  EXPECT_EQ(ModeAtFraction(split, 2, 0.5).state_mode, stick);
+  // Without a reversal nothing changes.
+  std::vector<double> none;
+  const ContactSchedule same =
+      SplitSlipReversals(split, samples, refined, 5e-3, &none);
+  EXPECT_EQ(same.modes, split.modes);
+  EXPECT_TRUE(none.empty());
+}
+
 TEST(ContactScheduleTest, TranscriptionRejectsAScheduleItCannotImpose) {
   TaskSpec task = testing::SlidingBlockTask(
       "trapezoidal", 16, DynamicsForm::kImplicit, kScheduledStrategyName);

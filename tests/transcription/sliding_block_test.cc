@@ -16,6 +16,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -192,6 +193,42 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LE(transcription.Complementarity(broken).max_scaled, eps + tolerance);
   EXPECT_LT(broken[knot.contact], 1e-5) << "normal force over an open gap";
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
+}
+
+// Transcription::LargestRowViolation: a converged solve has no row
+// outside its bounds beyond Ipopt's tolerance, and an acceleration of knot
+// 5 (t = 0.2 s) pushed by 3 m/s^2 makes one of that knot's dynamics rows
+// the farthest out, by the amount an independent scan of every row's
+// bounds finds.
+TEST(SlidingBlockViolationTest, NamesTheRowFarthestOutsideItsBounds) {
+  const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  EXPECT_LT(transcription.LargestRowViolation(solution.z).amount, 1e-6);
+  Eigen::VectorXd z = solution.z;
+  const Transcription::PointLayout& knot = transcription.points()[5];
+  ASSERT_GE(knot.a, 0);
+  z[knot.a] += 3.0;  // m/s^2 on x''
+  const Transcription::RowViolation worst =
+      transcription.LargestRowViolation(z);
+  EXPECT_EQ(worst.key, "dynamics");
+  EXPECT_NEAR(worst.time, 5 * 0.6 / 15, 1e-12);  // s
+  const SparseNlp& nlp = transcription.nlp();
+  Eigen::VectorXd g(nlp.num_constraints());
+  nlp.Constraints(z.data(), g.data());
+  double largest = 0.0;
+  int row = -1;
+  for (int j = 0; j < g.size(); ++j) {
+    const double out = std::max(nlp.constraint_lower()[j] - g[j],
+                                g[j] - nlp.constraint_upper()[j]);
+    if (out > largest) largest = out, row = j;
+  }
+  EXPECT_EQ(worst.row, row);
+  EXPECT_DOUBLE_EQ(worst.amount, largest);
+  EXPECT_GT(worst.amount, 0.05);
+  EXPECT_THROW(transcription.LargestRowViolation(Eigen::VectorXd(3)),
+               std::invalid_argument);
 }
 
 // Transcription::SettleAccelerations: a knot whose gap point is lifted 5 cm

@@ -256,6 +256,13 @@ void PrintStage(const SolveStage& st) {
       st.result.status.c_str(), st.result.iterations, st.result.objective,
       st.result.constraint_violation, st.complementarity.normal,
       st.complementarity.friction, st.result.wall_time);
+  const Transcription::RowViolation& worst = st.worst_row;
+  if (worst.row >= 0) {
+    std::printf(
+        "             largest row violation %.2e (NLP units): %s row %d at "
+        "%.4f s\n",
+        worst.amount, worst.key.c_str(), worst.offset, worst.time);
+  }
   std::fflush(stdout);
 }
 

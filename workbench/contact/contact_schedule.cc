@@ -21,6 +21,13 @@ const NameTable<ScheduledMode>& ScheduledModeKeys() {
 
 bool InContact(ScheduledMode mode) { return mode != ScheduledMode::kFlight; }
 
+// True when `fraction` is a knot of `mesh` (within the boundary tolerance).
+bool IsKnot(const std::vector<double>& mesh, double fraction) {
+  return std::any_of(mesh.begin(), mesh.end(), [&](double knot) {
+    return std::abs(knot - fraction) <= kScheduleBoundaryTolerance;
+  });
+}
+
 // The mode of a boundary point between phases of modes `before` and
 // `after`: in contact over flight, sticking over sliding (and between
 // opposite slips, which pass through v_t = 0).
@@ -142,11 +149,7 @@ std::optional<std::string> ScheduleProblem(const ContactSchedule& schedule,
     return "expected each contact point once";
   }
   for (double boundary : b) {
-    const bool is_knot =
-        std::any_of(mesh.begin(), mesh.end(), [&](double knot) {
-          return std::abs(knot - boundary) <= kScheduleBoundaryTolerance;
-        });
-    if (!is_knot) {
+    if (!IsKnot(mesh, boundary)) {
       return "expected every phase boundary at a knot; " +
              FormatSignificant(boundary, 12) + " (t / T) is not one";
     }
@@ -185,6 +188,146 @@ ContactSchedule ScheduleFromModes(const ModeSchedule& modes,
   schedule.boundaries.push_back(1.0);
   schedule.contacts = samples.names;
   return schedule;
+}
+
+namespace {
+
+struct Reversal {
+  double fraction = -1.0;  // t / T of the zero crossing
+  bool forward_first = true;
+};
+
+// The first slip reversal of samples[point] inside phase [begin, end]
+// (fractions): the zero of the piecewise-linear slip between the first
+// pair of consecutive samples of opposite sign after the first sample of
+// significant slip, when a significant sample of the other sign follows.
+std::optional<Reversal> FirstReversal(const ContactSamples& samples, int point,
+                                      double begin, double end,
+                                      double slip_threshold) {
+  const double t0 = samples.times.front();
+  const double span = samples.times.back() - t0;
+  const std::vector<double>& slip = samples.slips[point];
+  int first = -1;  // the first significant sample
+  for (size_t i = 0; i < samples.times.size(); ++i) {
+    const double f = (samples.times[i] - t0) / span;
+    if (f < begin - kScheduleBoundaryTolerance ||
+        f > end + kScheduleBoundaryTolerance ||
+        !(std::abs(slip[i]) > slip_threshold)) {
+      continue;
+    }
+    if (first < 0) {
+      first = static_cast<int>(i);
+      continue;
+    }
+    if ((slip[i] > 0.0) == (slip[first] > 0.0)) continue;
+    const bool forward = slip[first] > 0.0;
+    for (size_t j = first; j < i; ++j) {
+      if ((slip[j + 1] > 0.0) != forward || slip[j + 1] == 0.0) {
+        const double s = slip[j] / (slip[j] - slip[j + 1]);
+        const double t =
+            samples.times[j] + s * (samples.times[j + 1] - samples.times[j]);
+        return Reversal{(t - t0) / span, forward};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// The slip of the first sample of samples[point] in [begin, end]
+// (fractions) above the threshold in magnitude, or 0.
+double FirstSignificantSlip(const ContactSamples& samples, int point,
+                            double begin, double end, double slip_threshold) {
+  const double t0 = samples.times.front();
+  const double span = samples.times.back() - t0;
+  for (size_t i = 0; i < samples.times.size(); ++i) {
+    const double f = (samples.times[i] - t0) / span;
+    const double slip = samples.slips[point][i];
+    if (f >= begin - kScheduleBoundaryTolerance &&
+        f <= end + kScheduleBoundaryTolerance &&
+        std::abs(slip) > slip_threshold) {
+      return slip;
+    }
+  }
+  return 0.0;
+}
+
+// The knot of `mesh` within kReversalSnap of its segment's length of
+// `fraction` whose slip is below the threshold (already at rest along the
+// floor), strictly inside (begin, end), else `fraction`.
+double SnapToKnot(const ContactSamples& samples, int point,
+                  const std::vector<double>& mesh, double fraction,
+                  double begin, double end, double slip_threshold) {
+  const auto next = std::upper_bound(mesh.begin(), mesh.end(), fraction);
+  if (next == mesh.begin() || next == mesh.end()) return fraction;
+  const int b = static_cast<int>(next - mesh.begin());
+  const double length = mesh[b] - mesh[b - 1];
+  for (int k : {b - 1, b}) {
+    const bool near = std::abs(mesh[k] - fraction) <= kReversalSnap * length;
+    const bool inside = mesh[k] > begin + kScheduleBoundaryTolerance &&
+                        mesh[k] < end - kScheduleBoundaryTolerance;
+    const double slip = samples.slips[point][samples.knot_samples[k]];
+    if (near && inside && std::abs(slip) <= slip_threshold) return mesh[k];
+  }
+  return fraction;
+}
+
+}  // namespace
+
+ContactSchedule SplitSlipReversals(const ContactSchedule& schedule,
+                                   const ContactSamples& samples,
+                                   const std::vector<double>& mesh,
+                                   double slip_threshold,
+                                   std::vector<double>* knots) {
+  ContactSchedule split = schedule;
+  std::vector<double> added;
+  auto sliding = [&](int p, size_t c) {
+    return split.modes[p][c] == ScheduledMode::kSlidingForward ||
+           split.modes[p][c] == ScheduledMode::kSlidingBackward;
+  };
+  // Phase p splits at the earliest reversal of any of its sliding points,
+  // every sliding point then takes the sign of its first significant
+  // sample on each side, and the earlier side is scanned again: each split
+  // leaves it one reversal shorter, so the scan moves on.
+  for (int p = 0; p < split.phases(); ++p) {
+    std::optional<Reversal> earliest;
+    int point = -1;
+    for (size_t c = 0; c < split.contacts.size(); ++c) {
+      if (!sliding(p, c)) continue;
+      const std::optional<Reversal> reversal =
+          FirstReversal(samples, static_cast<int>(c), split.boundaries[p],
+                        split.boundaries[p + 1], slip_threshold);
+      if (reversal.has_value() &&
+          (!earliest.has_value() || reversal->fraction < earliest->fraction)) {
+        earliest = reversal;
+        point = static_cast<int>(c);
+      }
+    }
+    if (!earliest.has_value()) continue;
+    const double at = SnapToKnot(samples, point, mesh, earliest->fraction,
+                                 split.boundaries[p], split.boundaries[p + 1],
+                                 slip_threshold);
+    if (at <= split.boundaries[p] + kScheduleBoundaryTolerance ||
+        at >= split.boundaries[p + 1] - kScheduleBoundaryTolerance) {
+      continue;  // a zero on the phase's own boundary: nothing to split
+    }
+    split.modes.insert(split.modes.begin() + p + 1, split.modes[p]);
+    split.boundaries.insert(split.boundaries.begin() + p + 1, at);
+    for (int side : {p, p + 1}) {
+      for (size_t c = 0; c < split.contacts.size(); ++c) {
+        if (!sliding(side, c)) continue;
+        const double sign = FirstSignificantSlip(
+            samples, static_cast<int>(c), split.boundaries[side],
+            split.boundaries[side + 1], slip_threshold);
+        if (sign > 0.0) split.modes[side][c] = ScheduledMode::kSlidingForward;
+        if (sign < 0.0) split.modes[side][c] = ScheduledMode::kSlidingBackward;
+      }
+    }
+    if (!IsKnot(mesh, at)) added.push_back(at);
+    --p;  // the earlier side again
+  }
+  std::sort(added.begin(), added.end());
+  if (knots != nullptr) *knots = added;
+  return split;
 }
 
 std::string ScheduleCsv(const ContactSchedule& schedule, double duration) {

@@ -149,6 +149,24 @@ std::optional<std::string> ScheduleProblem(const ContactSchedule& schedule,
 ContactSchedule ScheduleFromModes(const ModeSchedule& modes,
                                   const ContactSamples& samples);
 
+// A slide that reverses (ScheduleFromModes gives a sliding phase one
+// direction) split where it reverses: within each sliding phase of each
+// point, the slip samples above `slip_threshold` [m/s] in magnitude that
+// change sign, first to last, give a boundary where the piecewise-linear
+// slip crosses zero between them; the point slides each way on its side
+// (v_t = 0 on the new boundary, the rule above) and every other point
+// keeps its mode. A crossing within kReversalSnap of its segment's length
+// of a knot moves to the knot. `mesh`: the knot fractions of the samples'
+// trajectory; `knots` gets the new boundaries that are not knots of it
+// (fractions, sorted), which the mesh the schedule is imposed on must
+// gain. Without a reversal the schedule is returned unchanged.
+inline constexpr double kReversalSnap = 0.05;
+ContactSchedule SplitSlipReversals(const ContactSchedule& schedule,
+                                   const ContactSamples& samples,
+                                   const std::vector<double>& mesh,
+                                   double slip_threshold,
+                                   std::vector<double>* knots);
+
 // schedule.csv: one row per phase, phase, t_start [s], t_end [s] (times of
 // the fractions over `duration` [s]), then mode.<point> per contact.
 std::string ScheduleCsv(const ContactSchedule& schedule, double duration);

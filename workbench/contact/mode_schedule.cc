@@ -139,7 +139,7 @@ void CheckLayout(const ContactSamples& s, const ModeScheduleOptions& options) {
 ContactMode SegmentMode(const ContactSamples& s, int segment,
                         const std::vector<ContactMode>& sample_modes,
                         const std::vector<double>& normal_forces,
-                        double force_threshold) {
+                        double force_threshold, bool force_at_next_gap) {
   const int a = s.knot_samples[segment], b = s.knot_samples[segment + 1];
   const std::vector<double>& t = s.times;
   std::array<double, 3> held = {0.0, 0.0, 0.0};  // per ContactMode
@@ -155,7 +155,8 @@ ContactMode SegmentMode(const ContactSamples& s, int segment,
       ContactMode::kSliding, ContactMode::kSticking, ContactMode::kFlight};
   const std::array<ContactMode, 3> free_order = {
       ContactMode::kFlight, ContactMode::kSliding, ContactMode::kSticking};
-  for (ContactMode mode : pushed ? pushed_order : free_order) {
+  for (ContactMode mode :
+       pushed && !force_at_next_gap ? pushed_order : free_order) {
     if (held[static_cast<int>(mode)] >= largest - tolerance) return mode;
   }
   return ContactMode::kFlight;  // not reached
@@ -170,9 +171,14 @@ PointModeSchedule SchedulePoint(const ContactSamples& s, int point,
   const double tolerance = kTieTolerance * (s.times.back() - s.times.front());
   PointModeSchedule schedule;
   schedule.name = s.names[point];
+  const std::vector<double>& forces = s.normal_forces[point];
   for (int i = 0; i < n; ++i) {
-    schedule.sample_modes.push_back(ClassifyContactMode(
-        s.gaps[point][i], s.normal_forces[point][i], s.slips[point][i], th));
+    double force = forces[i];
+    if (options.force_at_next_gap && i > 0) {
+      force = i + 1 < n ? forces[i - 1] : std::max(forces[i - 1], forces[i]);
+    }
+    schedule.sample_modes.push_back(
+        ClassifyContactMode(s.gaps[point][i], force, s.slips[point][i], th));
   }
   // Step 2: runs holding no complete segment.
   std::vector<ContactMode> modes = schedule.sample_modes;
@@ -191,8 +197,8 @@ PointModeSchedule SchedulePoint(const ContactSamples& s, int point,
   // Step 3.
   std::vector<double> segment_lengths;
   for (int seg = 0; seg < segments; ++seg) {
-    schedule.segment_modes.push_back(
-        SegmentMode(s, seg, modes, s.normal_forces[point], th.normal_force));
+    schedule.segment_modes.push_back(SegmentMode(
+        s, seg, modes, forces, th.normal_force, options.force_at_next_gap));
     segment_lengths.push_back(s.times[s.knot_samples[seg + 1]] -
                               s.times[s.knot_samples[seg]]);
   }

@@ -116,6 +116,15 @@ ContactSamples ReadContactSamples(const CsvTable& trajectory);
 
 struct ModeScheduleOptions {
   ContactModeThresholds thresholds;
+  // The samples come from a plan with the thesis's shifted pairing (eq.
+  // 4.3.1g: the force at sample i is complementary to the gap at sample
+  // i + 1). Step 1 then classifies sample i by the force complementary to
+  // its own gap: sample i - 1's (sample 0 its own; the last sample the
+  // larger of its own and the previous one's, eq. 4.3.1h). Step 3 breaks
+  // ties flight first, then sliding, then sticking: a segment between a
+  // flight and a contact sample is where the gap opens or closes, so the
+  // point touches down (or lifts off) at its contact end.
+  bool force_at_next_gap = false;
   // Segment runs shorter than this are absorbed (step 4) [s]; 0 keeps every
   // run of at least one segment.
   double min_run_duration = 0.0;

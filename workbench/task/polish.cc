@@ -1,6 +1,9 @@
 #include "workbench/task/polish.h"
 
+#include <algorithm>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include "workbench/io/csv_table.h"
 #include "workbench/io/trajectory_file.h"
@@ -45,6 +48,20 @@ TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory) {
   return mesh;
 }
 
+void InsertKnot(double fraction, TaskMesh* mesh) {
+  std::vector<double>& f = mesh->fractions;
+  const auto next = std::upper_bound(f.begin(), f.end(), fraction);
+  if (next == f.begin() || next == f.end()) {
+    throw std::invalid_argument("InsertKnot: a fraction outside (0, 1)");
+  }
+  const auto segment = next - f.begin() - 1;
+  f.insert(next, fraction);
+  if (!mesh->degrees.empty()) {
+    mesh->degrees.insert(mesh->degrees.begin() + segment,
+                         mesh->degrees[segment]);
+  }
+}
+
 Polish PolishTrajectory(
     const TaskSpec& task, const CollocationTrajectory& solved,
     const ModeScheduleOptions& options,
@@ -52,12 +69,18 @@ Polish PolishTrajectory(
   Polish polish;
   const ContactSamples samples =
       ContactSamplesOfTrajectory(*task.model, solved);
-  polish.modes = BuildModeSchedule(samples, options);
-  polish.schedule = ScheduleFromModes(polish.modes, samples);
+  ModeScheduleOptions read_options = options;
+  read_options.force_at_next_gap = task.transcription.contact.gap_shift;
+  polish.modes = BuildModeSchedule(samples, read_options);
+  TaskMesh mesh = MeshOfTrajectory(solved);
+  std::vector<double> reversal_knots;
+  polish.schedule = SplitSlipReversals(
+      ScheduleFromModes(polish.modes, samples), samples, mesh.fractions,
+      read_options.thresholds.slip_speed, &reversal_knots);
+  for (double fraction : reversal_knots) InsertKnot(fraction, &mesh);
   polish.task = ScheduledTask(task, polish.schedule);
-  polish.solution =
-      SolveTaskOnMesh(polish.task, MeshOfTrajectory(solved),
-                      MeshWarmStart(solved), HomotopyPlan::kAllSteps, on_stage);
+  polish.solution = SolveTaskOnMesh(polish.task, mesh, MeshWarmStart(solved),
+                                    HomotopyPlan::kAllSteps, on_stage);
   return polish;
 }
 

@@ -43,8 +43,18 @@ TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule);
 // degrees.
 TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory);
 
+// `mesh` with a knot at `fraction` (t / T, strictly inside the horizon):
+// the segment it falls in splits into two of its degree. Throws
+// std::invalid_argument for a fraction outside (0, 1).
+void InsertKnot(double fraction, TaskMesh* mesh);
+
 // ScheduledTask(task, schedule of `solved`) solved on `solved`'s mesh,
-// warm-started from it (primal). Never throws for solver failures.
+// warm-started from it (primal). A slide that reverses inside a phase is
+// split at the reversal (SplitSlipReversals), the mesh gaining a knot
+// there when the reversal is not at one. The modes are read with `options`, and
+// with ModeScheduleOptions::force_at_next_gap when `task` pairs each force
+// with the next point's gap (ContactOptions::gap_shift), so a point touches
+// down where its gap closes. Never throws for solver failures.
 struct Polish {
   ModeSchedule modes;
   ContactSchedule schedule;

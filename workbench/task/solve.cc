@@ -208,6 +208,9 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     stage.constraints = transcription->nlp().num_constraints();
     if (last.x.size() == transcription->nlp().num_variables()) {
       stage.complementarity = transcription->Complementarity(last.x);
+      if (!last.converged) {
+        stage.worst_row = transcription->LargestRowViolation(last.x);
+      }
       solution->trajectory = transcription->Unpack(last.x);
       solution->z = last.x;
     }

@@ -25,6 +25,9 @@ struct SolveStage {
   Transcription::ComplementarityReport complementarity;
   int variables = 0;
   int constraints = 0;
+  // The row farthest outside its bounds at the returned point, for a stage
+  // that did not converge (row -1 otherwise).
+  Transcription::RowViolation worst_row;
 };
 
 struct TaskSolution {

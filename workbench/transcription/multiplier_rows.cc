@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <stdexcept>
 
 #include "workbench/transcription/block_terms.h"
@@ -9,6 +10,36 @@ void Transcription::TagRows(int first_row, int count, std::string key,
                             double fraction, double scale) {
   if (count == 0) return;  // a block without rows (a scheduled flight)
   row_tags_.push_back({first_row, count, std::move(key), fraction, scale});
+}
+
+Transcription::RowViolation Transcription::LargestRowViolation(
+    const Eigen::VectorXd& z) const {
+  if (z.size() != nlp_.num_variables()) {
+    throw std::invalid_argument(
+        "Transcription::LargestRowViolation: a vector of another NLP");
+  }
+  Eigen::VectorXd g(nlp_.num_constraints());
+  nlp_.Constraints(z.data(), g.data());
+  RowViolation worst;
+  for (int j = 0; j < g.size(); ++j) {
+    const double amount = std::max(nlp_.constraint_lower()[j] - g[j],
+                                   g[j] - nlp_.constraint_upper()[j]);
+    if (amount > worst.amount) {
+      worst.amount = amount;
+      worst.row = j;
+    }
+  }
+  if (worst.row < 0) return worst;
+  worst.key = "untagged";
+  for (const RowTag& tag : row_tags_) {
+    if (worst.row >= tag.first_row && worst.row < tag.first_row + tag.count) {
+      worst.key = tag.key;
+      worst.offset = worst.row - tag.first_row;
+      worst.time = TimeAt(z, tag.fraction);
+      break;
+    }
+  }
+  return worst;
 }
 
 double Transcription::PointScale(const PointLayout& point) const {

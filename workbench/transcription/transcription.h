@@ -149,6 +149,21 @@ class Transcription {
   };
   ComplementarityReport Complementarity(const Eigen::VectorXd& z) const;
 
+  // The row of the NLP farthest outside its bounds at `z`, by the tag its
+  // block was recorded under: key ("dynamics", "defect.0", "gap",
+  // "impact", ...; "untagged" for boundary and duration rows), the row's
+  // offset inside its tagged block, its time [s] (TimeAt of the tag's
+  // fraction) and the amount (the row's NLP units). amount 0 and row -1
+  // when every row is within its bounds.
+  struct RowViolation {
+    double amount = 0.0;
+    int row = -1;
+    std::string key;
+    int offset = 0;
+    double time = 0.0;  // s
+  };
+  RowViolation LargestRowViolation(const Eigen::VectorXd& z) const;
+
   // Ipopt's multipliers of this NLP: bound multipliers of the variables
   // (size n each) and constraint multipliers (size m).
   struct Multipliers {
