@@ -25,7 +25,7 @@ namespace {
 
 class ContactStrategyTest : public ::testing::TestWithParam<std::string> {};
 
-// The scheduled strategy imposes a schedule instead of complementarity:
+// The scheduled strategies impose a schedule instead of complementarity:
 // two phases split at knot fraction 0.5, every contact point cycling
 // through the modes so that each mode, each boundary rule and a touchdown
 // appear (contact_schedule.h), with free phase durations.
@@ -46,7 +46,8 @@ ContactSchedule CyclingSchedule(const MultibodyModel& model) {
 
 void UseScheduleIfScheduled(const ContactSchedule& schedule,
                             ContactOptions* contact) {
-  if (contact->strategy != kScheduledStrategyName) return;
+  const ContactStrategy* strategy = FindContactStrategy(contact->strategy);
+  if (strategy == nullptr || !strategy->imposes_schedule()) return;
   contact->schedule = schedule;
   contact->gap_shift = false;
 }

@@ -178,18 +178,34 @@ TEST(ModeScheduleTest, OneFlightKnotInsideAStanceIsAbsorbed) {
   EXPECT_EQ(hs_schedule.phases.size(), 1u);
 }
 
-TEST(ModeScheduleTest, FlickerBetweenDifferentModesGoesToTheLongerNeighbour) {
-  // Knot 6 alone slides between flight knots 0-5 (held 0.55 s) and
-  // sticking knots 7-10 (held 0.3 s): it becomes flight. Segment 6 (flight
-  // knot 6, loaded knot 7) is then in contact by the tie rule.
+TEST(ModeScheduleTest, FlickerBetweenDifferentModesStaysInItsContactClass) {
+  // Knot 6 alone slides (loaded, on the floor) between flight knots 0-5
+  // (held 0.55 s) and sticking knots 7-10 (held 0.3 s): it is in contact,
+  // so it joins the sticking neighbour although the flight run is longer.
+  // Segment 5 (flight knot 5, loaded knot 6) is then in contact by the tie
+  // rule: touchdown at knot 5.
   ContactSamples s = Mesh(10, 0.1, 0);
   AddPoint("foot", "fffffflssss", &s);
   const ModeSchedule schedule = BuildModeSchedule(s, {});
   EXPECT_EQ(schedule.points[0].absorbed_sample_runs, 1);
-  EXPECT_EQ(SegmentLetters(schedule, 0), "ffffffssss");
+  EXPECT_EQ(SegmentLetters(schedule, 0), "fffffsssss");
   ASSERT_EQ(schedule.points[0].switches.size(), 1u);
+  EXPECT_EQ(schedule.points[0].switches[0].knot, 5);
   EXPECT_EQ(schedule.points[0].switches[0].from, ContactMode::kFlight);
   EXPECT_EQ(schedule.points[0].switches[0].to, ContactMode::kSticking);
+}
+
+TEST(ModeScheduleTest, FlickerBetweenTwoClassesGoesToTheLongerNeighbour) {
+  // Knot 6 alone in flight between sliding knots 3-5 (held 0.25 s) and
+  // sticking knots 7-10 (held 0.35 s), flight knots 0-2 before: neither
+  // neighbour is in flight, so the longer one (sticking) takes it.
+  ContactSamples s = Mesh(10, 0.1, 0);
+  AddPoint("foot", "ffflllfssss", &s);
+  const ModeSchedule schedule = BuildModeSchedule(s, {});
+  EXPECT_EQ(schedule.points[0].absorbed_sample_runs, 1);
+  EXPECT_EQ(schedule.points[0].sample_modes[6], ContactMode::kFlight);
+  const std::string segments = SegmentLetters(schedule, 0);
+  EXPECT_EQ(segments.substr(6), "ssss");
 }
 
 TEST(ModeScheduleTest, OneSampleSlipSpikeInsideStickingIsAbsorbed) {

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,15 +57,36 @@ TEST(PolishTest, PolishedSwitchIsTheClosedFormStop) {
   const Polish polish = PolishTrajectory(task, *solved.trajectory, {});
   ASSERT_TRUE(polish.solution.converged)
       << polish.solution.stages.back().result.status;
-  EXPECT_EQ(polish.task.transcription.contact.strategy, kScheduledStrategyName);
-  EXPECT_TRUE(polish.task.homotopy.empty());
-  ASSERT_EQ(polish.solution.stages.size(), 1u);  // one solve, no homotopy
-  const Transcription& transcription = *polish.solution.transcription;
-  ASSERT_EQ(transcription.phase_duration_variables().size(), 2u);
-  EXPECT_NEAR(polish.solution.z[transcription.phase_duration_variables()[0]],
-              kStop, 1e-7 * kStop);  // s
-  // Complementarity holds exactly (the products of the schedule's rows).
-  EXPECT_LE(transcription.Complementarity(polish.solution.z).max_scaled, 1e-8);
+  // The elastic mode slack, its weight raised until the slack reaches its
+  // bound (the block's complementarity tolerance, 1e-8 NLP units).
+  EXPECT_EQ(polish.task.transcription.contact.strategy,
+            kScheduledElasticStrategyName);
+  EXPECT_FALSE(polish.task.homotopy.empty());
+  const Transcription& elastic = *polish.solution.transcription;
+  const int slack = elastic.strategy_variables().slack;
+  ASSERT_GE(slack, 0);
+  EXPECT_LE(polish.solution.z[slack], 1.01e-8);
+  ASSERT_EQ(elastic.phase_duration_variables().size(), 2u);
+  // The stop to 1e-5: the elastic rows hold within the slack, and the
+  // barrier's last offset from them moves the switch by about 1e-6.
+  EXPECT_NEAR(polish.solution.z[elastic.phase_duration_variables()[0]], kStop,
+              1e-5 * kStop);  // s
+  // The exact schedule from the same start: one solve, no homotopy, the
+  // stop to 1e-7 and the schedule's products exactly 0.
+  const TaskSpec exact_task =
+      ScheduledTask(task, polish.schedule, kScheduledStrategyName);
+  EXPECT_TRUE(exact_task.homotopy.empty());
+  const TaskSolution exact = SolveTaskOnMesh(
+      exact_task, MeshOfTrajectory(*solved.trajectory),
+      MeshWarmStart(*solved.trajectory), HomotopyPlan::kAllSteps);
+  ASSERT_TRUE(exact.converged) << exact.stages.back().result.status;
+  ASSERT_EQ(exact.stages.size(), 1u);
+  const Transcription& transcription = *exact.transcription;
+  EXPECT_NEAR(exact.z[transcription.phase_duration_variables()[0]], kStop,
+              1e-7 * kStop);  // s
+  EXPECT_LE(transcription.Complementarity(exact.z).max_scaled, 1e-8);
+  EXPECT_THROW(ScheduledTask(task, polish.schedule, "relaxed"),
+               std::invalid_argument);
 }
 
 TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {

@@ -1,5 +1,7 @@
 #include "workbench/contact/contact_strategy.h"
 
+#include <algorithm>
+
 #include "workbench/common/input_error.h"
 #include "workbench/model/model_spec.h"
 
@@ -55,6 +57,55 @@ PairRows AddFactors(const PairBlock& block, double bound, SparseNlp* nlp) {
   const int row =
       nlp->AddConstraint(block.factors, block.variables, lo, hi, "contact");
   return {row, outputs};
+}
+
+namespace {
+
+// sign * s in every output (the slack is the only input).
+struct SignedSlack {
+  int rows;
+  double sign;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    for (int r = 0; r < rows; ++r) out[r] = sign * z[0];
+  }
+};
+
+}  // namespace
+
+int AddWeightedSlack(double bound, double weight, SparseNlp* nlp) {
+  const int slack = nlp->AddVariables(1, bound, kInfinity, bound);
+  nlp->AddObjectiveTerm(
+      MakeNlpFunction("elastic_slack", 1, 1, SignedSlack{1, 1.0}, {},
+                      /*linear=*/true),
+      {slack}, weight, kComplementarityObjectiveGroup);
+  return slack;
+}
+
+bool SlackAtBound(const ContactOptions& options,
+                  const StrategyVariables& shared, const Eigen::VectorXd& z) {
+  return shared.slack >= 0 &&
+         z[shared.slack] <=
+             kSlackTargetMargin * options.complementarity_tolerance;
+}
+
+std::optional<double> GrownSlackWeight(const std::vector<double>& schedule) {
+  if (schedule.empty()) return std::nullopt;
+  double growth = kMinimumSlackGrowth;
+  if (schedule.size() >= 2 && schedule[schedule.size() - 2] > 0.0) {
+    growth = std::max(growth, schedule.back() / schedule[schedule.size() - 2]);
+  }
+  return schedule.back() * growth;
+}
+
+void AddSlackTerm(const std::vector<int>& rows, double sign, int slack,
+                  SparseNlp* nlp) {
+  const int count = static_cast<int>(rows.size());
+  nlp->AddConstraintTerm(
+      rows,
+      MakeNlpFunction("elastic_bound", 1, count, SignedSlack{count, sign}, {},
+                      /*linear=*/true),
+      {slack});
 }
 
 }  // namespace contact_rows

@@ -49,6 +49,10 @@ struct PairBlock {
 
 // The strategy that imposes a contact schedule (scheduled_strategy.cc).
 inline constexpr const char* kScheduledStrategyName = "scheduled";
+// The same schedule with every mode row relaxed by one elastic slack
+// (scheduled_strategy.cc): the polish's default.
+inline constexpr const char* kScheduledElasticStrategyName =
+    "scheduled_elastic";
 
 // The objective group of every term a strategy adds to the objective (the
 // penalty's products, the elastic slack), so reports can take it out.
@@ -63,6 +67,9 @@ struct StrategyVariables {
 struct PairRows {
   int first_row = -1;
   int count = 0;
+  // The last rows of the block that are touchdown rows (J_perp v, the
+  // scheduled strategies).
+  int touchdown_rows = 0;
 };
 
 class ContactStrategy {
@@ -118,6 +125,10 @@ class ContactStrategy {
     return std::nullopt;
   }
 
+  // True for a strategy that imposes ContactOptions::schedule instead of
+  // complementarity pairs.
+  virtual bool imposes_schedule() const { return false; }
+
   // The homotopy value of `options` (its own, or DefaultValue()).
   double Value(const ContactOptions& options) const {
     return options.homotopy_value.value_or(DefaultValue());
@@ -133,6 +144,24 @@ PairRows AddFactorsAndProducts(const PairBlock& block, double bound,
                                SparseNlp* nlp);
 // 0 <= a_i only (sticking extras within +-bound).
 PairRows AddFactors(const PairBlock& block, double bound, SparseNlp* nlp);
+// One slack s >= bound shared by every block, weight * s in the objective
+// (group kComplementarityObjectiveGroup), starting at `bound`; returns its
+// variable.
+int AddWeightedSlack(double bound, double weight, SparseNlp* nlp);
+// True when the shared slack ends at its bound tol
+// (ContactOptions::complementarity_tolerance), up to the barrier's last
+// offset (kSlackTargetMargin times tol).
+inline constexpr double kSlackTargetMargin = 1.01;
+bool SlackAtBound(const ContactOptions& options,
+                  const StrategyVariables& shared, const Eigen::VectorXd& z);
+// The next weight of a slack whose last weight in `schedule` left it above
+// its bound: the last times the schedule's last ratio, at least
+// kMinimumSlackGrowth; none for an empty schedule.
+inline constexpr double kMinimumSlackGrowth = 10.0;
+std::optional<double> GrownSlackWeight(const std::vector<double>& schedule);
+// sign * s added into each of `rows` (existing rows of `nlp`).
+void AddSlackTerm(const std::vector<int>& rows, double sign, int slack,
+                  SparseNlp* nlp);
 }  // namespace contact_rows
 
 // The registered strategy called `name`, or null.

@@ -22,7 +22,6 @@
 // product violating its new epsilon.
 
 #include <algorithm>
-#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -31,23 +30,6 @@
 
 namespace workbench {
 namespace {
-
-// -s added into the product rows of one block: a_i b_i - s <= 0.
-struct NegatedSlack {
-  int rows;
-  template <typename T>
-  void operator()(const T* z, T* out) const {
-    for (int r = 0; r < rows; ++r) out[r] = -z[0];
-  }
-};
-
-// rho s in the objective (the weight is the term's).
-struct Slack {
-  template <typename T>
-  void operator()(const T* z, T* out) const {
-    out[0] = z[0];
-  }
-};
 
 class ElasticStrategy final : public ContactStrategy {
  public:
@@ -77,11 +59,7 @@ class ElasticStrategy final : public ContactStrategy {
     const double bound =
         value_is_bound_ ? Value(options) : options.complementarity_tolerance;
     const double weight = value_is_bound_ ? kRelaxedWeight : Value(options);
-    shared.slack = nlp->AddVariables(
-        1, bound, std::numeric_limits<double>::infinity(), bound);
-    nlp->AddObjectiveTerm(
-        MakeNlpFunction("elastic_slack", 1, 1, Slack{}, {}, /*linear=*/true),
-        {shared.slack}, weight, kComplementarityObjectiveGroup);
+    shared.slack = contact_rows::AddWeightedSlack(bound, weight, nlp);
     return shared;
   }
 
@@ -94,11 +72,7 @@ class ElasticStrategy final : public ContactStrategy {
     for (int i = 0; i < block.pairs; ++i) {
       product_rows.push_back(rows.first_row + rows.count - block.pairs + i);
     }
-    nlp->AddConstraintTerm(
-        product_rows,
-        MakeNlpFunction("elastic_bound", 1, block.pairs,
-                        NegatedSlack{block.pairs}, {}, /*linear=*/true),
-        {shared.slack});
+    contact_rows::AddSlackTerm(product_rows, -1.0, shared.slack, nlp);
     return rows;
   }
 
@@ -111,32 +85,22 @@ class ElasticStrategy final : public ContactStrategy {
     (*z)[shared.slack] = std::max((*z)[shared.slack], 2.0 * max_product);
   }
 
-  // The weight keeps growing by the schedule's last ratio (at least
-  // kMinimumGrowth): the exact-penalty threshold scales with the task's
-  // objective, which no fixed schedule knows.
+  // The weight keeps growing by the schedule's last ratio: the
+  // exact-penalty threshold scales with the task's objective, which no
+  // fixed schedule knows.
   std::optional<double> ExtraHomotopyValue(
       const std::vector<double>& schedule) const override {
-    if (value_is_bound_ || schedule.empty()) return std::nullopt;
-    double growth = kMinimumGrowth;
-    if (schedule.size() >= 2 && schedule[schedule.size() - 2] > 0.0) {
-      growth =
-          std::max(growth, schedule.back() / schedule[schedule.size() - 2]);
-    }
-    return schedule.back() * growth;
+    if (value_is_bound_) return std::nullopt;
+    return contact_rows::GrownSlackWeight(schedule);
   }
 
   bool MeetsTarget(const ContactOptions& options,
                    const StrategyVariables& shared,
                    const Eigen::VectorXd& z) const override {
-    // At its bound, up to the barrier's last offset.
-    return shared.slack >= 0 &&
-           z[shared.slack] <= kTargetMargin * options.complementarity_tolerance;
+    return contact_rows::SlackAtBound(options, shared, z);
   }
 
  private:
-  // How far above its bound tol the slack may end and meet the target.
-  static constexpr double kTargetMargin = 1.01;
-  static constexpr double kMinimumGrowth = 10.0;
   // rho of elastic_relaxed (objective units per NLP product unit): above
   // the exact-penalty threshold of the walker's tasks.
   static constexpr double kRelaxedWeight = 1e10;

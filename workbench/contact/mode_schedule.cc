@@ -85,8 +85,18 @@ int AbsorbFlickerRuns(const std::vector<double>& lengths, double tolerance,
     } else if (after == nullptr || before->mode == after->mode) {
       mode = before->mode;
     } else {
-      mode = after->length > before->length + tolerance ? after->mode
-                                                        : before->mode;
+      // A flicker between sticking and sliding stays in contact, one
+      // between the two contact modes and flight stays what it was.
+      const bool touching = run.mode != ContactMode::kFlight;
+      const bool before_same =
+          (before->mode != ContactMode::kFlight) == touching;
+      const bool after_same = (after->mode != ContactMode::kFlight) == touching;
+      if (before_same != after_same) {
+        mode = before_same ? before->mode : after->mode;
+      } else {
+        mode = after->length > before->length + tolerance ? after->mode
+                                                          : before->mode;
+      }
     }
     std::fill(modes->begin() + run.first, modes->begin() + run.last + 1, mode);
     ++absorbed;

@@ -50,8 +50,11 @@
 // least two runs, take the shortest flicker run (by held time or duration;
 // the earliest on a tie, lengths within 1e-9 of the horizon being equal) and
 // give it the mode of its neighbours when both have the same one, else the mode
-// of the longer neighbour run (the earlier on a tie), the only neighbour's at
-// either end; then merge equal neighbouring runs.
+// of the one neighbour in its contact class (in contact: sticking or sliding;
+// flight) when only one is, else the mode of the longer neighbour run (the
+// earlier on a tie), the only neighbour's at either end; then merge equal
+// neighbouring runs. So a one-knot slip flicker at touchdown stays in contact
+// rather than becoming flight.
 //
 // Phases of the system: the intervals between consecutive switch knots of
 // any contact point (and the first and last knot); every point keeps one

@@ -17,8 +17,22 @@
 //            (gamma + v_t = 0 with gamma = 0, or both slip rows = 0);
 //            touchdown: J_perp v = 0 after the factor rows.
 // A friction block whose rows are all free adds none.
+//
+// "scheduled_elastic" relaxes every mode row by one slack s shared by the
+// whole NLP (the elastic mode of elastic_strategy.cc, Anitescu 2005, on
+// the modes instead of the products): a force, friction or gamma set to 0
+// becomes 0 <= it <= s; a factor set to 0 becomes 0 <= factor <= s (every
+// factor is >= 0 in the contact-implicit problem the schedule was read
+// from); the touchdown row |J_perp v| <= s; objective + rho s, s >= tol
+// (ContactOptions::complementarity_tolerance), rho raised over the
+// homotopy until s reaches tol. A warm start from the contact-implicit
+// solution is feasible with s at its largest mode residual, so the polish
+// starts without a restoration phase; an s that cannot reach tol says the
+// schedule is inconsistent with the motion near the start, by how much.
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/model/model_spec.h"
@@ -26,21 +40,69 @@
 namespace workbench {
 namespace {
 
+// The inputs themselves (a variable's row for its elastic bound).
+struct Identity {
+  int size;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    for (int i = 0; i < size; ++i) out[i] = z[i];
+  }
+};
+
 class ScheduledStrategy final : public ContactStrategy {
  public:
+  explicit ScheduledStrategy(bool elastic)
+      : name_(elastic ? kScheduledElasticStrategyName : kScheduledStrategyName),
+        elastic_(elastic) {}
+
   const std::string& name() const override { return name_; }
-  std::string homotopy_meaning() const override { return ""; }
-  std::vector<double> DefaultHomotopy() const override { return {}; }
+  std::string homotopy_meaning() const override {
+    return elastic_ ? "weight rho of the mode slack (objective units per NLP "
+                      "unit: m, m/s or body weights)"
+                    : "";
+  }
+  std::vector<double> DefaultHomotopy() const override {
+    if (!elastic_) return {};
+    return {1e6, 1e8, 1e10};
+  }
+  double DefaultValue() const override { return elastic_ ? 1e10 : 0.0; }
+  bool imposes_schedule() const override { return true; }
+
+  StrategyVariables AddSharedVariables(const ContactOptions& options,
+                                       SparseNlp* nlp) const override {
+    StrategyVariables shared;
+    if (elastic_) {
+      shared.slack = contact_rows::AddWeightedSlack(
+          options.complementarity_tolerance, Value(options), nlp);
+    }
+    return shared;
+  }
+  void InitializeSharedVariables(const StrategyVariables& shared,
+                                 double max_residual,
+                                 Eigen::VectorXd* z) const override {
+    if (shared.slack < 0) return;
+    (*z)[shared.slack] = std::max((*z)[shared.slack], 2.0 * max_residual);
+  }
+  bool MeetsTarget(const ContactOptions& options,
+                   const StrategyVariables& shared,
+                   const Eigen::VectorXd& z) const override {
+    return contact_rows::SlackAtBound(options, shared, z);
+  }
+  std::optional<double> ExtraHomotopyValue(
+      const std::vector<double>& schedule) const override {
+    if (!elastic_) return std::nullopt;
+    return contact_rows::GrownSlackWeight(schedule);
+  }
 
   PairRows AddPairBlock(const ContactOptions& /*options*/,
-                        const StrategyVariables& /*shared*/,
-                        const PairBlock& block, SparseNlp* nlp) const override {
+                        const StrategyVariables& shared, const PairBlock& block,
+                        SparseNlp* nlp) const override {
     if (!block.mode.has_value()) {
       throw std::logic_error("scheduled strategy: a pair block without mode");
     }
     const PointContactMode& at = *block.mode;
     const std::vector<int>& vars = block.variables;
-    if (block.normal) return AddNormalRows(at, block, nlp);
+    if (block.normal) return AddNormalRows(at, block, shared, nlp);
     if (vars.size() < 4 || block.factors->output_size() != 3) {
       throw std::logic_error("scheduled strategy: friction without slip");
     }
@@ -51,28 +113,27 @@ class ScheduledStrategy final : public ContactStrategy {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(-kInfinity);
     Eigen::Vector3d hi = Eigen::Vector3d::Constant(kInfinity);
     auto equal = [&](int row) { lo[row] = hi[row] = 0.0; };
-    bool gamma_zero = false;
+    std::vector<int> zero;  // variables the mode sets to 0
     switch (at.mode) {
       case ScheduledMode::kFlight:
-        for (int v : {plus, minus}) nlp->SetBounds(v, 0.0, 0.0);
-        gamma_zero = true;
+        zero = {plus, minus, gamma};
         break;
       case ScheduledMode::kSticking:
         lo[0] = 0.0;
-        gamma_zero = true;
+        zero = {gamma};
         break;
       case ScheduledMode::kSlidingForward:
-        nlp->SetBounds(plus, 0.0, 0.0);
+        zero = {plus};
         equal(0);
         equal(2);
         break;
       case ScheduledMode::kSlidingBackward:
-        nlp->SetBounds(minus, 0.0, 0.0);
+        zero = {minus};
         equal(0);
         equal(1);
         break;
     }
-    if (gamma_zero) nlp->SetBounds(gamma, 0.0, 0.0);
+    const bool gamma_zero = zero.back() == gamma;
     // v_t = 0 on the state: gamma + v_t = 0 with gamma = 0, else both slip
     // rows (gamma = +-v_t).
     if (at.velocity_rows && at.state_mode == ScheduledMode::kSticking &&
@@ -81,47 +142,117 @@ class ScheduledStrategy final : public ContactStrategy {
       if (!gamma_zero) equal(2);
     }
     PairRows rows{nlp->num_constraints(), 0};
-    if ((lo.array() > -kInfinity).any()) {
-      rows.first_row =
-          nlp->AddConstraint(block.factors, vars, lo, hi, "contact_mode");
-      rows.count = 3;
-    }
+    auto add = [&](const PairRows& more) {
+      if (more.count == 0) return;
+      if (rows.count == 0) rows.first_row = more.first_row;
+      rows.count += more.count;
+    };
+    add(AddFactorRows(block.factors, vars, lo, hi, shared, nlp));
+    add(ZeroVariables(zero, shared, nlp));
     if (!at.state_rows || !at.touchdown) return rows;
     if (block.normal_velocity == nullptr) {
       throw std::logic_error("scheduled strategy: touchdown without J_perp v");
     }
     const int inputs = block.normal_velocity->input_size();
-    const int row = nlp->AddConstraint(
-        block.normal_velocity,
-        std::vector<int>(vars.begin(), vars.begin() + inputs),
-        Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1), "touchdown");
-    if (rows.count == 0) rows.first_row = row;
-    ++rows.count;
+    const std::vector<int> chain(vars.begin(), vars.begin() + inputs);
+    const Eigen::VectorXd zero_row = Eigen::VectorXd::Zero(1);
+    const Eigen::VectorXd free_row = Eigen::VectorXd::Constant(1, kInfinity);
+    if (!elastic_) {
+      add({nlp->AddConstraint(block.normal_velocity, chain, zero_row, zero_row,
+                              "touchdown"),
+           1});
+      rows.touchdown_rows = 1;
+      return rows;
+    }
+    // -s <= J_perp v <= s.
+    const int below = nlp->AddConstraint(block.normal_velocity, chain,
+                                         -free_row, zero_row, "touchdown");
+    contact_rows::AddSlackTerm({below}, -1.0, shared.slack, nlp);
+    const int above = nlp->AddConstraint(block.normal_velocity, chain, zero_row,
+                                         free_row, "touchdown");
+    contact_rows::AddSlackTerm({above}, 1.0, shared.slack, nlp);
+    add({below, 2});
+    rows.touchdown_rows = 2;
     return rows;
   }
 
  private:
   // lambda_perp = 0 in flight; the gap row of the state's mode.
-  static PairRows AddNormalRows(const PointContactMode& at,
-                                const PairBlock& block, SparseNlp* nlp) {
-    if (at.mode == ScheduledMode::kFlight) {
-      nlp->SetBounds(block.variables.back(), 0.0, 0.0);
-    }
-    if (!at.state_rows) return {nlp->num_constraints(), 0};
+  PairRows AddNormalRows(const PointContactMode& at, const PairBlock& block,
+                         const StrategyVariables& shared,
+                         SparseNlp* nlp) const {
+    PairRows rows = ZeroVariables(at.mode == ScheduledMode::kFlight
+                                      ? std::vector<int>{block.variables.back()}
+                                      : std::vector<int>{},
+                                  shared, nlp);
+    if (!at.state_rows) return rows;
     const bool flight = at.state_mode == ScheduledMode::kFlight;
-    const int row = nlp->AddConstraint(
+    const PairRows gap = AddFactorRows(
         block.factors, block.variables, Eigen::VectorXd::Zero(1),
-        Eigen::VectorXd::Constant(1, flight ? kInfinity : 0.0), "contact_mode");
-    return {row, 1};
+        Eigen::VectorXd::Constant(1, flight ? kInfinity : 0.0), shared, nlp);
+    if (rows.count == 0) return gap;
+    rows.count += gap.count;
+    return rows;
   }
 
-  std::string name_ = kScheduledStrategyName;
+  // Variables set to 0 (their lower bound): fixed there, or elastic rows
+  // 0 <= v <= s.
+  PairRows ZeroVariables(const std::vector<int>& vars,
+                         const StrategyVariables& shared,
+                         SparseNlp* nlp) const {
+    if (vars.empty()) return {nlp->num_constraints(), 0};
+    if (!elastic_) {
+      for (int v : vars) nlp->SetBounds(v, 0.0, 0.0);
+      return {nlp->num_constraints(), 0};
+    }
+    const int n = static_cast<int>(vars.size());
+    const int row = nlp->AddConstraint(
+        MakeNlpFunction("mode_zero", n, n, Identity{n}, {}, /*linear=*/true),
+        vars, Eigen::VectorXd::Constant(n, -kInfinity),
+        Eigen::VectorXd::Zero(n), "contact_mode");
+    std::vector<int> rows;
+    for (int i = 0; i < n; ++i) rows.push_back(row + i);
+    contact_rows::AddSlackTerm(rows, -1.0, shared.slack, nlp);
+    return {row, n};
+  }
+
+  // lo <= factors <= hi; none when every row is free. Elastic: the rows
+  // set to 0 become 0 <= factor <= s.
+  PairRows AddFactorRows(const std::shared_ptr<const NlpFunction>& factors,
+                         const std::vector<int>& vars, Eigen::VectorXd lo,
+                         const Eigen::VectorXd& hi,
+                         const StrategyVariables& shared,
+                         SparseNlp* nlp) const {
+    if (!(lo.array() > -kInfinity).any()) return {nlp->num_constraints(), 0};
+    const int k = static_cast<int>(lo.size());
+    const int row = nlp->AddConstraint(
+        factors, vars, lo,
+        elastic_ ? Eigen::VectorXd::Constant(k, kInfinity) : hi,
+        "contact_mode");
+    if (!elastic_ || !(hi.array() < kInfinity).any()) return {row, k};
+    std::vector<int> slack_rows;
+    const int second = nlp->AddConstraint(
+        factors, vars, Eigen::VectorXd::Constant(k, -kInfinity), hi,
+        "contact_mode");
+    for (int i = 0; i < k; ++i) {
+      if (hi[i] < kInfinity) slack_rows.push_back(second + i);
+    }
+    contact_rows::AddSlackTerm(slack_rows, -1.0, shared.slack, nlp);
+    return {row, 2 * k};
+  }
+
+  std::string name_;
+  bool elastic_;
 };
 
 }  // namespace
 
 std::unique_ptr<const ContactStrategy> MakeScheduledStrategy() {
-  return std::make_unique<ScheduledStrategy>();
+  return std::make_unique<ScheduledStrategy>(false);
+}
+
+std::unique_ptr<const ContactStrategy> MakeScheduledElasticStrategy() {
+  return std::make_unique<ScheduledStrategy>(true);
 }
 
 }  // namespace workbench

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
 #include "workbench/io/trajectory_file.h"
 
@@ -24,14 +26,20 @@ ModeScheduleOptions PolishModeOptions() {
   return options;
 }
 
-TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule) {
+TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule,
+                       const std::string& strategy) {
+  const ContactStrategy* imposing = FindContactStrategy(strategy);
+  if (imposing == nullptr || !imposing->imposes_schedule()) {
+    throw std::invalid_argument("ScheduledTask: '" + strategy +
+                                "' imposes no contact schedule");
+  }
   TaskSpec scheduled = task;
   ContactOptions& contact = scheduled.transcription.contact;
-  contact.strategy = kScheduledStrategyName;
+  contact.strategy = strategy;
   contact.schedule = schedule;
   contact.gap_shift = false;
   contact.homotopy_value.reset();
-  scheduled.homotopy.clear();
+  scheduled.homotopy = imposing->DefaultHomotopy();
   return scheduled;
 }
 

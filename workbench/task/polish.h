@@ -11,8 +11,10 @@
 // keep the phase boundaries as knots.
 
 #include <functional>
+#include <string>
 
 #include "workbench/contact/contact_schedule.h"
+#include "workbench/contact/contact_strategy.h"
 #include "workbench/contact/mode_schedule.h"
 #include "workbench/model/dynamics_model.h"
 #include "workbench/task/solve.h"
@@ -35,9 +37,14 @@ ContactSamples ContactSamplesOfTrajectory(
 // or sliding on the cone's edge, which its motion contradicts.
 ModeScheduleOptions PolishModeOptions();
 
-// `task` with `schedule` imposed: the scheduled strategy, each force paired
-// with the gap at its own point, no homotopy.
-TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule);
+// `task` with `schedule` imposed by `strategy` (one that imposes a
+// schedule: "scheduled_elastic", the polish's, or the exact "scheduled";
+// std::invalid_argument otherwise), each force paired with the gap at its
+// own point, and the strategy's own homotopy (the elastic mode slack's
+// weights; none for the exact one).
+TaskSpec ScheduledTask(
+    const TaskSpec& task, const ContactSchedule& schedule,
+    const std::string& strategy = kScheduledElasticStrategyName);
 
 // The task's mesh as the trajectory has it: its scheme, knot fractions and
 // degrees.

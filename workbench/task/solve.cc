@@ -208,8 +208,18 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     stage.constraints = transcription->nlp().num_constraints();
     if (last.x.size() == transcription->nlp().num_variables()) {
       stage.complementarity = transcription->Complementarity(last.x);
+      const int slack = transcription->strategy_variables().slack;
       if (!last.converged) {
         stage.worst_row = transcription->LargestRowViolation(last.x);
+      } else if (slack >= 0 &&
+                 !transcription->contact_strategy().MeetsTarget(
+                     options.contact, transcription->strategy_variables(),
+                     last.x)) {
+        // Where the elastic slack is held up: the row that would be
+        // farthest out without it.
+        Eigen::VectorXd without = last.x;
+        without[slack] = 0.0;
+        stage.worst_row = transcription->LargestRowViolation(without);
       }
       solution->trajectory = transcription->Unpack(last.x);
       solution->z = last.x;

@@ -26,7 +26,9 @@ struct SolveStage {
   int variables = 0;
   int constraints = 0;
   // The row farthest outside its bounds at the returned point, for a stage
-  // that did not converge (row -1 otherwise).
+  // that did not converge; for a converged one whose elastic slack missed
+  // its target, the row farthest out with the slack taken away (where the
+  // slack is held up); row -1 otherwise.
   Transcription::RowViolation worst_row;
 };
 

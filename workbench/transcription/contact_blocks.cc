@@ -119,10 +119,10 @@ void Transcription::AddContacts() {
       }
       PairRows friction = strategy_->AddPairBlock(opt, strategy_variables_,
                                                   friction_block, &nlp_);
-      if (mode.has_value() && mode->touchdown && friction.count > 0) {
-        // The touchdown row follows the factor rows.
-        --friction.count;
-        TagRows(friction.first_row + friction.count, 1,
+      if (friction.touchdown_rows > 0) {
+        // The touchdown rows follow the factor rows.
+        friction.count -= friction.touchdown_rows;
+        TagRows(friction.first_row + friction.count, friction.touchdown_rows,
                 "touchdown." + std::to_string(c), pt.fraction, PointScale(pt));
       }
       TagRows(friction.first_row, friction.count,

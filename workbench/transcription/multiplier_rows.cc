@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "workbench/transcription/block_terms.h"
 #include "workbench/transcription/transcription.h"
@@ -12,20 +13,38 @@ void Transcription::TagRows(int first_row, int count, std::string key,
   row_tags_.push_back({first_row, count, std::move(key), fraction, scale});
 }
 
-Transcription::RowViolation Transcription::LargestRowViolation(
-    const Eigen::VectorXd& z) const {
+Eigen::VectorXd Transcription::RowExcess(const Eigen::VectorXd& z,
+                                         const char* caller) const {
   if (z.size() != nlp_.num_variables()) {
-    throw std::invalid_argument(
-        "Transcription::LargestRowViolation: a vector of another NLP");
+    throw std::invalid_argument(std::string("Transcription::") + caller +
+                                ": a vector of another NLP");
   }
   Eigen::VectorXd g(nlp_.num_constraints());
   nlp_.Constraints(z.data(), g.data());
+  return (nlp_.constraint_lower() - g).cwiseMax(g - nlp_.constraint_upper());
+}
+
+double Transcription::ContactRowViolation(const Eigen::VectorXd& z) const {
+  const Eigen::VectorXd excess = RowExcess(z, "ContactRowViolation");
+  double largest = 0.0;
+  for (const RowTag& tag : row_tags_) {
+    const std::string& key = tag.key;
+    if (key.rfind("normal.", 0) == 0 || key.rfind("friction.", 0) == 0 ||
+        key.rfind("touchdown.", 0) == 0) {
+      largest = std::max(largest,
+                         excess.segment(tag.first_row, tag.count).maxCoeff());
+    }
+  }
+  return largest;
+}
+
+Transcription::RowViolation Transcription::LargestRowViolation(
+    const Eigen::VectorXd& z) const {
+  const Eigen::VectorXd excess = RowExcess(z, "LargestRowViolation");
   RowViolation worst;
-  for (int j = 0; j < g.size(); ++j) {
-    const double amount = std::max(nlp_.constraint_lower()[j] - g[j],
-                                   g[j] - nlp_.constraint_upper()[j]);
-    if (amount > worst.amount) {
-      worst.amount = amount;
+  for (int j = 0; j < excess.size(); ++j) {
+    if (excess[j] > worst.amount) {
+      worst.amount = excess[j];
       worst.row = j;
     }
   }

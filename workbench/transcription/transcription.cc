@@ -384,7 +384,10 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
   // variables (an elastic bound) above its products.
   z = z.cwiseMax(nlp_.variable_lower()).cwiseMin(nlp_.variable_upper());
   strategy_->InitializeSharedVariables(strategy_variables_,
-                                       Complementarity(z).max_scaled, &z);
+                                       strategy_->imposes_schedule()
+                                           ? ContactRowViolation(z)
+                                           : Complementarity(z).max_scaled,
+                                       &z);
   return z;
 }
 

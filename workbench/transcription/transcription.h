@@ -202,6 +202,12 @@ class Transcription {
   // `fraction` with multiplier scale `scale` (TransferMultipliers).
   void TagRows(int first_row, int count, std::string key, double fraction,
                double scale);
+  // max(lower - c(z), c(z) - upper) per row; throws std::invalid_argument
+  // naming `caller` for a vector of another NLP.
+  Eigen::VectorXd RowExcess(const Eigen::VectorXd& z, const char* caller) const;
+  // The largest excess of the contact pair blocks' rows (0 when none is
+  // violated): what a scheduled strategy's elastic slack must start above.
+  double ContactRowViolation(const Eigen::VectorXd& z) const;
   // The weight a point's multipliers scale with: its quadrature weight, or
   // the objective's stand-in for a point outside the quadrature.
   double PointScale(const PointLayout& point) const;

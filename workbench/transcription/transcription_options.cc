@@ -88,13 +88,15 @@ std::optional<OptionsProblem> ContactProblem(const TranscriptionOptions& o,
 std::optional<OptionsProblem> ScheduleOptionsProblem(
     const TranscriptionOptions& o, const MultibodyModel* mb) {
   const ContactOptions& c = o.contact;
-  const bool scheduled = c.strategy == kScheduledStrategyName;
+  const ContactStrategy* strategy = FindContactStrategy(c.strategy);
+  const bool scheduled = strategy != nullptr && strategy->imposes_schedule();
   if (!scheduled) {
     if (c.schedule.empty()) return std::nullopt;
     return Problem("contact.schedule",
                    "a contact schedule is imposed by the '" +
-                       std::string(kScheduledStrategyName) +
-                       "' strategy only, not '" + c.strategy + "'");
+                       std::string(kScheduledStrategyName) + "' and '" +
+                       kScheduledElasticStrategyName +
+                       "' strategies only, not '" + c.strategy + "'");
   }
   if (c.schedule.empty()) {
     return Problem("contact.schedule",
