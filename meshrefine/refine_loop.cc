@@ -52,6 +52,7 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
   if (!solution.stages.empty()) {
     const SolveStage& last = solution.stages.back();
     record.status = last.result.status;
+    if (last.target_missed) record.status += " (slack above its target)";
     record.objective = last.result.objective;
     record.variables = last.variables;
     record.constraints = last.constraints;

@@ -231,6 +231,34 @@ TEST(SlidingBlockViolationTest, NamesTheRowFarthestOutsideItsBounds) {
                std::invalid_argument);
 }
 
+// The elastic strategy with a weight far below the exact-penalty
+// threshold (rho = 1e-8 objective units per NLP unit, raised by its
+// minimum growth 10 four times to 1e-4): every NLP converges, but the
+// slack ends above its bound, so the solve is a failure whose last stage
+// says so, and the rows holding the slack up are named.
+TEST(SlidingBlockResultTest, ElasticSlackAboveItsTargetIsAFailure) {
+  TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16,
+                                            DynamicsForm::kImplicit, "elastic");
+  task.homotopy = {1e-8};
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_EQ(solution.stages.size(), 5u);  // 1e-8 and four extensions
+  for (const SolveStage& stage : solution.stages) {
+    EXPECT_TRUE(stage.result.converged) << stage.result.status;
+  }
+  EXPECT_DOUBLE_EQ(solution.stages.back().homotopy, 1e-4);
+  EXPECT_TRUE(solution.stages.back().target_missed);
+  EXPECT_FALSE(solution.stages.front().target_missed);  // more weight to come
+  EXPECT_FALSE(solution.converged);
+  EXPECT_GT(solution.stages.back().complementarity.slack,
+            1.01 * task.transcription.contact.complementarity_tolerance);
+  EXPECT_GE(solution.stages.back().worst_row.row, 0);
+  // The shipped schedule reaches the target on the same block.
+  task.homotopy = {1e6, 1e8, 1e10};
+  const TaskSolution reached = SolveTask(task);
+  EXPECT_TRUE(reached.converged);
+  EXPECT_FALSE(reached.stages.back().target_missed);
+}
+
 // Transcription::SettleAccelerations: a knot whose gap point is lifted 5 cm
 // loses its normal and friction forces to ProjectContacts, so its
 // accelerations must become free flight's, (x, y, theta)'' = (0, -g, 0)

@@ -256,6 +256,12 @@ void PrintStage(const SolveStage& st) {
       st.result.status.c_str(), st.result.iterations, st.result.objective,
       st.result.constraint_violation, st.complementarity.normal,
       st.complementarity.friction, st.result.wall_time);
+  if (st.target_missed) {
+    std::printf(
+        "             target missed: slack %.2e (NLP units) above its bound "
+        "after the last weight\n",
+        st.complementarity.slack);
+  }
   const Transcription::RowViolation& worst = st.worst_row;
   if (worst.row >= 0) {
     std::printf(

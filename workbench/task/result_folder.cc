@@ -80,6 +80,12 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
     }
     stage.result.converged =
         j.contains("converged") && j["converged"].get<bool>();
+    if (j.contains("target_missed") && !j["target_missed"].is_boolean()) {
+      ThrowInputError(path, 0, where + ".target_missed",
+                      "expected true or false");
+    }
+    stage.target_missed =
+        j.contains("target_missed") && j["target_missed"].get<bool>();
     stage.result.iterations = count("iterations");
     stage.result.objective = number("objective");
     stage.result.constraint_violation = number("max_constraint_violation");
@@ -105,6 +111,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["homotopy"] = st.homotopy;
     j["status"] = st.result.status;
     j["converged"] = st.result.converged;
+    j["target_missed"] = st.target_missed;
     j["iterations"] = st.result.iterations;
     j["objective"] = st.result.objective;
     j["max_constraint_violation"] = st.result.constraint_violation;

@@ -135,6 +135,33 @@ constexpr double kContactRepairTolerance = 1e-2;
 // the complementarity target (ContactStrategy::ExtraHomotopyValue).
 constexpr int kMaxScheduleExtensions = 4;
 
+// The record of one Ipopt solve on `transcription` (its homotopy value
+// left 0): sizes, complementarity and, for a solve that failed or whose
+// slack missed its target (`met` false), the row farthest out.
+SolveStage MakeStage(const Transcription& transcription,
+                     const TranscriptionOptions& options,
+                     const IpoptResult& result, bool met) {
+  SolveStage stage;
+  stage.knots = options.mesh.empty() ? options.knots
+                                     : static_cast<int>(options.mesh.size());
+  stage.result = result;
+  stage.variables = transcription.nlp().num_variables();
+  stage.constraints = transcription.nlp().num_constraints();
+  if (result.x.size() != transcription.nlp().num_variables()) return stage;
+  stage.complementarity = transcription.Complementarity(result.x);
+  const int slack = transcription.strategy_variables().slack;
+  if (!result.converged) {
+    stage.worst_row = transcription.LargestRowViolation(result.x);
+  } else if (slack >= 0 && !met) {
+    // Where the elastic slack is held up: the row that would be farthest
+    // out without it.
+    Eigen::VectorXd without = result.x;
+    without[slack] = 0.0;
+    stage.worst_row = transcription.LargestRowViolation(without);
+  }
+  return stage;
+}
+
 // The solves of one mesh, the stage loop SolveTask and SolveTaskOnMesh
 // share: one Ipopt solve per homotopy value in `steps` (a single solve at
 // the options' own complementarity setting when `steps` is empty). The
@@ -145,7 +172,8 @@ constexpr int kMaxScheduleExtensions = 4;
 // carried to this mesh. Every stage is appended
 // to `solution`, with the transcription, NLP vector and trajectory of the
 // last one that returned an iterate. Stops at the first failure; true when
-// every solve converged.
+// every solve converged and, for a strategy with a slack, the last one met
+// its complementarity target.
 bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                const std::vector<double>& steps,
                const MeshWarmStart& warm_start, bool first_duals,
@@ -199,28 +227,21 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       AddNoise(task, *transcription, &settings.x0);
     }
     last = SolveWithIpopt(transcription->nlp(), settings);
-    SolveStage stage;
-    stage.knots = options.mesh.empty() ? options.knots
-                                       : static_cast<int>(options.mesh.size());
+    const ContactStrategy& strategy = transcription->contact_strategy();
+    const bool met =
+        last.converged &&
+        last.x.size() == transcription->nlp().num_variables() &&
+        strategy.MeetsTarget(options.contact,
+                             transcription->strategy_variables(), last.x);
+    SolveStage stage = MakeStage(*transcription, options, last, met);
     stage.homotopy = schedule.empty() ? 0.0 : schedule[h];
-    stage.result = last;
-    stage.variables = transcription->nlp().num_variables();
-    stage.constraints = transcription->nlp().num_constraints();
+    // The strategy extended its schedule as far as it may and its slack is
+    // still above the target (a strategy whose schedule ends by design,
+    // elastic_relaxed at its last bound, never extends).
+    stage.target_missed = last.converged && last_step && !met &&
+                          extensions >= kMaxScheduleExtensions &&
+                          transcription->strategy_variables().slack >= 0;
     if (last.x.size() == transcription->nlp().num_variables()) {
-      stage.complementarity = transcription->Complementarity(last.x);
-      const int slack = transcription->strategy_variables().slack;
-      if (!last.converged) {
-        stage.worst_row = transcription->LargestRowViolation(last.x);
-      } else if (slack >= 0 &&
-                 !transcription->contact_strategy().MeetsTarget(
-                     options.contact, transcription->strategy_variables(),
-                     last.x)) {
-        // Where the elastic slack is held up: the row that would be
-        // farthest out without it.
-        Eigen::VectorXd without = last.x;
-        without[slack] = 0.0;
-        stage.worst_row = transcription->LargestRowViolation(without);
-      }
       solution->trajectory = transcription->Unpack(last.x);
       solution->z = last.x;
     }
@@ -242,10 +263,7 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     if (on_stage) on_stage(stage);
     solution->transcription = transcription;
     same_layout = transcription;
-    if (!last.converged) return false;
-    const ContactStrategy& strategy = transcription->contact_strategy();
-    const bool met = strategy.MeetsTarget(
-        options.contact, transcription->strategy_variables(), last.x);
+    if (!last.converged || stage.target_missed) return false;
     // A strategy with a variable relaxation (elastic) may reach the
     // complementarity target before the schedule ends...
     if (!last_step && met) return true;
@@ -301,7 +319,8 @@ TaskSolution SolveTask(const TaskSpec& task,
   solution.converged =
       !solution.stages.empty() &&
       std::all_of(solution.stages.begin(), solution.stages.end(),
-                  [](const SolveStage& st) { return st.result.converged; });
+                  [](const SolveStage& st) { return st.result.converged; }) &&
+      !solution.stages.back().target_missed;
   solution.wall_time = SecondsSince(start);
   return solution;
 }

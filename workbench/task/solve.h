@@ -30,6 +30,12 @@ struct SolveStage {
   // its target, the row farthest out with the slack taken away (where the
   // slack is held up); row -1 otherwise.
   Transcription::RowViolation worst_row;
+  // A strategy with an elastic slack ended its homotopy here, its
+  // schedule extended as far as it may (four further weights), with the
+  // slack above its target: converged
+  // as an NLP, but the task's complementarity (or contact schedule) is not
+  // met, so the solve counts as failed.
+  bool target_missed = false;
 };
 
 struct TaskSolution {
