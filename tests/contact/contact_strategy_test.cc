@@ -18,6 +18,7 @@
 #include "workbench/model/dynamics_model.h"
 #include "workbench/model/model_file.h"
 #include "workbench/task/solve.h"
+#include "workbench/transcription/multiplier_tracks.h"
 #include "workbench/transcription/transcription.h"
 
 namespace workbench {
@@ -92,6 +93,18 @@ TEST_P(ContactStrategyTest, DerivativesMatchFiniteDifferences) {
   EXPECT_LE(errors.jacobian, 1e-6);
   EXPECT_LE(errors.gradient, 1e-6);
   EXPECT_LE(errors.hessian, 1e-6);
+  // The multipliers survive multipliers.csv (each row key keeps one width,
+  // boundary copies and touchdowns included) and import onto this NLP.
+  const Transcription::Multipliers duals{
+      testing::RandomVector(nlp.num_variables(), 1.0, &rng),
+      testing::RandomVector(nlp.num_variables(), 1.0, &rng), y};
+  const std::string csv =
+      MultiplierTracksCsv(transcription.ExportMultipliers(duals));
+  MultiplierTracks read;
+  ASSERT_NO_THROW(read = ParseMultiplierTracksCsv(csv, "multipliers.csv"));
+  EXPECT_EQ(MultiplierTracksCsv(read), csv);
+  EXPECT_EQ(transcription.ImportMultipliers(read).constraints.size(),
+            nlp.num_constraints());
 }
 
 TEST_P(ContactStrategyTest, SlidingBlockStopsAtMuG) {

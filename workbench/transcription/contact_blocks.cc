@@ -95,9 +95,16 @@ void Transcription::AddContacts() {
       normal_block.mode = mode;
       const PairRows normal = strategy_->AddPairBlock(opt, strategy_variables_,
                                                       normal_block, &nlp_);
+      // Scheduled rows: the block's size joins the key, since one mode's
+      // blocks differ in size between a boundary's copies (a track holds
+      // one width).
+      auto rows_key = [&](int count) {
+        return mode.has_value() ? mode_key + "." + std::to_string(count)
+                                : std::string();
+      };
       TagRows(normal.first_row, normal.count,
-              "normal." + std::to_string(c) + mode_key, pt.fraction,
-              PointScale(pt));
+              "normal." + std::to_string(c) + rows_key(normal.count),
+              pt.fraction, PointScale(pt));
       contact_blocks_.push_back({normal_vars, c, true});
       // Friction pairs at (q, v).
       std::vector<int> friction_vars = chain_vars(pt.x);
@@ -126,8 +133,8 @@ void Transcription::AddContacts() {
                 "touchdown." + std::to_string(c), pt.fraction, PointScale(pt));
       }
       TagRows(friction.first_row, friction.count,
-              "friction." + std::to_string(c) + mode_key, pt.fraction,
-              PointScale(pt));
+              "friction." + std::to_string(c) + rows_key(friction.count),
+              pt.fraction, PointScale(pt));
       contact_blocks_.push_back({friction_vars, c, false});
     }
   }
