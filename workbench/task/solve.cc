@@ -122,7 +122,10 @@ namespace {
 
 // Ipopt's initial barrier parameter for a primal-dual warm start (its
 // default 0.1 would pull the point back to the central path of a loose
-// barrier).
+// barrier). Ipopt reads it in the monotone barrier strategy only: with
+// mu_strategy adaptive (the shipped tasks) the first barrier parameter is
+// the oracle's, and the relaxed gait at 16, 20 and 24 knots takes the same
+// iterations with mu_init 1e-6 as with 1e-4 (858, 684, 752).
 constexpr const char* kWarmMuInit = "1e-4";
 
 // Complementarity excess (m x body weights, N-scaled NLP units) above which
