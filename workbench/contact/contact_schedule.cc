@@ -197,6 +197,25 @@ struct Reversal {
   bool forward_first = true;
 };
 
+// The samples of samples[point] inside phase [begin, end] (fractions t /
+// T) whose slip is above the threshold in magnitude, in time order.
+std::vector<int> SignificantSlipSamples(const ContactSamples& samples,
+                                        int point, double begin, double end,
+                                        double slip_threshold) {
+  const double t0 = samples.times.front();
+  const double span = samples.times.back() - t0;
+  std::vector<int> significant;
+  for (size_t i = 0; i < samples.times.size(); ++i) {
+    const double f = (samples.times[i] - t0) / span;
+    if (f >= begin - kScheduleBoundaryTolerance &&
+        f <= end + kScheduleBoundaryTolerance &&
+        std::abs(samples.slips[point][i]) > slip_threshold) {
+      significant.push_back(static_cast<int>(i));
+    }
+  }
+  return significant;
+}
+
 // The first slip reversal of samples[point] inside phase [begin, end]
 // (fractions): the zero of the piecewise-linear slip between the first
 // pair of consecutive samples of opposite sign after the first sample of
@@ -204,29 +223,20 @@ struct Reversal {
 std::optional<Reversal> FirstReversal(const ContactSamples& samples, int point,
                                       double begin, double end,
                                       double slip_threshold) {
-  const double t0 = samples.times.front();
-  const double span = samples.times.back() - t0;
+  const std::vector<int> significant =
+      SignificantSlipSamples(samples, point, begin, end, slip_threshold);
   const std::vector<double>& slip = samples.slips[point];
-  int first = -1;  // the first significant sample
-  for (size_t i = 0; i < samples.times.size(); ++i) {
-    const double f = (samples.times[i] - t0) / span;
-    if (f < begin - kScheduleBoundaryTolerance ||
-        f > end + kScheduleBoundaryTolerance ||
-        !(std::abs(slip[i]) > slip_threshold)) {
-      continue;
-    }
-    if (first < 0) {
-      first = static_cast<int>(i);
-      continue;
-    }
-    if ((slip[i] > 0.0) == (slip[first] > 0.0)) continue;
+  for (int i : significant) {
+    const int first = significant.front();
     const bool forward = slip[first] > 0.0;
-    for (size_t j = first; j < i; ++j) {
+    if ((slip[i] > 0.0) == forward) continue;
+    for (int j = first; j < i; ++j) {
       if ((slip[j + 1] > 0.0) != forward || slip[j + 1] == 0.0) {
         const double s = slip[j] / (slip[j] - slip[j + 1]);
         const double t =
             samples.times[j] + s * (samples.times[j + 1] - samples.times[j]);
-        return Reversal{(t - t0) / span, forward};
+        const double t0 = samples.times.front();
+        return Reversal{(t - t0) / (samples.times.back() - t0), forward};
       }
     }
   }
@@ -237,18 +247,9 @@ std::optional<Reversal> FirstReversal(const ContactSamples& samples, int point,
 // (fractions) above the threshold in magnitude, or 0.
 double FirstSignificantSlip(const ContactSamples& samples, int point,
                             double begin, double end, double slip_threshold) {
-  const double t0 = samples.times.front();
-  const double span = samples.times.back() - t0;
-  for (size_t i = 0; i < samples.times.size(); ++i) {
-    const double f = (samples.times[i] - t0) / span;
-    const double slip = samples.slips[point][i];
-    if (f >= begin - kScheduleBoundaryTolerance &&
-        f <= end + kScheduleBoundaryTolerance &&
-        std::abs(slip) > slip_threshold) {
-      return slip;
-    }
-  }
-  return 0.0;
+  const std::vector<int> significant =
+      SignificantSlipSamples(samples, point, begin, end, slip_threshold);
+  return significant.empty() ? 0.0 : samples.slips[point][significant.front()];
 }
 
 // The knot of `mesh` within kReversalSnap of its segment's length of
