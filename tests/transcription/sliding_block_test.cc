@@ -251,12 +251,66 @@ TEST(SlidingBlockResultTest, ElasticSlackAboveItsTargetIsAFailure) {
   EXPECT_FALSE(solution.converged);
   EXPECT_GT(solution.stages.back().complementarity.slack,
             1.01 * task.transcription.contact.complementarity_tolerance);
-  EXPECT_GE(solution.stages.back().worst_row.row, 0);
+  ASSERT_FALSE(solution.stages.back().slack_rows.empty());
+  EXPECT_EQ(solution.stages.back().worst_row.row, -1);  // converged
   // The shipped schedule reaches the target on the same block.
   task.homotopy = {1e6, 1e8, 1e10};
   const TaskSolution reached = SolveTask(task);
   EXPECT_TRUE(reached.converged);
   EXPECT_FALSE(reached.stages.back().target_missed);
+}
+
+// Transcription::SlackHoldingRows at the converged point of the block whose
+// slack stays above its bound: stationarity in s (the KKT condition Ipopt
+// met) says the rows' pulls -y_j dc_j/ds sum to d objective / ds = rho.
+// Reference: dc/ds and d objective / ds by central differences in s, an
+// independent code path from the Jacobian the shares are computed with.
+TEST(SlidingBlockResultTest, SlackHoldingRowsCarryTheSlacksWeight) {
+  TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16,
+                                            DynamicsForm::kImplicit, "elastic");
+  task.homotopy = {1e-8};
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.stages.back().result.converged);
+  const Transcription& transcription = *solution.transcription;
+  const SparseNlp& nlp = transcription.nlp();
+  const Eigen::VectorXd& z = solution.z;
+  const Eigen::VectorXd& y = solution.stages.back().result.multipliers;
+  const int slack = transcription.strategy_variables().slack;
+  ASSERT_GE(slack, 0);
+  const double h = 1e-6;
+  Eigen::VectorXd up = z, down = z;
+  up[slack] += h;
+  down[slack] -= h;
+  Eigen::VectorXd c_up(nlp.num_constraints()), c_down(nlp.num_constraints());
+  nlp.Constraints(up.data(), c_up.data());
+  nlp.Constraints(down.data(), c_down.data());
+  const Eigen::VectorXd pulls = -y.cwiseProduct(c_up - c_down) / (2.0 * h);
+  const double weight =
+      (nlp.Objective(up.data()) - nlp.Objective(down.data())) / (2.0 * h);
+  EXPECT_NEAR(pulls.sum(), weight, 1e-6 * weight);
+  int strongest = 0;
+  pulls.maxCoeff(&strongest);
+  const std::vector<Transcription::RowViolation> rows =
+      transcription.SlackHoldingRows(z, y, nlp.num_constraints());
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front().row, strongest);
+  EXPECT_NEAR(rows.front().amount, pulls[strongest] / pulls.sum(), 1e-6);
+  double shares = 0.0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    shares += rows[i].amount;
+    if (i > 0) {
+      EXPECT_LE(rows[i].amount, rows[i - 1].amount);
+    }
+  }
+  EXPECT_LE(shares, 1.0 + 1e-12);
+  EXPECT_GT(shares, 0.99);  // every elastic row pulls the same way
+  EXPECT_EQ(rows.front().key.rfind("normal.", 0) == 0 ||
+                rows.front().key.rfind("friction.", 0) == 0,
+            true)
+      << rows.front().key;
+  EXPECT_EQ(transcription.SlackHoldingRows(z, y, 2).size(), 2u);
+  EXPECT_THROW(transcription.SlackHoldingRows(z, Eigen::VectorXd(3), 1),
+               std::invalid_argument);
 }
 
 // Transcription::SettleAccelerations: a knot whose gap point is lifted 5 cm

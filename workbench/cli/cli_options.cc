@@ -269,6 +269,17 @@ void PrintStage(const SolveStage& st) {
         "%.4f s\n",
         worst.amount, worst.key.c_str(), worst.offset, worst.time);
   }
+  if (!st.slack_rows.empty()) {
+    std::string rows;
+    for (const Transcription::RowViolation& row : st.slack_rows) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "%s%s row %d at %.4f s (%.0f %%)",
+                    rows.empty() ? "" : ", ", row.key.c_str(), row.offset,
+                    row.time, 100.0 * row.amount);
+      rows += text;
+    }
+    std::printf("             slack held up by: %s\n", rows.c_str());
+  }
   std::fflush(stdout);
 }
 

@@ -134,13 +134,18 @@ constexpr const char* kWarmMuInit = "1e-4";
 // converged solve stay as they are.
 constexpr double kContactRepairTolerance = 1e-2;
 
+// Rows a stage whose elastic slack missed its target reports as holding it
+// up (SolveStage::slack_rows).
+constexpr int kReportedSlackRows = 3;
+
 // Values a strategy may add after the schedule when its last step misses
 // the complementarity target (ContactStrategy::ExtraHomotopyValue).
 constexpr int kMaxScheduleExtensions = 4;
 
 // The record of one Ipopt solve on `transcription` (its homotopy value
-// left 0): sizes, complementarity and, for a solve that failed or whose
-// slack missed its target (`met` false), the row farthest out.
+// left 0): sizes, complementarity and, for a solve that failed, the row
+// farthest out; for one whose slack missed its target (`met` false), the
+// rows holding the slack up.
 SolveStage MakeStage(const Transcription& transcription,
                      const TranscriptionOptions& options,
                      const IpoptResult& result, bool met) {
@@ -155,12 +160,11 @@ SolveStage MakeStage(const Transcription& transcription,
   const int slack = transcription.strategy_variables().slack;
   if (!result.converged) {
     stage.worst_row = transcription.LargestRowViolation(result.x);
-  } else if (slack >= 0 && !met) {
-    // Where the elastic slack is held up: the row that would be farthest
-    // out without it.
-    Eigen::VectorXd without = result.x;
-    without[slack] = 0.0;
-    stage.worst_row = transcription.LargestRowViolation(without);
+  } else if (slack >= 0 && !met &&
+             result.multipliers.size() ==
+                 transcription.nlp().num_constraints()) {
+    stage.slack_rows = transcription.SlackHoldingRows(
+        result.x, result.multipliers, kReportedSlackRows);
   }
   return stage;
 }

@@ -26,10 +26,13 @@ struct SolveStage {
   int variables = 0;
   int constraints = 0;
   // The row farthest outside its bounds at the returned point, for a stage
-  // that did not converge; for a converged one whose elastic slack missed
-  // its target, the row farthest out with the slack taken away (where the
-  // slack is held up); row -1 otherwise.
+  // that did not converge; row -1 otherwise.
   Transcription::RowViolation worst_row;
+  // For a converged stage whose elastic slack is above its target: the rows
+  // carrying the largest shares of the slack's weight
+  // (Transcription::SlackHoldingRows, at most three), where the contact
+  // schedule or complementarity contradicts the motion; empty otherwise.
+  std::vector<Transcription::RowViolation> slack_rows;
   // A strategy with an elastic slack ended its homotopy here, its
   // schedule extended as far as it may (four further weights), with the
   // slack above its target: converged

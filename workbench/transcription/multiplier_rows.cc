@@ -1,6 +1,8 @@
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "workbench/transcription/block_terms.h"
 #include "workbench/transcription/transcription.h"
@@ -40,25 +42,91 @@ double Transcription::ContactRowViolation(const Eigen::VectorXd& z) const {
 
 Transcription::RowViolation Transcription::LargestRowViolation(
     const Eigen::VectorXd& z) const {
-  const Eigen::VectorXd excess = RowExcess(z, "LargestRowViolation");
-  RowViolation worst;
-  for (int j = 0; j < excess.size(); ++j) {
-    if (excess[j] > worst.amount) {
-      worst.amount = excess[j];
-      worst.row = j;
-    }
+  std::vector<RowViolation> worst = LargestRowViolations(z, 1);
+  return worst.empty() ? RowViolation{} : worst.front();
+}
+
+Transcription::RowViolation Transcription::DescribeRow(const Eigen::VectorXd& z,
+                                                       int row) const {
+  if (row < 0 || row >= nlp_.num_constraints()) {
+    throw std::invalid_argument("Transcription::DescribeRow: no row " +
+                                std::to_string(row));
   }
-  if (worst.row < 0) return worst;
-  worst.key = "untagged";
+  RowViolation where;
+  where.row = row;
+  where.key = "untagged";
   for (const RowTag& tag : row_tags_) {
-    if (worst.row >= tag.first_row && worst.row < tag.first_row + tag.count) {
-      worst.key = tag.key;
-      worst.offset = worst.row - tag.first_row;
-      worst.time = TimeAt(z, tag.fraction);
+    if (row >= tag.first_row && row < tag.first_row + tag.count) {
+      where.key = tag.key;
+      where.offset = row - tag.first_row;
+      where.time = TimeAt(z, tag.fraction);
       break;
     }
   }
+  return where;
+}
+
+std::vector<Transcription::RowViolation> Transcription::LargestRowViolations(
+    const Eigen::VectorXd& z, int count) const {
+  const Eigen::VectorXd excess = RowExcess(z, "LargestRowViolations");
+  std::vector<int> rows;
+  for (int j = 0; j < excess.size(); ++j) {
+    if (excess[j] > 0.0) rows.push_back(j);
+  }
+  // Largest first; equal amounts by row index, so the order is reproducible.
+  auto larger = [&](int a, int b) {
+    return excess[a] > excess[b] || (excess[a] == excess[b] && a < b);
+  };
+  const size_t kept =
+      std::min(rows.size(), static_cast<size_t>(std::max(count, 0)));
+  std::partial_sort(rows.begin(), rows.begin() + kept, rows.end(), larger);
+  std::vector<RowViolation> worst;
+  for (size_t i = 0; i < kept; ++i) {
+    RowViolation v = DescribeRow(z, rows[i]);
+    v.amount = excess[rows[i]];
+    worst.push_back(std::move(v));
+  }
   return worst;
+}
+
+std::vector<Transcription::RowViolation> Transcription::SlackHoldingRows(
+    const Eigen::VectorXd& z, const Eigen::VectorXd& y, int count) const {
+  RowExcess(z, "SlackHoldingRows");  // checks z's size
+  if (y.size() != nlp_.num_constraints()) {
+    throw std::invalid_argument(
+        "Transcription::SlackHoldingRows: multipliers of another NLP");
+  }
+  const int slack = strategy_variables().slack;
+  if (slack < 0) return {};
+  std::vector<double> values(nlp_.jacobian_rows().size());
+  nlp_.JacobianValues(z.data(), values.data());
+  std::map<int, double> pull_of_row;  // -y_j dc_j/ds
+  for (size_t e = 0; e < values.size(); ++e) {
+    if (nlp_.jacobian_cols()[e] != slack) continue;
+    const int row = nlp_.jacobian_rows()[e];
+    pull_of_row[row] -= y[row] * values[e];
+  }
+  std::vector<std::pair<double, int>> pulls;
+  double total = 0.0;
+  for (const auto& [row, pull] : pull_of_row) {
+    total += pull;
+    if (pull > 0.0) pulls.push_back({pull, row});
+  }
+  if (!(total > 0.0)) return {};
+  auto larger = [](const std::pair<double, int>& a,
+                   const std::pair<double, int>& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  };
+  const size_t kept =
+      std::min(pulls.size(), static_cast<size_t>(std::max(count, 0)));
+  std::partial_sort(pulls.begin(), pulls.begin() + kept, pulls.end(), larger);
+  std::vector<RowViolation> rows;
+  for (size_t i = 0; i < kept; ++i) {
+    RowViolation row = DescribeRow(z, pulls[i].second);
+    row.amount = pulls[i].first / total;
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 double Transcription::PointScale(const PointLayout& point) const {

@@ -163,6 +163,27 @@ class Transcription {
     double time = 0.0;  // s
   };
   RowViolation LargestRowViolation(const Eigen::VectorXd& z) const;
+  // The `count` rows farthest outside their bounds (fewer when fewer are
+  // violated), largest first, ties by row index.
+  std::vector<RowViolation> LargestRowViolations(const Eigen::VectorXd& z,
+                                                 int count) const;
+  // Row `row`'s tag, offset and time at `z` (amount 0); throws
+  // std::invalid_argument for a row outside the NLP.
+  RowViolation DescribeRow(const Eigen::VectorXd& z, int row) const;
+
+  // The rows that hold the strategy's slack s up at a KKT point (z, the
+  // constraint multipliers y): stationarity in s reads rho = -sum_j y_j
+  // dc_j/ds while s is above its bound, so row j carries the share
+  // -y_j dc_j/ds / (-sum_j y_j dc_j/ds) of the slack's weight (amount, a
+  // fraction; rows pushing s down have negative shares and are left out). The
+  // `count` largest shares, largest first, ties by row; none without a slack.
+  // Where the slack stops above its target these name the mode rows that
+  // contradict the motion, unlike the rows at the slack's bound (every
+  // relaxed row the objective profits from sits there too). Throws
+  // std::invalid_argument for vectors of another NLP.
+  std::vector<RowViolation> SlackHoldingRows(const Eigen::VectorXd& z,
+                                             const Eigen::VectorXd& y,
+                                             int count) const;
 
   // Ipopt's multipliers of this NLP: bound multipliers of the variables
   // (size n each) and constraint multipliers (size m).
