@@ -169,6 +169,22 @@ double MaxOverUnit(const Eigen::VectorXd& values,
   return max;
 }
 
+// Pass 1 of a polish: the given schedule, else pass 0's modes, imposed on
+// pass 0's solution; `refinement` says which.
+Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
+                  const RefineOptions& options,
+                  const std::function<void(const SolveStage&)>& on_stage,
+                  std::string* refinement) {
+  const bool given = options.schedule.has_value();
+  Polish polished =
+      given ? PolishWithSchedule(task, solved, *options.schedule, on_stage)
+            : PolishTrajectory(task, solved, options.modes, on_stage);
+  *refinement = std::string(given ? "the given contact schedule: "
+                                  : "contact schedule of pass 0: ") +
+                ScheduleSummary(polished.schedule);
+  return polished;
+}
+
 }  // namespace
 
 RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
@@ -298,12 +314,10 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     result.best_pass = pass;
     result.best = std::move(solution);
     if (pass == 0 && polish && options.max_passes > 1) {
-      Polish polished = PolishTrajectory(active, *result.best.trajectory,
-                                         options.modes, callbacks.on_stage);
+      Polish polished = PolishPass(active, *result.best.trajectory, options,
+                                   callbacks.on_stage, &refinement);
       active = std::move(polished.task);
       strategy_name = "polish";
-      refinement =
-          "contact schedule of pass 0: " + ScheduleSummary(polished.schedule);
       solution = std::move(polished.solution);
       continue;
     }

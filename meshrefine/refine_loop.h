@@ -66,6 +66,10 @@ struct RefineOptions {
   bool polish = false;
   // The polish's mode classification (task/polish.h: by force alone).
   ModeScheduleOptions modes = PolishModeOptions();
+  // A schedule the polish imposes instead of reading one
+  // (PolishWithSchedule: a user's schedule.csv), boundaries as fractions of
+  // the horizon; none reads pass 0's modes.
+  std::optional<ContactSchedule> schedule;
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max

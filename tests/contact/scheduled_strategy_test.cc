@@ -15,6 +15,7 @@
 #include "workbench/common/input_error.h"
 #include "workbench/contact/contact_schedule.h"
 #include "workbench/contact/contact_strategy.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/task/solve.h"
 #include "workbench/transcription/transcription.h"
 
@@ -90,6 +91,62 @@ TEST(ContactScheduleTest, ProblemsNameWhatWasExpected) {
   schedule.modes.pop_back();
   EXPECT_NE(ScheduleProblem(schedule, mesh)->find("one row of modes"),
             std::string::npos);
+}
+
+// ScheduleFromCsv reads what ScheduleCsv writes: the same phases, modes and
+// contacts, boundaries as fractions of the horizon it returns.
+TEST(ContactScheduleTest, ScheduleCsvRoundTrips) {
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.25, 0.6, 1.0};
+  schedule.contacts = {"heel", "toe"};
+  schedule.modes = {{ScheduledMode::kFlight, ScheduledMode::kSlidingForward},
+                    {ScheduledMode::kSticking, ScheduledMode::kSticking},
+                    {ScheduledMode::kSlidingBackward, ScheduledMode::kFlight}};
+  const double duration = 1.6;  // s
+  double horizon = 0.0;
+  const ContactSchedule read = ScheduleFromCsv(
+      CsvTable::Parse(ScheduleCsv(schedule, duration), "schedule.csv"),
+      &horizon);
+  EXPECT_DOUBLE_EQ(horizon, duration);
+  EXPECT_EQ(read.contacts, schedule.contacts);
+  EXPECT_EQ(read.modes, schedule.modes);
+  ASSERT_EQ(read.boundaries.size(), schedule.boundaries.size());
+  for (size_t b = 0; b < read.boundaries.size(); ++b) {
+    EXPECT_NEAR(read.boundaries[b], schedule.boundaries[b], 1e-12);
+  }
+  EXPECT_EQ(read.boundaries.front(), 0.0);
+  EXPECT_EQ(read.boundaries.back(), 1.0);
+}
+
+// Each bad schedule.csv names the file, the line and the column.
+TEST(ContactScheduleTest, ScheduleCsvErrorsNameLineAndColumn) {
+  const std::string header = "phase,t_start [s],t_end [s],mode.toe\n";
+  struct Case {
+    std::string body, expected;
+  };
+  const std::vector<Case> cases = {
+      {"0,0,0.5,sticking\n1,0.5,1,sliding\n", "edited.csv:3: key 'mode.toe'"},
+      {"0,0,0.5,sticking\n1,0.6,1,flight\n", "edited.csv:3: key 't_start'"},
+      {"0,0.1,0.5,sticking\n", "edited.csv:2: key 't_start'"},
+      {"0,0,0.5,sticking\n2,0.5,1,flight\n", "edited.csv:3: key 'phase'"},
+      {"0,0,0.5,sticking\n1,0.5,0.5,flight\n", "edited.csv:3: key 't_end'"},
+      {"", "edited.csv: key 'phase'"},
+  };
+  for (const Case& c : cases) {
+    double horizon = 0.0;
+    try {
+      ScheduleFromCsv(CsvTable::Parse(header + c.body, "edited.csv"), &horizon);
+      ADD_FAILURE() << "accepted: " << c.body;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
+    }
+  }
+  double horizon = 0.0;
+  EXPECT_THROW(ScheduleFromCsv(CsvTable::Parse("phase,t_start,t_end\n0,0,1\n",
+                                               "no_modes.csv"),
+                               &horizon),
+               InputError);
 }
 
 TEST(ContactScheduleTest, ReversingSlidesSplitWhereTheSlipCrossesZero) {

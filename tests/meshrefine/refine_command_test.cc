@@ -236,6 +236,45 @@ TEST_F(RefineCommandTest, FromErrors) {
                    "not both", out);
 }
 
+// --schedule: a schedule.csv checked before anything is solved, against
+// the flags, the model's contact points and the task's horizon (the
+// perturbation task: walker, 2 s).
+TEST_F(RefineCommandTest, ScheduleErrors) {
+  const fs::path out = dir_ / "out";
+  auto write = [&](const std::string& name, const std::string& rows) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << "phase,t_start [s],t_end [s],mode.toe_r\n" << rows;
+    return path.string();
+  };
+  const std::string good =
+      write("good.csv", "0,0,0.5,sticking\n1,0.5,2,flight\n");
+  ExpectInputError(
+      {"refine", "perturbation", "--schedule", good, "--out", out.string()},
+      "expected --polish with it", out);
+  const std::string bad_mode =
+      write("bad_mode.csv", "0,0,0.5,sticking\n1,0.5,2,hovering\n");
+  ExpectInputError({"refine", "perturbation", "--polish", "--schedule",
+                    bad_mode, "--out", out.string()},
+                   bad_mode + ":3: key 'mode.toe_r'", out);
+  const std::string short_horizon =
+      write("short.csv", "0,0,0.5,sticking\n1,0.5,1.5,flight\n");
+  ExpectInputError({"refine", "perturbation", "--polish", "--schedule",
+                    short_horizon, "--out", out.string()},
+                   "key 't_end': expected the last phase to end at the task's "
+                   "horizon 2 s",
+                   out);
+  const fs::path nose = dir_ / "nose.csv";
+  std::ofstream(nose)
+      << "phase,t_start [s],t_end [s],mode.nose\n0,0,2,flight\n";
+  ExpectInputError({"refine", "perturbation", "--polish", "--schedule",
+                    nose.string(), "--out", out.string()},
+                   "key 'mode.nose': expected a contact point of model walker",
+                   out);
+  ExpectInputError({"refine", "perturbation", "--polish", "--schedule",
+                    (dir_ / "absent.csv").string(), "--out", out.string()},
+                   "absent.csv", out);
+}
+
 TEST_F(RefineCommandTest, BadInputWritesNothing) {
   const fs::path out = dir_ / "out";
   const std::vector<std::vector<std::string>> cases = {

@@ -89,6 +89,35 @@ TEST(PolishTest, PolishedSwitchIsTheClosedFormStop) {
                std::invalid_argument);
 }
 
+// A schedule given by hand (PolishWithSchedule) instead of read off: its
+// switch at 0.30 s, inside segment 7 (0.28-0.32 s), becomes a knot, and
+// the free phase durations move it to the closed-form stop as they move a
+// read one; a switch within a twentieth of a segment of a knot snaps to it.
+TEST(PolishTest, GivenScheduleReachesTheClosedFormStop) {
+  const TaskSpec task = ContactImplicitBlock();
+  const TaskSolution solved = SolveTask(task);
+  ASSERT_TRUE(solved.converged);
+  ContactSchedule given;
+  given.contacts = {"bottom"};
+  given.modes = {{ScheduledMode::kSlidingForward}, {ScheduledMode::kSticking}};
+  given.boundaries = {0.0, 0.30 / 0.6, 1.0};
+  const Polish polish = PolishWithSchedule(task, *solved.trajectory, given);
+  ASSERT_TRUE(polish.solution.converged)
+      << polish.solution.stages.back().result.status;
+  EXPECT_TRUE(polish.modes.points.empty());
+  EXPECT_EQ(polish.solution.trajectory->knot_times().size(), 17u);
+  const Transcription& transcription = *polish.solution.transcription;
+  EXPECT_NEAR(polish.solution.z[transcription.phase_duration_variables()[0]],
+              kStop, 1e-5 * kStop);   // s, as PolishedSwitchIsTheClosedFormStop
+  given.boundaries[1] = 0.401 / 0.6;  // 1 ms after the knot at 0.40 s
+  const Polish snapped = PolishWithSchedule(task, *solved.trajectory, given);
+  EXPECT_DOUBLE_EQ(snapped.schedule.boundaries[1], 0.40 / 0.6);
+  EXPECT_EQ(snapped.solution.trajectory->knot_times().size(), 16u);
+  given.contacts = {"top"};
+  EXPECT_THROW(PolishWithSchedule(task, *solved.trajectory, given),
+               std::invalid_argument);
+}
+
 TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   TaskSpec task = ContactImplicitBlock();
   meshrefine::RefineOptions options;

@@ -19,7 +19,9 @@
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
 #include "workbench/integrators/collocation_error.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/meshrefine/refine_loop.h"
+#include "workbench/model/multibody_model.h"
 #include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
@@ -75,7 +77,7 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 
 // The flags of `refine`, bound to their option names.
 struct RefineFlags {
-  std::string strategy, scheme, knots, out, warm_start, from;
+  std::string strategy, scheme, knots, out, warm_start, from, schedule;
   double tol = 0.0, max_time = 0.0, reentry = 0.0, min_mode_duration = 0.0;
   int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
 };
@@ -105,7 +107,10 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
                 "with --polish: contact-mode runs shorter than this (s) are "
                 "absorbed by their neighbours (default 0: runs of one "
                 "segment or more stay)")(
-      "no-replay", "skip the CVODE replay drift of each pass")(
+      "schedule", po::value(&f->schedule),
+      "with --polish: impose this schedule.csv (a polish's, edited) instead "
+      "of pass 0's modes")("no-replay",
+                           "skip the CVODE replay drift of each pass")(
       "primal-warm-start",
       "start each refined pass from the last pass's primal point only "
       "(default: its multipliers too, carried to the new mesh; a --from "
@@ -123,6 +128,33 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "value first")("out", po::value(&f->out),
                      "result directory (default results/<task>_refined)");
   return options;
+}
+
+// A schedule.csv for --schedule: its contacts the model's, its last phase
+// ending at the task's horizon when that is fixed (a free horizon takes its
+// fractions).
+ContactSchedule ReadScheduleFile(const std::string& path,
+                                 const TaskSpec& task) {
+  double horizon = 0.0;
+  const ContactSchedule schedule =
+      ScheduleFromCsv(CsvTable::Read(path), &horizon);
+  const MultibodyModel* multibody = task.model->multibody();
+  for (const std::string& name : schedule.contacts) {
+    if (multibody == nullptr || multibody->FindContact(name) < 0) {
+      ThrowInputError(
+          path, 1, "mode." + name,
+          "expected a contact point of model " + task.model->name());
+    }
+  }
+  const double duration = task.transcription.duration;
+  if (!task.transcription.free_final_time &&
+      std::abs(horizon - duration) > 1e-6 * duration) {
+    ThrowInputError(path, 0, "t_end",
+                    "expected the last phase to end at the task's horizon " +
+                        FormatCsvNumber(duration) + " s, got " +
+                        FormatCsvNumber(horizon));
+  }
+  return schedule;
 }
 
 // --tol, --strategy, --max-passes, --max-knots, --max-degree and --reentry
@@ -187,6 +219,12 @@ int RunRefine(const std::string& program,
                           FormatCsvNumber(f.min_mode_duration));
     }
     refine.modes.min_run_duration = f.min_mode_duration;
+  }
+  if (vm.count("schedule")) {
+    if (!refine.polish) {
+      ThrowInputError(program, 0, "--schedule", "expected --polish with it");
+    }
+    refine.schedule = ReadScheduleFile(f.schedule, task);
   }
   std::string why;
   if (!refine.IsValid(&why)) {

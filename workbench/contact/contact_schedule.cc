@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "workbench/common/input_error.h"
 #include "workbench/common/name_table.h"
 #include "workbench/common/number_format.h"
 
@@ -345,6 +346,70 @@ std::string ScheduleCsv(const ContactSchedule& schedule, double duration) {
     csv += "\n";
   }
   return csv;
+}
+
+ContactSchedule ScheduleFromCsv(const CsvTable& table, double* horizon) {
+  const std::string& source = table.source();
+  if (table.rows() == 0) {
+    ThrowInputError(source, 0, "phase", "expected one row per phase");
+  }
+  const std::vector<double>& phase = table.FiniteNumbers("phase");
+  const std::vector<double>& start = table.FiniteNumbers("t_start");
+  const std::vector<double>& end = table.FiniteNumbers("t_end");
+  ContactSchedule schedule;
+  const std::vector<std::string> columns = table.NamesWithPrefix("mode.");
+  if (columns.empty()) {
+    ThrowInputError(source, 0, "mode.<point>",
+                    "expected a mode column per contact point");
+  }
+  for (const std::string& column : columns) {
+    schedule.contacts.push_back(column.substr(5));
+  }
+  const int phases = table.rows();
+  const double total = end.back();
+  const double tolerance = 1e-9 * std::max(std::abs(total), 1.0);
+  for (int p = 0; p < phases; ++p) {
+    const int line = table.line(p);
+    if (phase[p] != p) {
+      ThrowInputError(source, line, "phase",
+                      "expected phases numbered 0, 1, ... in order, got " +
+                          FormatSignificant(phase[p], 12));
+    }
+    const double expected_start = p == 0 ? 0.0 : end[p - 1];
+    if (std::abs(start[p] - expected_start) > tolerance) {
+      ThrowInputError(
+          source, line, "t_start",
+          "expected " + FormatSignificant(expected_start, 12) + " s (" +
+              (p == 0 ? "the horizon's start" : "the end of the phase before") +
+              "), got " + FormatSignificant(start[p], 12));
+    }
+    if (!(end[p] > expected_start + tolerance)) {
+      ThrowInputError(source, line, "t_end",
+                      "expected a time after t_start, got " +
+                          FormatSignificant(end[p], 12));
+    }
+  }
+  for (int p = 0; p <= phases; ++p) {
+    schedule.boundaries.push_back(p == 0        ? 0.0
+                                  : p == phases ? 1.0
+                                                : end[p - 1] / total);
+  }
+  schedule.modes.assign(phases, {});
+  for (const std::string& column : columns) {
+    const std::vector<std::string> keys = table.Text(column);
+    for (int p = 0; p < phases; ++p) {
+      const std::optional<ScheduledMode> mode = ScheduledModeFromKey(keys[p]);
+      if (!mode.has_value()) {
+        ThrowInputError(source, table.line(p), column,
+                        "expected flight, sticking, sliding_forward or "
+                        "sliding_backward, got '" +
+                            keys[p] + "'");
+      }
+      schedule.modes[p].push_back(*mode);
+    }
+  }
+  *horizon = total;
+  return schedule;
 }
 
 std::string ScheduleSummary(const ContactSchedule& schedule) {

@@ -171,6 +171,17 @@ ContactSchedule SplitSlipReversals(const ContactSchedule& schedule,
 // the fractions over `duration` [s]), then mode.<point> per contact.
 std::string ScheduleCsv(const ContactSchedule& schedule, double duration);
 
+// The schedule a schedule.csv table holds (the layout above; a user may
+// edit one written by a polish): boundaries as fractions of its horizon,
+// the last phase's t_end [s], returned in `horizon`; contacts in column
+// order. Throws InputError naming the table's source, line and column for
+// a missing column, a phase column that is not 0, 1, ..., a first phase
+// not starting at 0 s, a phase not starting where the one before ends
+// (within 1e-9 of the horizon) or not longer than 0 s, a mode key that is
+// none of flight, sticking, sliding_forward, sliding_backward, or a table
+// without a mode column or a row.
+ContactSchedule ScheduleFromCsv(const CsvTable& table, double* horizon);
+
 // "5 phases: 0-0.31 s heel_r sticking, ..." style one-line summary: phases
 // and switches per contact.
 std::string ScheduleSummary(const ContactSchedule& schedule);

@@ -9,6 +9,7 @@
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
 #include "workbench/io/trajectory_file.h"
+#include "workbench/model/multibody_model.h"
 
 namespace workbench {
 
@@ -86,6 +87,46 @@ Polish PolishTrajectory(
       ScheduleFromModes(polish.modes, samples), samples, mesh.fractions,
       read_options.thresholds.slip_speed, &reversal_knots);
   for (double fraction : reversal_knots) InsertKnot(fraction, &mesh);
+  polish.task = ScheduledTask(task, polish.schedule);
+  polish.solution = SolveTaskOnMesh(polish.task, mesh, MeshWarmStart(solved),
+                                    HomotopyPlan::kAllSteps, on_stage);
+  return polish;
+}
+
+Polish PolishWithSchedule(
+    const TaskSpec& task, const CollocationTrajectory& solved,
+    ContactSchedule schedule,
+    const std::function<void(const SolveStage&)>& on_stage) {
+  const MultibodyModel* multibody = task.model->multibody();
+  for (const std::string& name : schedule.contacts) {
+    if (multibody == nullptr || multibody->FindContact(name) < 0) {
+      throw std::invalid_argument("expected contact points of model " +
+                                  task.model->name() + ", got mode." + name);
+    }
+  }
+  TaskMesh mesh = MeshOfTrajectory(solved);
+  for (size_t b = 1; b + 1 < schedule.boundaries.size(); ++b) {
+    double& boundary = schedule.boundaries[b];
+    const std::vector<double>& f = mesh.fractions;
+    const auto next = std::lower_bound(f.begin(), f.end(), boundary);
+    const double after = *next, before = *(next - 1);
+    const double snap = kReversalSnap * (after - before);
+    if (after - boundary <= snap) {
+      boundary = after;
+    } else if (boundary - before <= snap) {
+      boundary = before;
+    } else {
+      InsertKnot(boundary, &mesh);
+    }
+    if (boundary <= schedule.boundaries[b - 1]) {
+      throw std::invalid_argument(
+          "expected phases longer than a twentieth of their segment, got "
+          "phase " +
+          std::to_string(b - 1) + " moved onto its start knot");
+    }
+  }
+  Polish polish;
+  polish.schedule = std::move(schedule);
   polish.task = ScheduledTask(task, polish.schedule);
   polish.solution = SolveTaskOnMesh(polish.task, mesh, MeshWarmStart(solved),
                                     HomotopyPlan::kAllSteps, on_stage);

@@ -73,6 +73,19 @@ Polish PolishTrajectory(
     const ModeScheduleOptions& options,
     const std::function<void(const SolveStage&)>& on_stage = nullptr);
 
+// PolishTrajectory with `schedule` imposed as given (a user's schedule.csv,
+// ScheduleFromCsv) instead of one read from `solved`. Its contacts must be
+// contact points of the task's model (every enabled one; the scheduled
+// task says which is missing). A boundary within kReversalSnap of a
+// segment's length of a knot of `solved`'s mesh moves to that knot; any
+// other becomes a knot. `modes` stays empty. Throws std::invalid_argument
+// for a contact the model lacks or a phase that snapping would empty;
+// never for solver failures.
+Polish PolishWithSchedule(
+    const TaskSpec& task, const CollocationTrajectory& solved,
+    ContactSchedule schedule,
+    const std::function<void(const SolveStage&)>& on_stage = nullptr);
+
 }  // namespace workbench
 
 #endif  // WORKBENCH_TASK_POLISH_H_
