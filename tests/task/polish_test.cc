@@ -113,6 +113,12 @@ TEST(PolishTest, GivenScheduleReachesTheClosedFormStop) {
   const Polish snapped = PolishWithSchedule(task, *solved.trajectory, given);
   EXPECT_DOUBLE_EQ(snapped.schedule.boundaries[1], 0.40 / 0.6);
   EXPECT_EQ(snapped.solution.trajectory->knot_times().size(), 16u);
+  // Two switches 0.5 and 1 ms after one knot would both move onto it.
+  ContactSchedule crowded = given;
+  crowded.modes.push_back({ScheduledMode::kSticking});
+  crowded.boundaries = {0.0, 0.4005 / 0.6, 0.401 / 0.6, 1.0};
+  EXPECT_THROW(PolishWithSchedule(task, *solved.trajectory, crowded),
+               std::invalid_argument);
   given.contacts = {"top"};
   EXPECT_THROW(PolishWithSchedule(task, *solved.trajectory, given),
                std::invalid_argument);

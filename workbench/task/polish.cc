@@ -107,6 +107,10 @@ Polish PolishWithSchedule(
   TaskMesh mesh = MeshOfTrajectory(solved);
   for (size_t b = 1; b + 1 < schedule.boundaries.size(); ++b) {
     double& boundary = schedule.boundaries[b];
+    if (!(boundary > schedule.boundaries[b - 1] && boundary < 1.0)) {
+      throw std::invalid_argument(
+          "expected phase boundaries increasing inside (0, 1)");
+    }
     const std::vector<double>& f = mesh.fractions;
     const auto next = std::lower_bound(f.begin(), f.end(), boundary);
     const double after = *next, before = *(next - 1);
@@ -118,11 +122,11 @@ Polish PolishWithSchedule(
     } else {
       InsertKnot(boundary, &mesh);
     }
-    if (boundary <= schedule.boundaries[b - 1]) {
+    if (boundary <= schedule.boundaries[b - 1] || boundary >= 1.0) {
       throw std::invalid_argument(
           "expected phases longer than a twentieth of their segment, got "
-          "phase " +
-          std::to_string(b - 1) + " moved onto its start knot");
+          "a phase next to boundary " +
+          std::to_string(b) + " emptied by moving it to a knot");
     }
   }
   Polish polish;

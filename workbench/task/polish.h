@@ -79,8 +79,8 @@ Polish PolishTrajectory(
 // task says which is missing). A boundary within kReversalSnap of a
 // segment's length of a knot of `solved`'s mesh moves to that knot; any
 // other becomes a knot. `modes` stays empty. Throws std::invalid_argument
-// for a contact the model lacks or a phase that snapping would empty;
-// never for solver failures.
+// for a contact the model lacks, interior boundaries not increasing inside
+// (0, 1), or a phase that snapping would empty; never for solver failures.
 Polish PolishWithSchedule(
     const TaskSpec& task, const CollocationTrajectory& solved,
     ContactSchedule schedule,
