@@ -334,5 +334,68 @@ TEST(ScheduledStrategyTest, BallDropLandsThroughAPlasticImpact) {
   }
 }
 
+// The block dropped from 0.2 m at 2 m/s forward touches down, slides and
+// sticks. Closed form (Coulomb's law for impulses, contact_schedule.h): it
+// lands at t1 = sqrt(2h/g) with vertical speed sqrt(2gh) = 1.981 m/s; the
+// plastic impact takes that with the normal impulse m sqrt(2gh), whose
+// friction impulse -mu m sqrt(2gh) leaves v+ = v0 - mu sqrt(2gh) = 1.0095
+// m/s (> 0, so it slides on); it decelerates at mu g and stops at t2 = t1 +
+// v+ / (mu g) = 0.4077 s. The schedule's switches at 0.25 and 0.45 s
+// (knots) move there with the free phase durations, and it rests at
+// x(t1) + v+^2 / (2 mu g).
+TEST(ScheduledStrategyTest, BlockTouchesDownSlidesAndSticks) {
+  TaskSpec task = testing::SlidingBlockTask(
+      "trapezoidal", 13, DynamicsForm::kImplicit, kScheduledStrategyName);
+  constexpr double kHeight = 0.2, kForward = 2.0;  // m, m/s
+  Eigen::VectorXd x0(6);
+  x0 << 0, kHeight, 0, kForward, 0, 0;
+  task.transcription.initial_lower = task.transcription.initial_upper = x0;
+  task.initial = {x0, x0, x0};
+  task.transcription.contact.gap_shift = false;
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.25 / 0.6, 0.45 / 0.6, 1.0};
+  schedule.contacts = {"bottom"};
+  schedule.modes = {{ScheduledMode::kFlight},
+                    {ScheduledMode::kSlidingForward},
+                    {ScheduledMode::kSticking}};
+  task.transcription.contact.schedule = schedule;
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
+  const Transcription& transcription = *solution.transcription;
+  const double fall_speed = std::sqrt(2.0 * kBlockGravity * kHeight);  // m/s
+  const double landing = std::sqrt(2.0 * kHeight / kBlockGravity);     // s
+  const double slide = kForward - kBlockFriction * fall_speed;         // m/s
+  const double stop = landing + slide / (kBlockFriction * kBlockGravity);
+  ASSERT_EQ(transcription.phase_duration_variables().size(), 3u);
+  const std::vector<int>& phases = transcription.phase_duration_variables();
+  EXPECT_NEAR(solution.z[phases[0]], landing, 1e-6);  // s
+  EXPECT_NEAR(solution.z[phases[0]] + solution.z[phases[1]], stop, 1e-6);
+  ASSERT_EQ(transcription.impacts().size(), 1u);
+  const int impulses = transcription.impacts()[0].impulses;
+  const double scale = transcription.force_scale();  // N per variable unit
+  EXPECT_NEAR(scale * solution.z[impulses], kBlockMass * fall_speed,
+              1e-6);  // N s
+  EXPECT_NEAR(scale * solution.z[impulses + 1],
+              -kBlockFriction * kBlockMass * fall_speed, 1e-6);  // N s
+  for (const TrajectoryPoint& p : solution.trajectory->points()) {
+    // Strictly after the landing knot, whose earlier copy holds v-.
+    if (p.time <= landing + 1e-9 || p.time > stop + 1e-9) continue;
+    const double after = p.time - landing;  // s
+    EXPECT_NEAR(p.x[3], slide - kBlockFriction * kBlockGravity * after, 1e-6)
+        << "t = " << p.time;  // m/s
+    EXPECT_NEAR(p.x[1], 0.0, 1e-7);
+  }
+  // At rest at x(t1) + v+^2 / (2 mu g) = 0.5077 m.
+  const double rest = kForward * landing +
+                      slide * slide / (2.0 * kBlockFriction * kBlockGravity);
+  EXPECT_NEAR(solution.trajectory->points().back().x[0], rest, 1e-6);  // m
+  // A smaller friction impulse inside the cone would slide it further; on
+  // the cone's edge it cannot reach 0.55 m.
+  task.transcription.final_lower = Eigen::VectorXd::Constant(6, -kInfinity);
+  task.transcription.final_upper = Eigen::VectorXd::Constant(6, kInfinity);
+  task.transcription.final_lower[0] = 0.55;  // m
+  EXPECT_FALSE(SolveTask(task).converged);
+}
+
 }  // namespace
 }  // namespace workbench

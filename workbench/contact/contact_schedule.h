@@ -33,7 +33,11 @@
 // follows from the earlier copy's v- by the impact map M (v+ - v-) = J^T
 // Lambda (contact_constraints.h: PlasticImpact), with the impulse Lambda
 // of each point touching down in the friction cone, Lambda_perp >= 0 and
-// |Lambda_par| <= mu Lambda_perp. Without (plastic_impacts = false) the
+// |Lambda_par| <= mu Lambda_perp; a point sliding after the impact slid
+// through it, so its impulse is on the cone's edge opposing the slip,
+// Lambda_par = -+mu Lambda_perp for sliding forward / backward (Coulomb's
+// law for impulses under slip that keeps its direction: W. J. Stronge,
+// "Impact Mechanics", Cambridge 2000, ch. 5). Without (plastic_impacts = false) the
 // velocity is continuous and the plan lands softly.
 
 #include <optional>

@@ -33,7 +33,8 @@ struct PhaseSum {
   }
 };
 
-// mu Lambda_perp -+ Lambda_par >= 0 (so Lambda_perp >= 0).
+// mu Lambda_perp -+ Lambda_par >= 0 (so Lambda_perp >= 0); the second row
+// (first) is 0 for a point sliding forward (backward) after the impact.
 struct ImpulseCone {
   double mu;
   template <typename T>
@@ -175,13 +176,18 @@ void Transcription::AddBoundaryKnotRows(int after) {
   const ContactSchedule& schedule = options_.contact.schedule;
   // At an impact knot, every point in contact after it takes an impulse.
   std::vector<int> touching;
+  std::vector<ScheduledMode> touching_modes;  // their modes after the impact
   if (IsImpactKnot(schedule, pa.fraction)) {
     const std::vector<int> columns = ScheduleColumns();
     for (size_t e = 0; e < enabled_.size(); ++e) {
-      if (columns[e] >= 0 && ModeAtFraction(schedule, columns[e], pa.fraction,
-                                            BoundarySide::kAfter)
-                                     .mode != ScheduledMode::kFlight) {
+      if (columns[e] < 0) continue;
+      const ScheduledMode mode =
+          ModeAtFraction(schedule, columns[e], pa.fraction,
+                         BoundarySide::kAfter)
+              .mode;
+      if (mode != ScheduledMode::kFlight) {
         touching.push_back(enabled_[e]);
+        touching_modes.push_back(mode);
       }
     }
   }
@@ -216,10 +222,15 @@ void Transcription::AddBoundaryKnotRows(int after) {
   TagRows(map_row, nq_, "impact", pa.fraction, 1.0);
 
   for (int c = 0; c < k; ++c) {
+    // A point that slides on after the impact slid through it: its impulse
+    // on the cone's edge opposing the slip (Coulomb's law for impulses).
+    Eigen::VectorXd upper = Eigen::VectorXd::Constant(2, kInfinity);
+    if (touching_modes[c] == ScheduledMode::kSlidingForward) upper[1] = 0.0;
+    if (touching_modes[c] == ScheduledMode::kSlidingBackward) upper[0] = 0.0;
     nlp_.AddConstraint(
         Wrap("impulse_cone", 2, 2, ImpulseCone{mb->friction()}, {}, true),
-        Range(impact.impulses + 2 * c, 2), Eigen::VectorXd::Zero(2),
-        Eigen::VectorXd::Constant(2, kInfinity), "impact");
+        Range(impact.impulses + 2 * c, 2), Eigen::VectorXd::Zero(2), upper,
+        "impact");
   }
   impacts_.push_back(impact);
 }
