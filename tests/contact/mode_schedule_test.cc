@@ -501,6 +501,17 @@ TEST(ReadContactSamplesTest, ReadsKnotsAndPointsAndRejectsBrokenTables) {
   ASSERT_EQ(s.names, (std::vector<std::string>{"foot"}));
   EXPECT_DOUBLE_EQ(s.gaps[0][2], 0.2);
   EXPECT_TRUE(std::isnan(s.normal_forces[0][1]));
+  // A phase boundary's two knot copies (end of segment 0, start of 1): the
+  // later one is the sample.
+  const ContactSamples copies =
+      ReadContactSamples(CsvTable::Parse(header + "0,knot,0,10,0,0\n"
+                                                  "0.1,knot,0,5,0.4,0\n"
+                                                  "0.1,knot,1,0,0.2,0\n"
+                                                  "0.2,knot,1,0,0.3,0\n",
+                                         "traj.csv"));
+  EXPECT_EQ(copies.times, (std::vector<double>{0.0, 0.1, 0.2}));
+  EXPECT_EQ(copies.knot_samples, (std::vector<int>{0, 1, 2}));
+  EXPECT_DOUBLE_EQ(copies.gaps[0][1], 0.2);
   EXPECT_NE(InputErrorOf(header + "0,knot,0,1,0,0\n0.1,kn0t,0,1,0,0\n")
                 .find("traj.csv:3: key 'point'"),
             std::string::npos);

@@ -12,10 +12,12 @@
 #include <vector>
 
 #include "tests/support/sliding_block.h"
+#include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/input_error.h"
 #include "workbench/contact/contact_schedule.h"
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
+#include "workbench/io/trajectory_file.h"
 #include "workbench/task/solve.h"
 #include "workbench/transcription/transcription.h"
 
@@ -295,20 +297,32 @@ TEST(ScheduledStrategyTest, FixedSwitchOffTheStopIsInfeasible) {
 // -sqrt(2 g h)) m/s, and the plastic sticking impact stops it: impulse
 // (Lambda_par, Lambda_perp) = (-m 1 m/s, m sqrt(2 g h)) = (-2, 6.264) N s,
 // inside the cone (mu = 0.5). Trapezoidal knots are exact on free fall.
-TEST(ScheduledStrategyTest, BallDropLandsThroughAPlasticImpact) {
+// The block released at `height` [m] with `forward` speed [m/s] on 13
+// knots over 0.6 s, `schedule` imposed (exact scheduled strategy).
+ContactSchedule FlightThenStickAtHalfTime() {
+  ContactSchedule schedule =
+      TwoPhases(ScheduledMode::kFlight, ScheduledMode::kSticking);
+  schedule.boundaries[1] = 0.5;  // a knot of the 13
+  return schedule;
+}
+
+TaskSpec DroppedBlockTask(double height, double forward,
+                          const ContactSchedule& schedule) {
   TaskSpec task = testing::SlidingBlockTask(
       "trapezoidal", 13, DynamicsForm::kImplicit, kScheduledStrategyName);
-  constexpr double kHeight = 0.5, kForward = 1.0;  // m, m/s
   Eigen::VectorXd x0(6);
-  x0 << 0, kHeight, 0, kForward, 0, 0;
+  x0 << 0, height, 0, forward, 0, 0;
   task.transcription.initial_lower = task.transcription.initial_upper = x0;
   task.initial = {x0, x0, x0};
   task.transcription.contact.gap_shift = false;
-  ContactSchedule schedule;
-  schedule.boundaries = {0.0, 0.5, 1.0};
-  schedule.contacts = {"bottom"};
-  schedule.modes = {{ScheduledMode::kFlight}, {ScheduledMode::kSticking}};
   task.transcription.contact.schedule = schedule;
+  return task;
+}
+
+TEST(ScheduledStrategyTest, BallDropLandsThroughAPlasticImpact) {
+  constexpr double kHeight = 0.5, kForward = 1.0;  // m, m/s
+  const TaskSpec task =
+      DroppedBlockTask(kHeight, kForward, FlightThenStickAtHalfTime());
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
   const Transcription& transcription = *solution.transcription;
@@ -344,21 +358,14 @@ TEST(ScheduledStrategyTest, BallDropLandsThroughAPlasticImpact) {
 // (knots) move there with the free phase durations, and it rests at
 // x(t1) + v+^2 / (2 mu g).
 TEST(ScheduledStrategyTest, BlockTouchesDownSlidesAndSticks) {
-  TaskSpec task = testing::SlidingBlockTask(
-      "trapezoidal", 13, DynamicsForm::kImplicit, kScheduledStrategyName);
   constexpr double kHeight = 0.2, kForward = 2.0;  // m, m/s
-  Eigen::VectorXd x0(6);
-  x0 << 0, kHeight, 0, kForward, 0, 0;
-  task.transcription.initial_lower = task.transcription.initial_upper = x0;
-  task.initial = {x0, x0, x0};
-  task.transcription.contact.gap_shift = false;
   ContactSchedule schedule;
   schedule.boundaries = {0.0, 0.25 / 0.6, 0.45 / 0.6, 1.0};
   schedule.contacts = {"bottom"};
   schedule.modes = {{ScheduledMode::kFlight},
                     {ScheduledMode::kSlidingForward},
                     {ScheduledMode::kSticking}};
-  task.transcription.contact.schedule = schedule;
+  TaskSpec task = DroppedBlockTask(kHeight, kForward, schedule);
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
   const Transcription& transcription = *solution.transcription;
@@ -395,6 +402,37 @@ TEST(ScheduledStrategyTest, BlockTouchesDownSlidesAndSticks) {
   task.transcription.final_upper = Eigen::VectorXd::Constant(6, kInfinity);
   task.transcription.final_lower[0] = 0.55;  // m
   EXPECT_FALSE(SolveTask(task).converged);
+}
+
+// trajectory.csv of a plan with an impact keeps both copies of the impact
+// knot (v- then v+ at one time) and reads back to the same points and
+// segments; the contact samples take the later copy, one sample per knot
+// time.
+TEST(ScheduledStrategyTest, ImpactKnotCopiesRoundTripThroughTrajectoryCsv) {
+  const TaskSpec task = DroppedBlockTask(0.5, 1.0, FlightThenStickAtHalfTime());
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const CollocationTrajectory& written = *solution.trajectory;
+  const std::string csv = TrajectoryPointsCsv(*task.model, written);
+  const CollocationTrajectory read = ParseTrajectoryPoints(
+      csv, "trajectory.csv", *task.model, FindScheme("trapezoidal"));
+  ASSERT_EQ(read.points().size(), written.points().size());
+  EXPECT_EQ(read.segment_points(), written.segment_points());
+  int impact_copies = 0;
+  for (size_t i = 0; i < read.points().size(); ++i) {
+    EXPECT_EQ(read.points()[i].x, written.points()[i].x) << i;
+    if (i > 0 && read.points()[i].time == read.points()[i - 1].time) {
+      ++impact_copies;
+      EXPECT_NEAR(read.points()[i - 1].x[4],
+                  -std::sqrt(2.0 * kBlockGravity * 0.5), 1e-6);  // v-, m/s
+      EXPECT_NEAR(read.points()[i].x[4], 0.0, 1e-7);             // v+
+    }
+  }
+  EXPECT_EQ(impact_copies, 1);
+  const ContactSamples samples =
+      ReadContactSamples(CsvTable::Parse(csv, "trajectory.csv"));
+  EXPECT_EQ(samples.times.size(), written.points().size() - 1);
+  EXPECT_EQ(samples.knot_samples.size(), written.knot_times().size());
 }
 
 }  // namespace

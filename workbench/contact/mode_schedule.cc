@@ -284,33 +284,51 @@ std::vector<ContactModeSpan> ContactModeSpans(
 ContactSamples ReadContactSamples(const CsvTable& trajectory) {
   const std::string& source = trajectory.source();
   ContactSamples samples;
-  samples.times = trajectory.FiniteNumbers("t");
+  const std::vector<double>& times = trajectory.FiniteNumbers("t");
   const std::vector<std::string> kinds = trajectory.Text("point");
-  for (int row = 0; row < trajectory.rows(); ++row) {
+  const int rows = trajectory.rows();
+  std::vector<int> kept;  // rows that are samples
+  for (int row = 0; row < rows; ++row) {
     const int line = trajectory.line(row);
     if (kinds[row] != "knot" && kinds[row] != "collocation") {
       ThrowInputError(
           source, line, "point",
           "expected 'knot' or 'collocation', got '" + kinds[row] + "'");
     }
-    if (row > 0 && !(samples.times[row] > samples.times[row - 1])) {
+    // The end copy of a phase boundary knot (an interior knot row followed
+    // by a knot row at the same time): the later copy, where the next phase
+    // starts, stands for the knot.
+    if (row > 0 && row + 2 < rows && kinds[row] == "knot" &&
+        kinds[row + 1] == "knot" && times[row + 1] == times[row]) {
+      continue;
+    }
+    if (!kept.empty() && !(times[row] > times[kept.back()])) {
       ThrowInputError(source, line, "t",
                       "expected times increasing along the rows");
     }
-    if (kinds[row] == "knot") samples.knot_samples.push_back(row);
+    if (kinds[row] == "knot") {
+      samples.knot_samples.push_back(static_cast<int>(kept.size()));
+    }
+    kept.push_back(row);
+    samples.times.push_back(times[row]);
   }
-  if (trajectory.rows() < 2 || kinds.front() != "knot" ||
-      kinds.back() != "knot") {
+  if (rows < 2 || kinds.front() != "knot" || kinds.back() != "knot") {
     ThrowInputError(source, 0, "point",
                     "expected at least two rows, the first and the last "
                     "of them knots");
   }
+  auto sampled = [&](const std::vector<double>& column) {
+    std::vector<double> values;
+    for (int row : kept) values.push_back(column[row]);
+    return values;
+  };
   for (const std::string& column : trajectory.NamesWithPrefix("gap.")) {
     const std::string name = column.substr(4);
     samples.names.push_back(name);
-    samples.gaps.push_back(trajectory.Numbers(column));
-    samples.normal_forces.push_back(trajectory.Numbers("lambda_n." + name));
-    samples.slips.push_back(trajectory.Numbers("slip." + name));
+    samples.gaps.push_back(sampled(trajectory.Numbers(column)));
+    samples.normal_forces.push_back(
+        sampled(trajectory.Numbers("lambda_n." + name)));
+    samples.slips.push_back(sampled(trajectory.Numbers("slip." + name)));
   }
   return samples;
 }

@@ -111,10 +111,12 @@ struct ContactSamples {
 
 // The samples of a trajectory.csv table (workbench/io/trajectory_file.h):
 // columns t, point (knot | collocation) and, per contact point c found by
-// its gap.c column, lambda_n.c and slip.c. Throws InputError naming the
-// table's source, line and column for a missing column, a time that is not
-// finite or decreases, a point that is neither knot nor collocation, a
-// first or last row that is not a knot, or fewer than two knots.
+// its gap.c column, lambda_n.c and slip.c. Of two knot rows at one time
+// (a phase boundary's end and start copies) the later is the sample.
+// Throws InputError naming the table's source, line and column for a
+// missing column, a time that is not finite or does not increase (but for
+// those copies), a point that is neither knot nor collocation, a first or
+// last row that is not a knot, or fewer than two knots.
 ContactSamples ReadContactSamples(const CsvTable& trajectory);
 
 struct ModeScheduleOptions {

@@ -169,7 +169,12 @@ std::vector<CsvPoint> ReadPoints(const CsvTable& table,
                         "expected segment " + std::to_string(previous.segment) +
                             " or " + std::to_string(previous.segment + 1));
       }
-      if (!(p.point.time > previous.point.time)) {
+      // Two knot rows may share a time across a segment change: a phase
+      // boundary's end and start copies.
+      const bool boundary_copies = p.point.is_knot && previous.point.is_knot &&
+                                   p.segment == previous.segment + 1 &&
+                                   p.point.time == previous.point.time;
+      if (!(p.point.time > previous.point.time) && !boundary_copies) {
         ThrowInputError(path, line, "t",
                         "expected times increasing along the rows");
       }
@@ -206,7 +211,12 @@ CollocationTrajectory BuildTrajectory(
     segment_points[rows[r].segment].push_back(static_cast<int>(r));
   }
   for (int s = 0; s + 1 < segments; ++s) {
-    // The shared knot: the next segment's first row.
+    // A segment's rows hold its first knot and its collocation points, and
+    // its own last knot where a phase boundary gives it one (a second knot
+    // row: the end copy, e.g. v- before an impact); otherwise its last knot
+    // is the next segment's first row.
+    const std::vector<int>& own = segment_points[s];
+    if (own.size() >= 2 && rows[own.back()].point.is_knot) continue;
     segment_points[s].push_back(segment_points[s + 1].front());
   }
   std::vector<TrajectoryPoint> points;
@@ -308,8 +318,12 @@ std::string TrajectoryPointsCsv(const DynamicsModel& model,
     const std::vector<int>& ids = trajectory.segment_points()[s];
     for (size_t i = 0; i < ids.size(); ++i) {
       // Shared knots appear once: as the start of their segment, and the
-      // final knot at the end of the last segment.
-      if (i + 1 == ids.size() && s + 1 < segments) continue;
+      // final knot at the end of the last segment. A segment ending on a
+      // point of its own (the end copy of a phase boundary knot) writes it.
+      if (i + 1 == ids.size() && s + 1 < segments &&
+          ids.back() == trajectory.segment_points()[s + 1].front()) {
+        continue;
+      }
       const TrajectoryPoint& p = trajectory.points()[ids[i]];
       std::vector<std::string> row;
       AppendRow(model, p.time, p.x, p.xdot, p.u, p.lambda, &p.gamma, &row);

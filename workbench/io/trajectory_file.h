@@ -5,7 +5,10 @@
 //
 // trajectory.csv: every point of the collocation trajectory once, in time
 // order (a knot shared by two segments appears as the start of the later
-// one, the final knot at the end of the last segment). Columns, found by
+// one, the final knot at the end of the last segment; a phase boundary knot
+// of a scheduled plan is two points, the earlier segment's end copy, e.g.
+// with v- before an impact, and the later one's start copy: two knot rows
+// at one time, each with its segment). Columns, found by
 // name (workbench/io/csv_table.h):
 //   t [s], point (knot | collocation), segment,
 //   the states (StateNames, StateUnits), then
