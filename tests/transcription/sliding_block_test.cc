@@ -311,6 +311,10 @@ TEST(SlidingBlockResultTest, SlackHoldingRowsCarryTheSlacksWeight) {
   EXPECT_EQ(transcription.SlackHoldingRows(z, y, 2).size(), 2u);
   EXPECT_THROW(transcription.SlackHoldingRows(z, Eigen::VectorXd(3), 1),
                std::invalid_argument);
+  EXPECT_EQ(transcription.DescribeRow(z, rows.front().row).key,
+            rows.front().key);
+  EXPECT_THROW(transcription.DescribeRow(z, nlp.num_constraints()),
+               std::invalid_argument);
 }
 
 // Transcription::SettleAccelerations: a knot whose gap point is lifted 5 cm

@@ -42,8 +42,15 @@ double Transcription::ContactRowViolation(const Eigen::VectorXd& z) const {
 
 Transcription::RowViolation Transcription::LargestRowViolation(
     const Eigen::VectorXd& z) const {
-  std::vector<RowViolation> worst = LargestRowViolations(z, 1);
-  return worst.empty() ? RowViolation{} : worst.front();
+  const Eigen::VectorXd excess = RowExcess(z, "LargestRowViolation");
+  int worst = -1;
+  for (int j = 0; j < excess.size(); ++j) {
+    if (excess[j] > (worst < 0 ? 0.0 : excess[worst])) worst = j;
+  }
+  if (worst < 0) return {};
+  RowViolation violation = DescribeRow(z, worst);
+  violation.amount = excess[worst];
+  return violation;
 }
 
 Transcription::RowViolation Transcription::DescribeRow(const Eigen::VectorXd& z,
@@ -64,29 +71,6 @@ Transcription::RowViolation Transcription::DescribeRow(const Eigen::VectorXd& z,
     }
   }
   return where;
-}
-
-std::vector<Transcription::RowViolation> Transcription::LargestRowViolations(
-    const Eigen::VectorXd& z, int count) const {
-  const Eigen::VectorXd excess = RowExcess(z, "LargestRowViolations");
-  std::vector<int> rows;
-  for (int j = 0; j < excess.size(); ++j) {
-    if (excess[j] > 0.0) rows.push_back(j);
-  }
-  // Largest first; equal amounts by row index, so the order is reproducible.
-  auto larger = [&](int a, int b) {
-    return excess[a] > excess[b] || (excess[a] == excess[b] && a < b);
-  };
-  const size_t kept =
-      std::min(rows.size(), static_cast<size_t>(std::max(count, 0)));
-  std::partial_sort(rows.begin(), rows.begin() + kept, rows.end(), larger);
-  std::vector<RowViolation> worst;
-  for (size_t i = 0; i < kept; ++i) {
-    RowViolation v = DescribeRow(z, rows[i]);
-    v.amount = excess[rows[i]];
-    worst.push_back(std::move(v));
-  }
-  return worst;
 }
 
 std::vector<Transcription::RowViolation> Transcription::SlackHoldingRows(

@@ -163,10 +163,6 @@ class Transcription {
     double time = 0.0;  // s
   };
   RowViolation LargestRowViolation(const Eigen::VectorXd& z) const;
-  // The `count` rows farthest outside their bounds (fewer when fewer are
-  // violated), largest first, ties by row index.
-  std::vector<RowViolation> LargestRowViolations(const Eigen::VectorXd& z,
-                                                 int count) const;
   // Row `row`'s tag, offset and time at `z` (amount 0); throws
   // std::invalid_argument for a row outside the NLP.
   RowViolation DescribeRow(const Eigen::VectorXd& z, int row) const;
