@@ -207,6 +207,57 @@ TEST(ContactScheduleTest, ReversingSlidesSplitWhereTheSlipCrossesZero) {
   EXPECT_TRUE(none.empty());
 }
 
+// SlideWhereTheEndsSlip on knots 0, 0.25, ..., 1 (times are fractions),
+// threshold 5e-3 m/s:
+//   a sticks over the first phase [0, 0.5] but slips 0.4 m/s at t = 0: the
+//     phase splits at knot 0.25, a sliding forward before it;
+//   b sticks over the last phase [0.5, 1] but slips -0.3 m/s at t = 1: the
+//     last phase splits at 0.75, b sliding backward after it;
+//   c sticks with 2e-3 m/s of slip at t = 0 (below the threshold): kept.
+TEST(ContactScheduleTest, PointsSlidingAtTheEndsSlideOverTheEndSegments) {
+  ContactSamples samples;
+  samples.times = {0.0, 0.25, 0.5, 0.75, 1.0};
+  samples.knot_samples = {0, 1, 2, 3, 4};
+  samples.names = {"a", "b", "c"};
+  samples.gaps.assign(3, std::vector<double>(5, 0.0));
+  samples.normal_forces.assign(3, std::vector<double>(5, 100.0));
+  samples.slips = {{0.4, 0.0, 0.0, 0.0, 0.0},
+                   {0.0, 0.0, 0.0, 0.0, -0.3},
+                   {2e-3, 0.0, 0.0, 0.0, 0.0}};
+  const ScheduledMode stick = ScheduledMode::kSticking;
+  const ScheduledMode fwd = ScheduledMode::kSlidingForward;
+  const ScheduledMode bwd = ScheduledMode::kSlidingBackward;
+  ContactSchedule schedule;
+  schedule.boundaries = {0.0, 0.5, 1.0};
+  schedule.contacts = samples.names;
+  schedule.modes = {{stick, stick, stick}, {stick, stick, stick}};
+  const ContactSchedule slid =
+      SlideWhereTheEndsSlip(schedule, samples, samples.times, 5e-3);
+  EXPECT_EQ(slid.boundaries, (std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0}));
+  const std::vector<std::vector<ScheduledMode>> expected = {
+      {fwd, stick, stick},
+      {stick, stick, stick},
+      {stick, stick, stick},
+      {stick, bwd, stick}};
+  EXPECT_EQ(slid.modes, expected);
+  EXPECT_FALSE(ScheduleProblem(slid, samples.times).has_value());
+  // End phases of one segment change their mode without a split; a point
+  // already sliding there is left as read.
+  schedule.boundaries = {0.0, 0.25, 1.0};
+  schedule.modes = {{fwd, stick, stick}, {stick, stick, stick}};
+  samples.slips[1].back() = 0.0;
+  const ContactSchedule kept =
+      SlideWhereTheEndsSlip(schedule, samples, samples.times, 5e-3);
+  EXPECT_EQ(kept.boundaries, schedule.boundaries);
+  EXPECT_EQ(kept.modes, schedule.modes);
+  samples.slips[0][0] = -0.4;
+  schedule.modes[0][0] = stick;
+  const ContactSchedule one =
+      SlideWhereTheEndsSlip(schedule, samples, samples.times, 5e-3);
+  EXPECT_EQ(one.boundaries, schedule.boundaries);
+  EXPECT_EQ(one.modes[0][0], bwd);
+}
+
 TEST(ContactScheduleTest, TranscriptionRejectsAScheduleItCannotImpose) {
   TaskSpec task = testing::SlidingBlockTask(
       "trapezoidal", 16, DynamicsForm::kImplicit, kScheduledStrategyName);

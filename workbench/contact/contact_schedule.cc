@@ -332,6 +332,46 @@ ContactSchedule SplitSlipReversals(const ContactSchedule& schedule,
   return split;
 }
 
+ContactSchedule SlideWhereTheEndsSlip(const ContactSchedule& schedule,
+                                      const ContactSamples& samples,
+                                      const std::vector<double>& mesh,
+                                      double slip_threshold) {
+  ContactSchedule slid = schedule;
+  if (mesh.size() < 2 || samples.times.empty()) return slid;
+  for (const bool first : {true, false}) {
+    const size_t sample = first ? 0 : samples.times.size() - 1;
+    const int phase = first ? 0 : slid.phases() - 1;
+    std::vector<size_t> slipping;
+    for (size_t c = 0; c < slid.contacts.size(); ++c) {
+      if (slid.modes[phase][c] == ScheduledMode::kSticking &&
+          std::abs(samples.slips[c][sample]) > slip_threshold) {
+        slipping.push_back(c);
+      }
+    }
+    if (slipping.empty()) continue;
+    // The end segment's other knot, and whether the end phase is longer.
+    const double knot = first ? mesh[1] : mesh[mesh.size() - 2];
+    const double inner =
+        first ? slid.boundaries[1] : slid.boundaries[slid.phases() - 1];
+    if (std::abs(inner - knot) > kScheduleBoundaryTolerance) {
+      if (first) {
+        slid.modes.insert(slid.modes.begin(), slid.modes.front());
+        slid.boundaries.insert(slid.boundaries.begin() + 1, knot);
+      } else {
+        slid.modes.push_back(slid.modes.back());
+        slid.boundaries.insert(slid.boundaries.end() - 1, knot);
+      }
+    }
+    const int end_phase = first ? 0 : slid.phases() - 1;
+    for (size_t c : slipping) {
+      slid.modes[end_phase][c] = samples.slips[c][sample] > 0.0
+                                     ? ScheduledMode::kSlidingForward
+                                     : ScheduledMode::kSlidingBackward;
+    }
+  }
+  return slid;
+}
+
 std::string ScheduleCsv(const ContactSchedule& schedule, double duration) {
   std::string csv = "phase,t_start [s],t_end [s]";
   for (const std::string& name : schedule.contacts) csv += ",mode." + name;

@@ -37,8 +37,8 @@
 // through it, so its impulse is on the cone's edge opposing the slip,
 // Lambda_par = -+mu Lambda_perp for sliding forward / backward (Coulomb's
 // law for impulses under slip that keeps its direction: W. J. Stronge,
-// "Impact Mechanics", Cambridge 2000, ch. 5). Without (plastic_impacts = false) the
-// velocity is continuous and the plan lands softly.
+// "Impact Mechanics", Cambridge 2000, ch. 5). Without (plastic_impacts = false)
+// the velocity is continuous and the plan lands softly.
 
 #include <optional>
 #include <string>
@@ -170,6 +170,20 @@ ContactSchedule SplitSlipReversals(const ContactSchedule& schedule,
                                    const std::vector<double>& mesh,
                                    double slip_threshold,
                                    std::vector<double>* knots);
+
+// A point read as sticking at the horizon's first (last) knot while its
+// slip there is above `slip_threshold` [m/s] in magnitude contradicts the
+// state there, which a task may fix (a push that starts the feet sliding):
+// it slides over the first (last) segment instead, in its slip's
+// direction, and comes to rest at the segment's other knot (the boundary
+// rule above). The first (last) phase splits there when it is longer than
+// that segment. `mesh`: the knot fractions of the samples' trajectory
+// (every boundary is one of them). Otherwise the schedule is returned
+// unchanged.
+ContactSchedule SlideWhereTheEndsSlip(const ContactSchedule& schedule,
+                                      const ContactSamples& samples,
+                                      const std::vector<double>& mesh,
+                                      double slip_threshold);
 
 // schedule.csv: one row per phase, phase, t_start [s], t_end [s] (times of
 // the fractions over `duration` [s]), then mode.<point> per contact.

@@ -83,9 +83,11 @@ Polish PolishTrajectory(
   polish.modes = BuildModeSchedule(samples, read_options);
   TaskMesh mesh = MeshOfTrajectory(solved);
   std::vector<double> reversal_knots;
+  const double slip = read_options.thresholds.slip_speed;
   polish.schedule = SplitSlipReversals(
-      ScheduleFromModes(polish.modes, samples), samples, mesh.fractions,
-      read_options.thresholds.slip_speed, &reversal_knots);
+      SlideWhereTheEndsSlip(ScheduleFromModes(polish.modes, samples), samples,
+                            mesh.fractions, slip),
+      samples, mesh.fractions, slip, &reversal_knots);
   for (double fraction : reversal_knots) InsertKnot(fraction, &mesh);
   polish.task = ScheduledTask(task, polish.schedule);
   polish.solution = SolveTaskOnMesh(polish.task, mesh, MeshWarmStart(solved),

@@ -56,9 +56,11 @@ TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory);
 void InsertKnot(double fraction, TaskMesh* mesh);
 
 // ScheduledTask(task, schedule of `solved`) solved on `solved`'s mesh,
-// warm-started from it (primal). A slide that reverses inside a phase is
-// split at the reversal (SplitSlipReversals), the mesh gaining a knot
-// there when the reversal is not at one. The modes are read with `options`, and
+// warm-started from it (primal). A point read as sticking where the
+// horizon's first or last state slips slides over that segment
+// (SlideWhereTheEndsSlip); a slide that reverses inside a phase is split at
+// the reversal (SplitSlipReversals), the mesh gaining a knot there when
+// the reversal is not at one. The modes are read with `options`, and
 // with ModeScheduleOptions::force_at_next_gap when `task` pairs each force
 // with the next point's gap (ContactOptions::gap_shift), so a point touches
 // down where its gap closes. Never throws for solver failures.
