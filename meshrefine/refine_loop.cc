@@ -426,14 +426,11 @@ void WriteRefinePass(const TaskSpec& task, const std::string& directory,
                      const std::vector<RefinePass>& passes) {
   namespace fs = std::filesystem;
   // WriteSolution names the pass's own scheme (hp may have changed it).
-  if (pass.converged) {
-    WriteSolution(task, solution, directory);
-  } else {
-    WriteSolution(
-        task, solution,
-        (fs::path(directory) / ("failed_pass_" + std::to_string(pass.pass)))
-            .string());
-  }
+  const fs::path result =
+      pass.converged
+          ? fs::path(directory)
+          : fs::path(directory) / ("failed_pass_" + std::to_string(pass.pass));
+  WriteSolution(task, solution, result.string());
   std::error_code error;
   fs::create_directories(directory, error);
   if (error) {
@@ -442,14 +439,14 @@ void WriteRefinePass(const TaskSpec& task, const std::string& directory,
   }
   WriteFileAtomically(fs::path(directory) / "refinement.csv",
                       RefinementCsv(*task.model, passes));
-  // A polished pass's contact schedule beside its result.
-  if (pass.converged && solution.transcription != nullptr &&
-      solution.trajectory.has_value()) {
+  // A polished pass's contact schedule beside its result (a failed one's
+  // too, to edit and impose with --schedule).
+  if (solution.transcription != nullptr && solution.trajectory.has_value()) {
     const ContactSchedule& schedule =
         solution.transcription->options().contact.schedule;
     if (!schedule.empty()) {
       WriteFileAtomically(
-          fs::path(directory) / "schedule.csv",
+          result / "schedule.csv",
           ScheduleCsv(schedule, solution.trajectory->end_time() -
                                     solution.trajectory->start_time()));
     }

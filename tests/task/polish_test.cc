@@ -168,5 +168,41 @@ TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   std::filesystem::remove_all(out);
 }
 
+// A given schedule the block cannot follow (sticking from t = 0, where it
+// slides at v0): the elastic slack stays near v0, the polish pass fails,
+// and its schedule is written beside its iterate, to edit and impose again.
+TEST(PolishTest, FailedPolishWritesItsSchedule) {
+  const TaskSpec task = ContactImplicitBlock();
+  meshrefine::RefineOptions options;
+  options.strategy = "h";
+  options.max_passes = 2;
+  options.polish = true;
+  options.replay = false;
+  ContactSchedule sticking;
+  sticking.boundaries = {0.0, 1.0};
+  sticking.contacts = {"bottom"};
+  sticking.modes = {{ScheduledMode::kSticking}};
+  options.schedule = sticking;
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "polish_test_failed";
+  std::filesystem::remove_all(out);
+  meshrefine::RefineCallbacks callbacks;
+  callbacks.on_pass = [&](const meshrefine::RefinePass& pass,
+                          const TaskSolution& solution,
+                          const std::vector<meshrefine::RefinePass>& passes) {
+    meshrefine::WriteRefinePass(task, out.string(), pass, solution, passes);
+  };
+  const meshrefine::RefineResult result =
+      meshrefine::RefineTask(task, options, callbacks);
+  ASSERT_EQ(result.passes.size(), 2u);
+  EXPECT_FALSE(result.passes[1].converged);
+  EXPECT_EQ(result.best_pass, 0);
+  const CsvTable schedule =
+      CsvTable::Read((out / "failed_pass_1" / "schedule.csv").string());
+  EXPECT_EQ(schedule.Text("mode.bottom"), std::vector<std::string>{"sticking"});
+  EXPECT_FALSE(std::filesystem::exists(out / "schedule.csv"));
+  std::filesystem::remove_all(out);
+}
+
 }  // namespace
 }  // namespace workbench
