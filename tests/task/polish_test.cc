@@ -35,6 +35,21 @@ TaskSpec ContactImplicitBlock() {
   return testing::SlidingBlockTask("trapezoidal", 16);
 }
 
+// RefineTask writing the result folder after every pass into `out` (emptied
+// first), as `workbench refine` does.
+meshrefine::RefineResult RefineWritingFolders(
+    const TaskSpec& task, const meshrefine::RefineOptions& options,
+    const std::filesystem::path& out) {
+  std::filesystem::remove_all(out);
+  meshrefine::RefineCallbacks callbacks;
+  callbacks.on_pass = [&](const meshrefine::RefinePass& pass,
+                          const TaskSolution& solution,
+                          const std::vector<meshrefine::RefinePass>& passes) {
+    meshrefine::WriteRefinePass(task, out.string(), pass, solution, passes);
+  };
+  return meshrefine::RefineTask(task, options, callbacks);
+}
+
 TEST(PolishTest, ScheduleOfTheSlidingBlockIsSlideThenStick) {
   const TaskSpec task = ContactImplicitBlock();
   const TaskSolution solved = SolveTask(task);
@@ -135,15 +150,8 @@ TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   // The result folder after every pass, as `workbench refine` writes it.
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "polish_test_refine";
-  std::filesystem::remove_all(out);
-  meshrefine::RefineCallbacks callbacks;
-  callbacks.on_pass = [&](const meshrefine::RefinePass& pass,
-                          const TaskSolution& solution,
-                          const std::vector<meshrefine::RefinePass>& passes) {
-    meshrefine::WriteRefinePass(task, out.string(), pass, solution, passes);
-  };
   const meshrefine::RefineResult result =
-      meshrefine::RefineTask(task, options, callbacks);
+      RefineWritingFolders(task, options, out);
   ASSERT_GE(result.passes.size(), 2u);
   EXPECT_EQ(result.passes[1].strategy, "polish");
   ASSERT_TRUE(result.passes[1].converged) << result.passes[1].status;
@@ -185,15 +193,8 @@ TEST(PolishTest, FailedPolishWritesItsSchedule) {
   options.schedule = sticking;
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "polish_test_failed";
-  std::filesystem::remove_all(out);
-  meshrefine::RefineCallbacks callbacks;
-  callbacks.on_pass = [&](const meshrefine::RefinePass& pass,
-                          const TaskSolution& solution,
-                          const std::vector<meshrefine::RefinePass>& passes) {
-    meshrefine::WriteRefinePass(task, out.string(), pass, solution, passes);
-  };
   const meshrefine::RefineResult result =
-      meshrefine::RefineTask(task, options, callbacks);
+      RefineWritingFolders(task, options, out);
   ASSERT_EQ(result.passes.size(), 2u);
   EXPECT_FALSE(result.passes[1].converged);
   EXPECT_EQ(result.best_pass, 0);
