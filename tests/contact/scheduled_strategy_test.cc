@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,7 @@
 #include "workbench/contact/contact_strategy.h"
 #include "workbench/io/csv_table.h"
 #include "workbench/io/trajectory_file.h"
+#include "workbench/task/result_folder.h"
 #include "workbench/task/solve.h"
 #include "workbench/transcription/transcription.h"
 
@@ -328,6 +332,86 @@ TEST(ScheduledStrategyTest, FreePhaseDurationsFindTheClosedFormStop) {
       EXPECT_NEAR(p.x[3], 0.0, 1e-7);  // m/s, at rest (Ipopt tol 1e-9)
     }
   }
+}
+
+// The closing solve (ContactOptions::close_slack): with a target of 1e-5,
+// the weight rho = 100 leaves the mode slack at 4.7e-5, within ten times
+// the target, so the next solve fixes the slack at 1e-5 instead of raising
+// rho (which reaches the target at rho = 1000, measured): it converges
+// from that point, and the free durations still find the stop.
+TEST(ScheduledStrategyTest, ClosingSolveFixesTheSlackAtItsTarget) {
+  TaskSpec task = SlideThenStickTask();
+  task.transcription.contact.strategy = kScheduledElasticStrategyName;
+  task.transcription.contact.complementarity_tolerance = 1e-5;
+  task.homotopy = {100.0};
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged) << solution.stages.back().result.status;
+  ASSERT_EQ(solution.stages.size(), 2u);
+  EXPECT_FALSE(solution.stages[0].closing);
+  EXPECT_GT(solution.stages[0].complementarity.slack, 1e-5);
+  EXPECT_LT(solution.stages[0].complementarity.slack, 1e-4);
+  const SolveStage& closing = solution.stages[1];
+  EXPECT_TRUE(closing.closing);
+  EXPECT_EQ(closing.homotopy, 100.0);
+  EXPECT_FALSE(closing.target_missed);
+  EXPECT_NEAR(closing.complementarity.slack, 1e-5, 1e-12);
+  EXPECT_EQ(solution.converged_stage, 1);
+  const Transcription& transcription = *solution.transcription;
+  EXPECT_TRUE(transcription.options().contact.close_slack);
+  const double stop = kBlockInitialSpeed / (kBlockFriction * kBlockGravity);
+  // Mode rows within 1e-5 (m/s on the sticking slip): the stop within
+  // about 1e-5 / (mu g) s.
+  EXPECT_NEAR(solution.z[transcription.phase_duration_variables()[0]], stop,
+              1e-4);
+  // summary.json keeps which stage closed.
+  const std::string dir = ::testing::TempDir() + "/closing_stage";
+  std::filesystem::remove_all(dir);
+  WriteSolution(task, solution, dir);
+  std::ifstream file(dir + "/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(file)),
+                         std::istreambuf_iterator<char>());
+  const SummaryJson read = ParseSolveSummary(text, dir + "/summary.json");
+  ASSERT_EQ(read.stages.size(), 2u);
+  EXPECT_FALSE(read.stages[0].closing);
+  EXPECT_TRUE(read.stages[1].closing);
+}
+
+// A closing solve that fails (here infeasible: fixed durations switch at
+// 0.24 s, where the block still slides at 0.82 m/s) is recorded as a
+// failed closing stage, and the homotopy goes on from the weight before it:
+// with a target of 0.1, the slack is 0.49 at rho = 1 (within ten times),
+// the closing fails, and rho = 10 and 100 follow from the rho = 1 point,
+// their slack still above the target (0.19, 0.13; measured), so the solve
+// misses its target.
+TEST(ScheduledStrategyTest, FailedClosingLeavesTheHomotopyAtTheStepBefore) {
+  TaskSpec task = SlideThenStickTask();
+  task.transcription.contact.strategy = kScheduledElasticStrategyName;
+  task.transcription.contact.schedule.free_durations = false;
+  task.transcription.contact.complementarity_tolerance = 0.1;
+  task.homotopy = {1e-2};
+  task.ipopt.max_iterations = 300;
+  const TaskSolution solution = SolveTask(task);
+  EXPECT_FALSE(solution.converged);
+  std::vector<double> weights;
+  int closings = 0;
+  for (const SolveStage& stage : solution.stages) {
+    weights.push_back(stage.homotopy);
+    if (stage.closing) {
+      ++closings;
+      EXPECT_FALSE(stage.result.converged);
+      EXPECT_EQ(stage.homotopy, 1.0);
+    } else {
+      EXPECT_TRUE(stage.result.converged) << stage.homotopy;
+    }
+  }
+  EXPECT_EQ(closings, 1);
+  EXPECT_EQ(weights, (std::vector<double>{1e-2, 1e-1, 1, 1, 10, 100}));
+  EXPECT_TRUE(solution.stages.back().target_missed);
+  // The last converged stage is the rho = 100 step, on the layout with a
+  // free slack.
+  EXPECT_EQ(solution.converged_stage, 5);
+  EXPECT_FALSE(solution.transcription->options().contact.close_slack);
+  EXPECT_GT(solution.stages.back().complementarity.slack, 0.1);
 }
 
 // With the durations fixed at the schedule's (switch at 0.24 s), the block

@@ -251,7 +251,9 @@ void PrintStage(const SolveStage& st) {
       "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
       st.knots,
       st.homotopy > 0
-          ? (" (homotopy " + std::to_string(st.homotopy) + ")").c_str()
+          ? (" (homotopy " + std::to_string(st.homotopy) +
+             (st.closing ? ", slack fixed at its target" : "") + ")")
+                .c_str()
           : "",
       st.result.status.c_str(), st.result.iterations, st.result.objective,
       st.result.constraint_violation, st.complementarity.normal,

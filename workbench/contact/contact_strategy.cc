@@ -73,8 +73,12 @@ struct SignedSlack {
 
 }  // namespace
 
-int AddWeightedSlack(double bound, double weight, SparseNlp* nlp) {
-  const int slack = nlp->AddVariables(1, bound, kInfinity, bound);
+int AddWeightedSlack(const ContactOptions& options, double bound, double weight,
+                     SparseNlp* nlp) {
+  const double tol = options.complementarity_tolerance;
+  const int slack = options.close_slack
+                        ? nlp->AddVariables(1, tol, tol, tol)
+                        : nlp->AddVariables(1, bound, kInfinity, bound);
   nlp->AddObjectiveTerm(
       MakeNlpFunction("elastic_slack", 1, 1, SignedSlack{1, 1.0}, {},
                       /*linear=*/true),

@@ -145,9 +145,11 @@ PairRows AddFactorsAndProducts(const PairBlock& block, double bound,
 // 0 <= a_i only (sticking extras within +-bound).
 PairRows AddFactors(const PairBlock& block, double bound, SparseNlp* nlp);
 // One slack s >= bound shared by every block, weight * s in the objective
-// (group kComplementarityObjectiveGroup), starting at `bound`; returns its
-// variable.
-int AddWeightedSlack(double bound, double weight, SparseNlp* nlp);
+// (group kComplementarityObjectiveGroup), starting at `bound`; with
+// ContactOptions::close_slack, s fixed at the options' tolerance instead.
+// Returns its variable.
+int AddWeightedSlack(const ContactOptions& options, double bound, double weight,
+                     SparseNlp* nlp);
 // True when the shared slack ends at its bound tol
 // (ContactOptions::complementarity_tolerance), up to the barrier's last
 // offset (kSlackTargetMargin times tol).

@@ -59,7 +59,7 @@ class ElasticStrategy final : public ContactStrategy {
     const double bound =
         value_is_bound_ ? Value(options) : options.complementarity_tolerance;
     const double weight = value_is_bound_ ? kRelaxedWeight : Value(options);
-    shared.slack = contact_rows::AddWeightedSlack(bound, weight, nlp);
+    shared.slack = contact_rows::AddWeightedSlack(options, bound, weight, nlp);
     return shared;
   }
 

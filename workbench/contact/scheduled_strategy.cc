@@ -73,7 +73,7 @@ class ScheduledStrategy final : public ContactStrategy {
     StrategyVariables shared;
     if (elastic_) {
       shared.slack = contact_rows::AddWeightedSlack(
-          options.complementarity_tolerance, Value(options), nlp);
+          options, options.complementarity_tolerance, Value(options), nlp);
     }
     return shared;
   }

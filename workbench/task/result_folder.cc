@@ -86,6 +86,10 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
     }
     stage.target_missed =
         j.contains("target_missed") && j["target_missed"].get<bool>();
+    if (j.contains("closing") && !j["closing"].is_boolean()) {
+      ThrowInputError(path, 0, where + ".closing", "expected true or false");
+    }
+    stage.closing = j.contains("closing") && j["closing"].get<bool>();
     stage.result.iterations = count("iterations");
     stage.result.objective = number("objective");
     stage.result.constraint_violation = number("max_constraint_violation");
@@ -112,6 +116,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["status"] = st.result.status;
     j["converged"] = st.result.converged;
     j["target_missed"] = st.target_missed;
+    j["closing"] = st.closing;
     j["iterations"] = st.result.iterations;
     j["objective"] = st.result.objective;
     j["max_constraint_violation"] = st.result.constraint_violation;

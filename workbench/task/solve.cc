@@ -142,6 +142,11 @@ constexpr int kReportedSlackRows = 3;
 // the complementarity target (ContactStrategy::ExtraHomotopyValue).
 constexpr int kMaxScheduleExtensions = 4;
 
+// Slack (in units of its target) below which a converged elastic step is
+// followed by the closing solve with the slack fixed at the target
+// (ContactOptions::close_slack).
+constexpr double kClosingRange = 10.0;
+
 // The record of one Ipopt solve on `transcription` (its homotopy value
 // left 0): sizes, complementarity and, for a solve that failed, the row
 // farthest out; for one whose slack missed its target (`met` false), the
@@ -153,6 +158,7 @@ SolveStage MakeStage(const Transcription& transcription,
   stage.knots = options.mesh.empty() ? options.knots
                                      : static_cast<int>(options.mesh.size());
   stage.result = result;
+  stage.closing = options.contact.close_slack;
   stage.variables = transcription.nlp().num_variables();
   stage.constraints = transcription.nlp().num_constraints();
   if (result.x.size() != transcription.nlp().num_variables()) return stage;
@@ -169,6 +175,63 @@ SolveStage MakeStage(const Transcription& transcription,
   return stage;
 }
 
+// Starts `settings` from the primal and dual point of `last`, a solve on
+// the same NLP layout.
+void WarmStartFrom(const IpoptResult& last, IpoptSettings* settings) {
+  settings->x0 = last.x;
+  settings->z_lower0 = last.z_lower;
+  settings->z_upper0 = last.z_upper;
+  settings->multipliers0 = last.multipliers;
+  settings->options.insert(settings->options.begin(), {"mu_init", kWarmMuInit});
+}
+
+// Appends `stage` (the solve `result` on `transcription`) to `solution`:
+// its iterate becomes the solution's trajectory, and a converged one the
+// last converged stage with its multipliers. A closing stage that failed
+// leaves the solution at the stage before it, which the homotopy goes on
+// from.
+void RecordStage(std::shared_ptr<const Transcription> transcription,
+                 const IpoptResult& result, const SolveStage& stage,
+                 TaskSolution* solution,
+                 const std::function<void(const SolveStage&)>& on_stage) {
+  solution->stages.push_back(stage);
+  const int n = transcription->nlp().num_variables();
+  const bool kept = result.converged || !stage.closing;
+  if (kept && result.x.size() == n) {
+    solution->trajectory = transcription->Unpack(result.x);
+    solution->z = result.x;
+  }
+  if (result.converged && solution->trajectory.has_value()) {
+    solution->converged_stage = static_cast<int>(solution->stages.size()) - 1;
+    solution->converged_trajectory = solution->trajectory;
+    solution->converged_multipliers.reset();
+    if (result.z_lower.size() == n && result.z_upper.size() == n &&
+        result.multipliers.size() == transcription->nlp().num_constraints()) {
+      auto tracks =
+          std::make_shared<MultiplierTracks>(transcription->ExportMultipliers(
+              {result.z_lower, result.z_upper, result.multipliers}));
+      tracks->homotopy = stage.homotopy;
+      solution->converged_multipliers = std::move(tracks);
+    }
+  }
+  if (on_stage) on_stage(stage);
+  if (kept) solution->transcription = std::move(transcription);
+}
+
+// True when a converged stage on `transcription` left its elastic slack
+// above the target by at most kClosingRange times: close enough that the
+// NLP with the slack fixed at the target (ContactOptions::close_slack)
+// should be feasible near it.
+bool WorthClosing(const Transcription& transcription,
+                  const TranscriptionOptions& options,
+                  const IpoptResult& last) {
+  const int slack = transcription.strategy_variables().slack;
+  return slack >= 0 && !options.contact.close_slack &&
+         last.x.size() == transcription.nlp().num_variables() &&
+         last.x[slack] <=
+             kClosingRange * options.contact.complementarity_tolerance;
+}
+
 // The solves of one mesh, the stage loop SolveTask and SolveTaskOnMesh
 // share: one Ipopt solve per homotopy value in `steps` (a single solve at
 // the options' own complementarity setting when `steps` is empty). The
@@ -176,11 +239,13 @@ SolveStage MakeStage(const Transcription& transcription,
 // the task's guess when there is none; each next step on the same layout
 // from the previous solve's primal and dual point. `first_duals`, when
 // true, starts the first solve primal-dual from `warm_start`'s multipliers
-// carried to this mesh. Every stage is appended
-// to `solution`, with the transcription, NLP vector and trajectory of the
-// last one that returned an iterate. Stops at the first failure; true when
-// every solve converged and, for a strategy with a slack, the last one met
-// its complementarity target.
+// carried to this mesh. A last step whose elastic slack stopped within
+// kClosingRange of its target is followed by one closing solve with the
+// slack fixed there; when that fails, the weight grows from the step before
+// it. Every stage is appended to `solution`, with the transcription, NLP
+// vector and trajectory of the last one that returned an iterate. Stops at
+// the first failure; true when every solve converged and, for a strategy
+// with a slack, the last one met its complementarity target.
 bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                const std::vector<double>& steps,
                const MeshWarmStart& warm_start, bool first_duals,
@@ -190,6 +255,7 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
   // (elastic) takes further values while a converged last step misses it.
   std::vector<double> schedule = steps;
   int extensions = 0;
+  bool closing_tried = false;
   std::shared_ptr<const Transcription> same_layout;
   IpoptResult last;
   for (size_t h = 0; h < std::max<size_t>(schedule.size(), 1); ++h) {
@@ -201,12 +267,7 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     IpoptSettings settings = task.ipopt;
     if (same_layout != nullptr) {
       // Next homotopy step on the same layout: primal and dual warm start.
-      settings.x0 = last.x;
-      settings.z_lower0 = last.z_lower;
-      settings.z_upper0 = last.z_upper;
-      settings.multipliers0 = last.multipliers;
-      settings.options.insert(settings.options.begin(),
-                              {"mu_init", kWarmMuInit});
+      WarmStartFrom(last, &settings);
     } else if (warm_start.trajectory.has_value()) {
       settings.x0 = transcription->Pack(*warm_start.trajectory);
       // Interpolated contact states at new points disagree with their own
@@ -242,38 +303,43 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
                              transcription->strategy_variables(), last.x);
     SolveStage stage = MakeStage(*transcription, options, last, met);
     stage.homotopy = schedule.empty() ? 0.0 : schedule[h];
+    const bool closing = last.converged && last_step && !met &&
+                         !closing_tried &&
+                         WorthClosing(*transcription, options, last);
     // The strategy extended its schedule as far as it may and its slack is
     // still above the target (a strategy whose schedule ends by design,
     // elastic_relaxed at its last bound, never extends).
-    stage.target_missed = last.converged && last_step && !met &&
+    stage.target_missed = last.converged && last_step && !met && !closing &&
                           extensions >= kMaxScheduleExtensions &&
                           transcription->strategy_variables().slack >= 0;
-    if (last.x.size() == transcription->nlp().num_variables()) {
-      solution->trajectory = transcription->Unpack(last.x);
-      solution->z = last.x;
-    }
-    solution->stages.push_back(stage);
-    if (last.converged && solution->trajectory.has_value()) {
-      solution->converged_stage = static_cast<int>(solution->stages.size()) - 1;
-      solution->converged_trajectory = solution->trajectory;
-      solution->converged_multipliers.reset();
-      const int n = transcription->nlp().num_variables();
-      if (last.z_lower.size() == n && last.z_upper.size() == n &&
-          last.multipliers.size() == transcription->nlp().num_constraints()) {
-        auto tracks =
-            std::make_shared<MultiplierTracks>(transcription->ExportMultipliers(
-                {last.z_lower, last.z_upper, last.multipliers}));
-        tracks->homotopy = stage.homotopy;
-        solution->converged_multipliers = std::move(tracks);
-      }
-    }
-    if (on_stage) on_stage(stage);
-    solution->transcription = transcription;
+    RecordStage(transcription, last, stage, solution, on_stage);
     same_layout = transcription;
     if (!last.converged || stage.target_missed) return false;
     // A strategy with a variable relaxation (elastic) may reach the
     // complementarity target before the schedule ends...
     if (!last_step && met) return true;
+    if (closing) {
+      // ...or be close enough to fix its slack there...
+      closing_tried = true;
+      TranscriptionOptions closed = options;
+      closed.contact.close_slack = true;
+      auto closed_transcription =
+          std::make_shared<const Transcription>(task.model, closed);
+      IpoptSettings closed_settings = task.ipopt;
+      WarmStartFrom(last, &closed_settings);
+      const IpoptResult result =
+          SolveWithIpopt(closed_transcription->nlp(), closed_settings);
+      SolveStage closed_stage =
+          MakeStage(*closed_transcription, closed, result, result.converged);
+      closed_stage.homotopy = stage.homotopy;
+      RecordStage(closed_transcription, result, closed_stage, solution,
+                  on_stage);
+      if (result.converged) return true;
+      if (extensions >= kMaxScheduleExtensions) {
+        solution->stages[solution->stages.size() - 2].target_missed = true;
+        return false;
+      }
+    }
     // ...or need more of it.
     if (last_step && !met && extensions < kMaxScheduleExtensions) {
       if (const std::optional<double> next =
@@ -284,6 +350,16 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
     }
   }
   return true;
+}
+
+// Every stage converged (a failed closing solve aside: the homotopy went
+// on from the step before it), and the last one met its target.
+bool StagesConverged(const std::vector<SolveStage>& stages) {
+  if (stages.empty()) return false;
+  for (const SolveStage& stage : stages) {
+    if (!stage.result.converged && !stage.closing) return false;
+  }
+  return stages.back().result.converged && !stages.back().target_missed;
 }
 
 bool HasHomotopy(const TaskSpec& task) {
@@ -323,11 +399,7 @@ TaskSolution SolveTask(const TaskSpec& task,
       break;
     }
   }
-  solution.converged =
-      !solution.stages.empty() &&
-      std::all_of(solution.stages.begin(), solution.stages.end(),
-                  [](const SolveStage& st) { return st.result.converged; }) &&
-      !solution.stages.back().target_missed;
+  solution.converged = StagesConverged(solution.stages);
   solution.wall_time = SecondsSince(start);
   return solution;
 }

@@ -39,6 +39,11 @@ struct SolveStage {
   // as an NLP, but the task's complementarity (or contact schedule) is not
   // met, so the solve counts as failed.
   bool target_missed = false;
+  // The closing solve of an elastic homotopy: the slack fixed at its target
+  // (ContactOptions::close_slack), warm-started from the step before, whose
+  // weight `homotopy` repeats. One that failed leaves the solution at that
+  // step, and the weight grows from there.
+  bool closing = false;
 };
 
 struct TaskSolution {

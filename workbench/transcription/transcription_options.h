@@ -29,6 +29,12 @@ struct ContactOptions {
   // with a variable relaxation (elastic) must reach before its homotopy may
   // stop early: the relaxed schedule's usual last epsilon.
   double complementarity_tolerance = 1e-6;
+  // The closing NLP of a strategy with an elastic slack (elastic,
+  // scheduled_elastic): the slack fixed at complementarity_tolerance, so
+  // every relaxed row holds at the target and the objective is the task's
+  // own (the relaxed NLP at epsilon = tol), where a larger weight rho would
+  // leave Ipopt's scaled objective a pure feasibility problem.
+  bool close_slack = false;
   // Slipping contacts (eqs. 4.3.1i-k with gamma); false keeps sticking
   // contacts only (§6.4): lambda_par free in the cone, slip velocity zero
   // while the normal force acts.
