@@ -125,6 +125,11 @@ class ContactStrategy {
     return std::nullopt;
   }
 
+  // True for a strategy whose elastic slack, once within reach of its
+  // target, is better fixed there (ContactOptions::close_slack) than driven
+  // by a larger weight.
+  virtual bool closes_slack() const { return false; }
+
   // True for a strategy that imposes ContactOptions::schedule instead of
   // complementarity pairs.
   virtual bool imposes_schedule() const { return false; }

@@ -67,6 +67,13 @@ class ScheduledStrategy final : public ContactStrategy {
   }
   double DefaultValue() const override { return elastic_ ? 1e10 : 0.0; }
   bool imposes_schedule() const override { return true; }
+  // The mode rows are bounds and equalities, so at s = tol the NLP keeps
+  // an interior (measured: the closing solve of the perturbation's polish
+  // against rho = 1e18 at about 11 s per iteration). The contact-implicit
+  // elastic strategy does not close: at s = tol it is the relaxed NLP with
+  // every active product at its bound, and its closing solve took 583
+  // iterations on the perturbation (60 knots) where rho = 1e12 took 266.
+  bool closes_slack() const override { return elastic_; }
 
   StrategyVariables AddSharedVariables(const ContactOptions& options,
                                        SparseNlp* nlp) const override {

@@ -218,15 +218,16 @@ void RecordStage(std::shared_ptr<const Transcription> transcription,
   if (kept) solution->transcription = std::move(transcription);
 }
 
-// True when a converged stage on `transcription` left its elastic slack
-// above the target by at most kClosingRange times: close enough that the
-// NLP with the slack fixed at the target (ContactOptions::close_slack)
-// should be feasible near it.
+// True when a converged stage on `transcription`, whose strategy closes its
+// slack, left the slack above the target by at most kClosingRange times:
+// close enough that the NLP with the slack fixed at the target
+// (ContactOptions::close_slack) should be feasible near it.
 bool WorthClosing(const Transcription& transcription,
                   const TranscriptionOptions& options,
                   const IpoptResult& last) {
   const int slack = transcription.strategy_variables().slack;
-  return slack >= 0 && !options.contact.close_slack &&
+  return slack >= 0 && transcription.contact_strategy().closes_slack() &&
+         !options.contact.close_slack &&
          last.x.size() == transcription.nlp().num_variables() &&
          last.x[slack] <=
              kClosingRange * options.contact.complementarity_tolerance;
