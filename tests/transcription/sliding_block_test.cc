@@ -260,6 +260,36 @@ TEST(SlidingBlockResultTest, ElasticSlackAboveItsTargetIsAFailure) {
   EXPECT_FALSE(reached.stages.back().target_missed);
 }
 
+// A solve that goes straight to the end of the homotopy on a new mesh
+// (HomotopyPlan::kLastStepThenAll, what refinement passes use) re-enters an
+// elastic homotopy at the weight the warm start's solve ended at: from
+// rho = 1 the block's 16-knot solve extends its schedule to 1e4 (measured:
+// the slack is 0.10, 0.020, 2.8e-4, 2.7e-6 at 1, 10, 100, 1000), and the
+// 24-knot solve starts at 1e4 with the multipliers that fit it, one stage
+// at its target, where re-entering at rho = 1 would redo the extensions.
+TEST(SlidingBlockResultTest, RefinedSolveReentersAtTheExtendedWeight) {
+  TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16,
+                                            DynamicsForm::kImplicit, "elastic");
+  task.homotopy = {1.0};
+  const TaskSolution coarse = SolveTask(task);
+  ASSERT_TRUE(coarse.converged);
+  ASSERT_EQ(coarse.stages.size(), 5u);
+  EXPECT_DOUBLE_EQ(coarse.stages.back().homotopy, 1e4);
+  ASSERT_NE(coarse.converged_multipliers, nullptr);
+  EXPECT_DOUBLE_EQ(coarse.converged_multipliers->homotopy, 1e4);
+  TaskMesh mesh;
+  mesh.degrees.assign(23, 1);
+  for (int k = 0; k < 24; ++k) mesh.fractions.push_back(k / 23.0);
+  const TaskSolution fine =
+      SolveTaskOnMesh(task, mesh, MeshWarmStart::FromSolution(coarse),
+                      HomotopyPlan::kLastStepThenAll);
+  ASSERT_TRUE(fine.converged);
+  ASSERT_EQ(fine.stages.size(), 1u);
+  EXPECT_DOUBLE_EQ(fine.stages.front().homotopy, 1e4);
+  EXPECT_LE(fine.stages.front().complementarity.slack,
+            1.01 * task.transcription.contact.complementarity_tolerance);
+}
+
 // Transcription::SlackHoldingRows at the converged point of the block whose
 // slack stays above its bound: stationarity in s (the KKT condition Ipopt
 // met) says the rows' pulls -y_j dc_j/ds sum to d objective / ds = rho.

@@ -363,6 +363,27 @@ bool StagesConverged(const std::vector<SolveStage>& stages) {
   return stages.back().result.converged && !stages.back().target_missed;
 }
 
+// The value a solve that goes straight to the end of the homotopy
+// `steps` starts at: the last step, or the weight the warm start's solve
+// ended at when its strategy extended the schedule past that step (elastic,
+// ContactStrategy::ExtraHomotopyValue), where the warm start's multipliers
+// fit (at the last step they would not: the slack's bound multiplier is the
+// weight, so the first solve would start primal only).
+double ReentryAtTheWarmStartsEnd(const TaskSpec& task,
+                                 const std::vector<double>& steps,
+                                 const MeshWarmStart& warm_start) {
+  const double last = steps.back();
+  if (!warm_start.has_multipliers()) return last;
+  const double ended_at = warm_start.multipliers->homotopy;
+  const std::optional<double> extension =
+      ContactStrategyOf(task.transcription.contact, task.source)
+          .ExtraHomotopyValue(steps);
+  const bool past_the_end =
+      extension.has_value() &&
+      (*extension > last ? ended_at > last : ended_at < last);
+  return past_the_end ? ended_at : last;
+}
+
 bool HasHomotopy(const TaskSpec& task) {
   return !task.homotopy.empty() &&
          ContactStrategyOf(task.transcription.contact, task.source)
@@ -444,7 +465,7 @@ TaskSolution SolveTaskOnMesh(
         std::find(all_steps.begin(), all_steps.end(), task.refine.reentry),
         all_steps.end());
   } else if (plan != HomotopyPlan::kAllSteps && !all_steps.empty()) {
-    first_try = {all_steps.back()};
+    first_try = {ReentryAtTheWarmStartsEnd(task, all_steps, warm_start)};
   }
   const bool shortened = first_try.size() < all_steps.size();
   // The multipliers fit a first solve at the homotopy value they came from;
