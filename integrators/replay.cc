@@ -1,6 +1,8 @@
 #include "workbench/integrators/replay.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "workbench/integrators/collocation_error.h"
@@ -116,9 +118,11 @@ void SampleSegmentBySegment(
     int samples_per_segment, const CvodeOptions& cvode,
     const std::function<OdeSystem(int segment)>& segment_ode,
     DriftSamples* samples,
-    const std::function<void(int segment, size_t first)>& after_segment) {
+    const std::function<void(int segment, size_t first)>& after_segment,
+    const Eigen::VectorXd& start_offset) {
   const double t_start = trajectory.knot_times()[start_knot];
   Eigen::VectorXd x = PlannedState(trajectory, start_knot, t_start);
+  if (start_offset.size() == x.size()) x += start_offset;
   const int nx = static_cast<int>(x.size());
   samples->status = IntegrationResult::kSuccess;
   samples->max_drift = Eigen::VectorXd::Zero(nx);
@@ -180,8 +184,56 @@ ReplayResult ReplayPrescribedForces(const DynamicsModel& model,
           }
           result.segment_max_drift(s, i) = worst;
         }
-      });
+      },
+      options.start_offset);
   return result;
+}
+
+ReplayGrowth MeasureReplayGrowth(const DynamicsModel& model,
+                                 const CollocationTrajectory& trajectory,
+                                 const ReplayResult& reference,
+                                 const ReplayOptions& options, double delta,
+                                 double saturation) {
+  if (!(delta > 0.0) || !(saturation > delta)) {
+    throw std::invalid_argument(
+        "replay growth: expected 0 < delta < saturation");
+  }
+  ReplayGrowth growth;
+  growth.delta = delta;
+  growth.saturation = saturation;
+  ReplayOptions offset = options;
+  offset.start_offset = Eigen::VectorXd::Constant(model.state_size(), delta);
+  const ReplayResult perturbed =
+      ReplayPrescribedForces(model, trajectory, offset);
+  const size_t samples =
+      std::min(perturbed.simulated.size(), reference.simulated.size());
+  const int nq = model.position_size();
+  const double t0 = reference.times.empty() ? 0.0 : reference.times.front();
+  for (size_t k = 1; k < samples; ++k) {
+    for (int i = 0; i < nq; ++i) {
+      const double now =
+          std::abs(perturbed.simulated[k][i] - reference.simulated[k][i]);
+      if (!(now >= saturation)) continue;
+      const double before = std::max(std::abs(perturbed.simulated[k - 1][i] -
+                                              reference.simulated[k - 1][i]),
+                                     std::numeric_limits<double>::min());
+      // ln(separation) linear between the two samples.
+      const double w = before >= saturation ? 0.0
+                                            : std::log(saturation / before) /
+                                                  std::log(now / before);
+      const double t = reference.times[k - 1] +
+                       w * (reference.times[k] - reference.times[k - 1]);
+      if (!growth.reached() || t < growth.time) {
+        growth.time = t;
+        growth.component = i;
+      }
+    }
+    if (growth.reached()) break;
+  }
+  if (growth.reached() && growth.time > t0) {
+    growth.rate = std::log(saturation / delta) / (growth.time - t0);
+  }
+  return growth;
 }
 
 std::vector<SegmentDefect> ReplaySegments(

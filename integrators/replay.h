@@ -68,7 +68,8 @@ void SampleSegmentBySegment(
     int samples_per_segment, const CvodeOptions& cvode,
     const std::function<OdeSystem(int segment)>& segment_ode,
     DriftSamples* samples,
-    const std::function<void(int segment, size_t first)>& after_segment = {});
+    const std::function<void(int segment, size_t first)>& after_segment = {},
+    const Eigen::VectorXd& start_offset = {});
 
 struct ReplayOptions {
   CvodeOptions cvode = ReplayCvodeDefaults();
@@ -77,6 +78,9 @@ struct ReplayOptions {
   // Whole-horizon replay only: start from the plan at this knot,
   // x_sim(t_k) = x(t_k), 0 <= start_knot < segment count.
   int start_knot = 0;
+  // Whole-horizon replay only: added to the start state (each row in its
+  // unit); empty for none.
+  Eigen::VectorXd start_offset;
 };
 
 // First time some coordinate's drift exceeds its threshold.
@@ -113,6 +117,34 @@ struct ReplayResult : DriftSamples {
 ReplayResult ReplayPrescribedForces(const DynamicsModel& model,
                                     const CollocationTrajectory& trajectory,
                                     const ReplayOptions& options = {});
+
+// How fast the replay's own dynamics amplify an error (the open-loop
+// instability that bounds every whole-horizon replay): the replay from
+// x(t_0) + delta (delta added to every state row, in its unit) against the
+// replay from x(t_0), both under the plan's u(t) and lambda(t). At the
+// first time t_s some position row's separation reaches `saturation` (m or
+// rad; the log-linear interpolation between samples), the growth rate is
+// ln(saturation / delta) / (t_s - t_0) [1/s], a finite-time Lyapunov-like
+// exponent: a local defect d then takes about ln(D / d) / rate to grow to
+// D. Rate NaN when no row saturates before the reference replay ends.
+struct ReplayGrowth {
+  double delta = 1e-6;       // initial offset, every state row's unit
+  double saturation = 1e-2;  // m or rad
+  double time = std::numeric_limits<double>::quiet_NaN();  // t_s [s]
+  double rate = std::numeric_limits<double>::quiet_NaN();  // 1/s
+  int component = -1;                                      // its state row
+  bool reached() const { return component >= 0; }
+};
+
+// The replay from x(t_0) + delta against `reference` (the replay of the
+// same plan with the same options, from x(t_0)): growth of the separation
+// up to `saturation`. Throws std::invalid_argument when delta or
+// saturation is not positive, or saturation <= delta.
+ReplayGrowth MeasureReplayGrowth(const DynamicsModel& model,
+                                 const CollocationTrajectory& trajectory,
+                                 const ReplayResult& reference,
+                                 const ReplayOptions& options = {},
+                                 double delta = 1e-6, double saturation = 1e-2);
 
 struct SegmentDefect {
   int segment = 0;

@@ -18,6 +18,10 @@
 //    smoothing's shift, computed from the header's formulas).
 //  * A push of F N at the tip of the 1 kg, 1 m pendulum hanging at rest:
 //    thetadd = F L / (m L^2 / 3) = 3 F rad/s^2 while it acts.
+//  * The same pendulum held upright at rest (an unstable equilibrium of the
+//    passive dynamics): linearized, phi'' = a^2 phi with a^2 = 3 g / (2 L),
+//    so an offset delta on angle and rate grows as
+//    delta (cosh(a t) + sinh(a t) / a).
 
 #include "workbench/integrators/replay.h"
 
@@ -26,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -276,6 +281,48 @@ TEST(PerturbationTest, PushOnThePendulumTip) {
         bad.body = "no_such_body";
         PlanStateDerivative<double>(*model, {bad}, 0.3, x, u, lambda, &xdot);
       },
+      std::invalid_argument);
+}
+
+// MeasureReplayGrowth on the upright pendulum: the time at which the
+// separation of the two replays reaches 1e-2 rad is the closed form's
+// (linearization, solved by bisection; the cubic term of sin changes phi
+// by phi^2 / 6 ~ 2e-5 relative there), and the rate follows from it.
+TEST(ReplayTest, UprightPendulumGrowsAtItsLinearizedExponent) {
+  const auto model =
+      std::make_shared<const MultibodyDynamics>(LoadModel("pendulum"));
+  const double pi = std::numbers::pi;
+  const CollocationTrajectory upright = ExactTrajectory(
+      "trapezoidal", 40, 4.0, 1, 1,
+      [pi](double) { return Eigen::Vector2d(pi, 0.0); },
+      [](double) { return Eigen::VectorXd::Zero(1); },
+      [](double) { return Eigen::VectorXd::Zero(1); });
+  const ReplayOptions options = WithTolerance(1e-12);
+  const ReplayResult reference =
+      ReplayPrescribedForces(*model, upright, options);
+  ASSERT_TRUE(reference.ok()) << reference.message;
+  const double delta = 1e-6, saturation = 1e-2;
+  const ReplayGrowth growth = MeasureReplayGrowth(*model, upright, reference,
+                                                  options, delta, saturation);
+  ASSERT_TRUE(growth.reached());
+  EXPECT_EQ(growth.component, 0);                // theta
+  const double a = std::sqrt(3.0 * 9.81 / 2.0);  // 1/s
+  auto phi = [&](double t) {
+    return delta * (std::cosh(a * t) + std::sinh(a * t) / a);
+  };
+  double lo = 0.0, hi = 4.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (phi(mid) < saturation ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(growth.time, lo, 1e-3 * lo) << Sci(growth.time);  // s
+  EXPECT_NEAR(growth.rate, std::log(saturation / delta) / lo,
+              1e-3 * growth.rate);  // 1/s
+  // Near a's value once the transient has passed (cosh + sinh / a is
+  // (1 + 1/a) e^{a t} / 2 for large t).
+  EXPECT_NEAR(growth.rate, a, 0.1 * a);
+  EXPECT_THROW(
+      MeasureReplayGrowth(*model, upright, reference, options, 1e-2, 1e-2),
       std::invalid_argument);
 }
 

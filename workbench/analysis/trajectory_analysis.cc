@@ -27,6 +27,8 @@ AnalysisReport AnalyzeTrajectory(const DynamicsModel& model,
   if (options.whole_replay) {
     report.replay =
         integrators::ReplayPrescribedForces(model, trajectory, options.replay);
+    report.replay_growth = integrators::MeasureReplayGrowth(
+        model, trajectory, *report.replay, options.replay);
   }
   if (options.segment_replay) {
     report.defects =

@@ -41,6 +41,9 @@ struct AnalysisOptions {
 struct AnalysisReport {
   std::vector<integrators::SegmentError> errors;  // one per segment
   std::optional<integrators::ReplayResult> replay;
+  // With the whole-horizon replay: how fast its dynamics amplify an error
+  // of 1e-6 in the start state (integrators::MeasureReplayGrowth).
+  std::optional<integrators::ReplayGrowth> replay_growth;
   std::vector<integrators::SegmentDefect> defects;  // empty when not run
   std::optional<integrators::RolloutResult> rollout;
 

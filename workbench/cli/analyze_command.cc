@@ -263,6 +263,7 @@ void PrintErrors(const DynamicsModel& model,
 
 void PrintReplay(const DynamicsModel& model, const AnalyzeCommand& c,
                  const ReplayResult& replay,
+                 const std::optional<integrators::ReplayGrowth>& growth,
                  const std::vector<SegmentDefect>& defects) {
   const ReplayOptions& options = c.analysis.replay;
   std::printf(
@@ -276,6 +277,23 @@ void PrintReplay(const DynamicsModel& model, const AnalyzeCommand& c,
       replay.times, replay.drift, integrators::DivergenceThresholds(model));
   std::printf("    exceeds 1 cm / 1 deg: %s\n",
               CrossingText(model, replay_crossing).c_str());
+  if (growth.has_value() && growth->reached()) {
+    const int i = growth->component;
+    std::printf(
+        "    sensitivity: the start state + %s (every row, in its unit) "
+        "separates by %s %s on %s at %.4g s: growth rate %.3g 1/s (x10 every "
+        "%.3g ms)\n",
+        Format("%.0e", growth->delta).c_str(),
+        Format("%.0e", growth->saturation).c_str(),
+        model.StateUnits()[i].c_str(), model.StateNames()[i].c_str(),
+        growth->time, growth->rate, 1e3 * std::log(10.0) / growth->rate);
+  } else if (growth.has_value()) {
+    std::printf(
+        "    sensitivity: the start state + %s stays within %s of the replay "
+        "over the samples replayed\n",
+        Format("%.0e", growth->delta).c_str(),
+        Format("%.0e", growth->saturation).c_str());
+  }
   const int nx = model.state_size();
   Eigen::VectorXd local = Eigen::VectorXd::Zero(nx);
   Eigen::VectorXd where = Eigen::VectorXd::Zero(nx);
@@ -350,7 +368,8 @@ int RunAnalyze(const std::string& program,
   const AnalysisReport report =
       AnalyzeTrajectory(model, trajectory, command.analysis);
   PrintErrors(model, report.errors);
-  PrintReplay(model, command, *report.replay, report.defects);
+  PrintReplay(model, command, *report.replay, report.replay_growth,
+              report.defects);
   PrintRollout(model, command, report.rollout);
   std::printf("contact phases: %s\n",
               ModeScheduleSummary(schedule, command.modes).c_str());
