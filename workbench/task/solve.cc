@@ -146,6 +146,11 @@ constexpr int kMaxScheduleExtensions = 4;
 // followed by the closing solve with the slack fixed at the target
 // (ContactOptions::close_slack).
 constexpr double kClosingRange = 10.0;
+// Iterations a closing solve may take: one that converges starts next to
+// a solution of a smooth NLP (25 on the sliding block of
+// scheduled_strategy_test); on the perturbation's polish one that did not
+// ran 1849 iterations into the 600 s CPU limit.
+constexpr int kClosingIterations = 200;
 
 // The record of one Ipopt solve on `transcription` (its homotopy value
 // left 0): sizes, complementarity and, for a solve that failed, the row
@@ -327,6 +332,8 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       auto closed_transcription =
           std::make_shared<const Transcription>(task.model, closed);
       IpoptSettings closed_settings = task.ipopt;
+      closed_settings.max_iterations =
+          std::min(closed_settings.max_iterations, kClosingIterations);
       WarmStartFrom(last, &closed_settings);
       const IpoptResult result =
           SolveWithIpopt(closed_transcription->nlp(), closed_settings);
