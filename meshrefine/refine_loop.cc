@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -176,8 +178,17 @@ Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
                   const std::function<void(const SolveStage&)>& on_stage,
                   std::string* refinement) {
   const bool given = options.schedule.has_value();
+  std::optional<Polish> imposed;
+  if (given) {
+    try {
+      imposed = PolishWithSchedule(task, solved, *options.schedule, on_stage);
+    } catch (const std::invalid_argument& e) {
+      // What the file's own checks cannot see: pass 0's mesh.
+      ThrowInputError(options.schedule_source, 0, "schedule", e.what());
+    }
+  }
   Polish polished =
-      given ? PolishWithSchedule(task, solved, *options.schedule, on_stage)
+      given ? std::move(*imposed)
             : PolishTrajectory(task, solved, options.modes, on_stage);
   *refinement = std::string(given ? "the given contact schedule: "
                                   : "contact schedule of pass 0: ") +

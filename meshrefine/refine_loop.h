@@ -70,6 +70,9 @@ struct RefineOptions {
   // (PolishWithSchedule: a user's schedule.csv), boundaries as fractions of
   // the horizon; none reads pass 0's modes.
   std::optional<ContactSchedule> schedule;
+  // The file `schedule` came from, named when it cannot be imposed on pass
+  // 0's mesh (a phase emptied by moving its boundary to a knot).
+  std::string schedule_source;
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max

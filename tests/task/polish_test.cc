@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tests/support/sliding_block.h"
+#include "workbench/common/input_error.h"
 #include "workbench/io/csv_table.h"
 #include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/solve.h"
@@ -137,6 +138,35 @@ TEST(PolishTest, GivenScheduleReachesTheClosedFormStop) {
   given.contacts = {"top"};
   EXPECT_THROW(PolishWithSchedule(task, *solved.trajectory, given),
                std::invalid_argument);
+}
+
+// A given schedule that pass 0's mesh empties (two switches 0.5 and 1 ms
+// after one knot) is bad input naming its file, not an internal error.
+TEST(PolishTest, GivenScheduleEmptiedByTheMeshNamesItsFile) {
+  const TaskSpec task = ContactImplicitBlock();
+  meshrefine::RefineOptions options;
+  options.strategy = "h";
+  options.max_passes = 2;
+  options.polish = true;
+  options.replay = false;
+  ContactSchedule crowded;
+  crowded.contacts = {"bottom"};
+  crowded.modes = {{ScheduledMode::kSlidingForward},
+                   {ScheduledMode::kSticking},
+                   {ScheduledMode::kSticking}};
+  crowded.boundaries = {0.0, 0.4005 / 0.6, 0.401 / 0.6, 1.0};
+  options.schedule = crowded;
+  options.schedule_source = "hand_edited.csv";
+  try {
+    meshrefine::RefineTask(task, options, {});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("hand_edited.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("'schedule'"), std::string::npos) << what;
+    EXPECT_NE(what.find("emptied by moving it to a knot"), std::string::npos)
+        << what;
+  }
 }
 
 TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {

@@ -225,6 +225,7 @@ int RunRefine(const std::string& program,
       ThrowInputError(program, 0, "--schedule", "expected --polish with it");
     }
     refine.schedule = ReadScheduleFile(f.schedule, task);
+    refine.schedule_source = f.schedule;
   }
   std::string why;
   if (!refine.IsValid(&why)) {
