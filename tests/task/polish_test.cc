@@ -38,6 +38,17 @@ TaskSpec ContactImplicitBlock() {
 
 // RefineTask writing the result folder after every pass into `out` (emptied
 // first), as `workbench refine` does.
+// Refine options of a polish: pass 1 polishes, later passes split by h,
+// without replays.
+meshrefine::RefineOptions PolishThenRefine(int max_passes) {
+  meshrefine::RefineOptions options;
+  options.strategy = "h";
+  options.max_passes = max_passes;
+  options.polish = true;
+  options.replay = false;
+  return options;
+}
+
 meshrefine::RefineResult RefineWritingFolders(
     const TaskSpec& task, const meshrefine::RefineOptions& options,
     const std::filesystem::path& out) {
@@ -144,11 +155,7 @@ TEST(PolishTest, GivenScheduleReachesTheClosedFormStop) {
 // after one knot) is bad input naming its file, not an internal error.
 TEST(PolishTest, GivenScheduleEmptiedByTheMeshNamesItsFile) {
   const TaskSpec task = ContactImplicitBlock();
-  meshrefine::RefineOptions options;
-  options.strategy = "h";
-  options.max_passes = 2;
-  options.polish = true;
-  options.replay = false;
+  meshrefine::RefineOptions options = PolishThenRefine(2);
   ContactSchedule crowded;
   crowded.contacts = {"bottom"};
   crowded.modes = {{ScheduledMode::kSlidingForward},
@@ -211,11 +218,7 @@ TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
 // and its schedule is written beside its iterate, to edit and impose again.
 TEST(PolishTest, FailedPolishWritesItsSchedule) {
   const TaskSpec task = ContactImplicitBlock();
-  meshrefine::RefineOptions options;
-  options.strategy = "h";
-  options.max_passes = 2;
-  options.polish = true;
-  options.replay = false;
+  meshrefine::RefineOptions options = PolishThenRefine(2);
   ContactSchedule sticking;
   sticking.boundaries = {0.0, 1.0};
   sticking.contacts = {"bottom"};
