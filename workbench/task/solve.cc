@@ -374,8 +374,8 @@ bool StagesConverged(const std::vector<SolveStage>& stages) {
 // `steps` starts at: the last step, or the weight the warm start's solve
 // ended at when its strategy extended the schedule past that step (elastic,
 // ContactStrategy::ExtraHomotopyValue), where the warm start's multipliers
-// fit (at the last step they would not: the slack's bound multiplier is the
-// weight, so the first solve would start primal only).
+// fit (at the last step they would not: the product rows' multipliers sum
+// to the weight, so the first solve would start primal only).
 double ReentryAtTheWarmStartsEnd(const TaskSpec& task,
                                  const std::vector<double>& steps,
                                  const MeshWarmStart& warm_start) {
