@@ -178,12 +178,8 @@ TEST(PolishTest, GivenScheduleEmptiedByTheMeshNamesItsFile) {
 
 TEST(PolishTest, RefineWithPolishKeepsThePhaseBoundaryAKnot) {
   TaskSpec task = ContactImplicitBlock();
-  meshrefine::RefineOptions options;
-  options.strategy = "h";
+  meshrefine::RefineOptions options = PolishThenRefine(3);
   options.settings.tol = 1e-12;  // more passes than the trapezoid needs
-  options.max_passes = 3;
-  options.polish = true;
-  options.replay = false;
   // The result folder after every pass, as `workbench refine` writes it.
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / "polish_test_refine";

@@ -27,8 +27,10 @@ AnalysisReport AnalyzeTrajectory(const DynamicsModel& model,
   if (options.whole_replay) {
     report.replay =
         integrators::ReplayPrescribedForces(model, trajectory, options.replay);
-    report.replay_growth = integrators::MeasureReplayGrowth(
-        model, trajectory, *report.replay, options.replay);
+    if (options.replay_growth) {
+      report.replay_growth = integrators::MeasureReplayGrowth(
+          model, trajectory, *report.replay, options.replay);
+    }
   }
   if (options.segment_replay) {
     report.defects =

@@ -30,7 +30,10 @@ struct AnalysisOptions {
   integrators::CollocationErrorOptions errors;
   integrators::ReplayOptions replay;
   integrators::RolloutOptions rollout;
-  bool whole_replay = true;     // replay over the whole horizon
+  bool whole_replay = true;  // replay over the whole horizon
+  // With the whole replay: a second one from the start state + 1e-6, for
+  // the replay's growth rate (AnalysisReport::replay_growth).
+  bool replay_growth = false;
   bool segment_replay = true;   // replay restarted at every knot
   bool rollout_enabled = true;  // multibody models only
 
@@ -41,8 +44,9 @@ struct AnalysisOptions {
 struct AnalysisReport {
   std::vector<integrators::SegmentError> errors;  // one per segment
   std::optional<integrators::ReplayResult> replay;
-  // With the whole-horizon replay: how fast its dynamics amplify an error
-  // of 1e-6 in the start state (integrators::MeasureReplayGrowth).
+  // With the whole-horizon replay and AnalysisOptions::replay_growth: how
+  // fast its dynamics amplify an error of 1e-6 in the start state
+  // (integrators::MeasureReplayGrowth).
   std::optional<integrators::ReplayGrowth> replay_growth;
   std::vector<integrators::SegmentDefect> defects;  // empty when not run
   std::optional<integrators::RolloutResult> rollout;

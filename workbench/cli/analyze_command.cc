@@ -224,6 +224,7 @@ AnalyzeCommand ParseAnalyze(const std::string& program,
     return c;
   }
   c.analysis.rollout_enabled = vm.count("no-rollout") == 0;
+  c.analysis.replay_growth = true;  // printed with the replay
   if (vm.count("friction")) {
     RequireNumber(program, "--friction", friction, true);
     c.analysis.rollout.ground.friction_coefficient = friction;
