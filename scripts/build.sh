@@ -3,5 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# Ninja for a new build folder: it compiles a target's objects while the
+# libraries it links are still being built, which keeps both cores busy.
+generator=()
+if [ ! -f build/CMakeCache.txt ]; then generator=(-G Ninja); fi
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libceres-dev coinor-libipopt-dev libsundials-dev
   libboost-program-options-dev libboost-iostreams-dev libboost-filesystem-dev
   libgnuplot-iostream-dev gnuplot-nox

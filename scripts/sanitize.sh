@@ -20,7 +20,9 @@ case "${1:-}" in
 esac
 
 build_dir=build-asan
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release \
+generator=()  # Ninja for a new build folder, as in scripts/build.sh
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then generator=(-G Ninja); fi
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O1" \
   -DWORKBENCH_SANITIZE=ON -DWORKBENCH_FUZZ=ON >/dev/null
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1"

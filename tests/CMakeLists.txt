@@ -11,6 +11,10 @@ function(workbench_add_test name)
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE workbench_test_support workbench_task
                         ${ARG_LIBS} GTest::gtest_main workbench_warnings)
+  # The tests' own code (set-up and assertions) at -O1: the solves they run
+  # are the libraries' optimized code, and -O3 costs a third more compile
+  # time for no test-time gain.
+  target_compile_options(${name} PRIVATE -O1)
   set(labels unit)
   if(name IN_LIST WORKBENCH_SANITIZE_TESTS)
     set(labels sanitize)

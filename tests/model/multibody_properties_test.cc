@@ -17,7 +17,6 @@
 #include "workbench/common/number_format.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
-#include "workbench/model/multibody_algorithms_impl.h"
 
 namespace workbench {
 namespace {
