@@ -41,6 +41,8 @@ add_library(workbench_core
   contact/contact_schedule.cc
   contact/mode_schedule.cc
   nlp/ipopt_solver.cc
+  nlp/sparse_ldl.cc
+  nlp/ipopt_ldl_bridge.cc
 )
 add_library(workbench::core ALIAS workbench_core)
 set_target_properties(workbench_core PROPERTIES EXPORT_NAME core)
@@ -48,7 +50,7 @@ workbench_include_directories(workbench_core)
 target_link_libraries(workbench_core
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE nlohmann_json::nlohmann_json
-  PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT)
+  PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT amd)
 target_compile_definitions(workbench_core PRIVATE
   WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}"
   WORKBENCH_INSTALL_DATA_DIR="${WORKBENCH_INSTALL_DATA_DIR}")

@@ -130,4 +130,28 @@ TEST_F(SolveCommandTest, EffortScaleErrors) {
   }
 }
 
+// --linear-solver: SparseLdl reaches MUMPS's optimum (an independent
+// factorization with threshold pivoting) and the summary names it.
+TEST_F(SolveCommandTest, LinearSolverChoiceGivesTheSameOptimum) {
+  const fs::path mumps = dir_ / "mumps", ldl = dir_ / "ldl";
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11",
+                       "--linear-solver", "mumps", "--out", mumps.string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(Workbench({"solve", "pendulum_swing_up", "--knots", "11",
+                       "--linear-solver", "ldl", "--out", ldl.string()})
+                .exit_code,
+            0);
+  EXPECT_EQ(Summary(mumps)["linear_solver"], "mumps");
+  EXPECT_EQ(Summary(ldl)["linear_solver"], "ldl");
+  EXPECT_EQ(Summary(mumps)["ldl_factorizations"], 0);
+  EXPECT_GT(Summary(ldl)["ldl_factorizations"].get<int>(), 0);
+  const double reference = Summary(mumps)["objective"].get<double>();
+  EXPECT_NEAR(Summary(ldl)["objective"].get<double>(), reference,
+              1e-6 * reference);
+  ExpectInputError(Workbench({"solve", "pendulum_swing_up", "--linear-solver",
+                              "ma27", "--out", (dir_ / "bad").string()}),
+                   "--linear-solver", dir_ / "bad");
+}
+
 }  // namespace

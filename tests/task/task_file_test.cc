@@ -93,6 +93,7 @@ hessian = "limited-memory"         # exact | limited-memory
 max_wall_time = 600                # s
 print_level = 5                    # 0..12
 carry_hessian_shift = true
+linear_solver = "ldl"              # ldl | mumps
 options = { mu_strategy = "adaptive", bound_relax_factor = 0.0, max_soc = 2, warm_start_init_point = true }
 
 [[perturbation]]                   # an external push
@@ -217,6 +218,7 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_DOUBLE_EQ(task.ipopt.max_wall_time, 600.0);
   EXPECT_EQ(task.ipopt.print_level, 5);
   EXPECT_TRUE(task.ipopt.carry_hessian_shift);
+  EXPECT_EQ(task.ipopt.linear_solver, "ldl");
   using Option = std::pair<std::string, std::string>;
   EXPECT_EQ(task.ipopt.options,
             (std::vector<Option>{{"mu_strategy", "adaptive"},
@@ -594,6 +596,11 @@ const std::vector<BadCase>& BadCases() {
       {"NonPositiveTolerance", Pendulum("[ipopt]\ntol = 0\n"), 6, "ipopt.tol"},
       {"CarryShiftNotBoolean", Pendulum("[ipopt]\ncarry_hessian_shift = 1\n"),
        6, "ipopt.carry_hessian_shift"},
+      {"UnknownLinearSolver", Pendulum("[ipopt]\nlinear_solver = \"ma57\"\n"),
+       6, "ipopt.linear_solver", "mumps"},
+      {"LinearSolverAsOption",
+       Pendulum("[ipopt]\noptions = { linear_solver = \"ma27\" }\n"), 6,
+       "ipopt.options.linear_solver", "ipopt.linear_solver"},
       {"OptionArrayValue", Pendulum("[ipopt]\noptions = { foo = [1] }\n"), 6,
        "ipopt.options.foo"},
       {"OptionWithDedicatedKey",

@@ -317,7 +317,11 @@ TEST(SlidingBlockResultTest, SlackHoldingRowsCarryTheSlacksWeight) {
   const Eigen::VectorXd pulls = -y.cwiseProduct(c_up - c_down) / (2.0 * h);
   const double weight =
       (nlp.Objective(up.data()) - nlp.Objective(down.data())) / (2.0 * h);
-  EXPECT_NEAR(pulls.sum(), weight, 1e-6 * weight);
+  // Stationarity in s holds to the dual infeasibility Ipopt stopped at.
+  const double dual_infeasibility =
+      solution.stages.back().result.dual_infeasibility;
+  EXPECT_LT(dual_infeasibility, 1e-6);
+  EXPECT_NEAR(pulls.sum(), weight, 1e-6 * weight + dual_infeasibility);
   int strongest = 0;
   pulls.maxCoeff(&strongest);
   const std::vector<Transcription::RowViolation> rows =

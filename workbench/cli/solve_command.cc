@@ -25,7 +25,7 @@ namespace po = boost::program_options;
 int RunSolve(const std::string& program, const std::vector<std::string>& args) {
   po::options_description options("options");
   std::string scheme, knots, strategy, form, hessian, out, warm_start, homotopy,
-      effort_scale;
+      effort_scale, linear_solver;
   int degree = 0;
   options.add_options()("help,h", "show this help")(
       "scheme", po::value(&scheme),
@@ -37,6 +37,8 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "complementarity strategy: strict | relaxed | penalty | elastic")(
       "form", po::value(&form), "dynamics: explicit | implicit")(
       "hessian", po::value(&hessian), "exact | limited-memory")(
+      "linear-solver", po::value(&linear_solver),
+      "Ipopt's augmented-system solver: ldl | mumps")(
       "homotopy", po::value(&homotopy),
       "complementarity homotopy values (overrides the task), e.g. 1e-4")(
       "effort-scale", po::value(&effort_scale),
@@ -79,6 +81,13 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
           "expected exact or limited-memory, got '" + hessian + "'");
     }
     task.ipopt.exact_hessian = hessian == "exact";
+  }
+  if (vm.count("linear-solver")) {
+    if (linear_solver != "ldl" && linear_solver != "mumps") {
+      ThrowInputError(program, 0, "--linear-solver",
+                      "expected ldl or mumps, got '" + linear_solver + "'");
+    }
+    task.ipopt.linear_solver = linear_solver;
   }
   if (vm.count("homotopy")) task.homotopy = ParseHomotopy(program, homotopy);
   if (vm.count("effort-scale")) {

@@ -10,9 +10,11 @@
 #include <cstdlib>
 #include <ctime>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "workbench/common/input_error.h"
+#include "workbench/nlp/ipopt_ldl_bridge.h"
 
 namespace workbench {
 namespace {
@@ -336,6 +338,9 @@ bool IpoptSettings::IsValid(std::string* why) const {
   if (print_level < 0 || print_level > 12) {
     return fail("print_level must be in 0..12");
   }
+  if (linear_solver != "ldl" && linear_solver != "mumps") {
+    return fail("linear_solver ldl or mumps, got '" + linear_solver + "'");
+  }
   return true;
 }
 
@@ -361,10 +366,21 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   const bool warm = settings.z_lower0.size() == nlp.num_variables() &&
                     settings.multipliers0.size() == nlp.num_constraints();
   if (warm) app->Options()->SetStringValue("warm_start_init_point", "yes");
-  // MUMPS with the approximate minimum degree ordering: on the walker's
-  // collocation KKT systems it factorizes about three times faster than the
-  // automatic choice (studies/benchmarks/README.md). Overridable by name.
-  app->Options()->SetIntegerValue("mumps_pivot_order", 0);
+  std::unique_ptr<LdlSolveScope> ldl_scope;
+  if (settings.linear_solver == "ldl") {
+    // SparseLdl, through Ipopt's MA27 interface (ipopt_ldl_bridge.h); it
+    // scales the matrix itself.
+    RegisterLdlWithIpopt();
+    app->Options()->SetStringValue("linear_solver", "ma27");
+    app->Options()->SetStringValue("linear_system_scaling", "none");
+    ldl_scope = std::make_unique<LdlSolveScope>(nlp.num_constraints());
+  } else {
+    // MUMPS with the approximate minimum degree ordering: on the walker's
+    // collocation KKT systems it factorizes about three times faster than
+    // the automatic choice (studies/benchmarks/README.md).
+    app->Options()->SetStringValue("linear_solver", "mumps");
+    app->Options()->SetIntegerValue("mumps_pivot_order", 0);
+  }
   for (const auto& [name, value] : settings.options) {
     SetOption(app.operator->(), name, value);
   }
@@ -378,6 +394,11 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
+  if (ldl_scope != nullptr) {
+    result.ldl_factorizations = ldl_scope->factorizations();
+    result.ldl_early_stops = ldl_scope->early_stops();
+    result.ldl_perturbed_pivots = ldl_scope->perturbed_pivots();
+  }
   result.status = StatusName(status);
   result.status_code = static_cast<int>(status);
   result.converged = status == Ipopt::Solve_Succeeded ||

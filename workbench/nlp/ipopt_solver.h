@@ -24,6 +24,11 @@ struct IpoptSettings {
   // 1.4 factorizations per iteration instead of 2 on the walker, but more
   // iterations (docs/results.md), so off by default. Exact Hessians only.
   bool carry_hessian_shift = false;
+  // The augmented-system solver: "mumps" (Debian's sequential MUMPS,
+  // threshold pivoting) or "ldl" (SparseLdl, sparse_ldl.h, through Ipopt's
+  // MA27 interface: about twice as fast on the walker, less robust on
+  // degenerate problems; docs/results.md).
+  std::string linear_solver = "mumps";
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
   std::vector<std::pair<std::string, std::string>> options;
@@ -46,7 +51,7 @@ struct IpoptResult {
   Eigen::VectorXd x, z_lower, z_upper, multipliers;
   // Wall-clock seconds: whole solve, in our callbacks (value + derivative
   // evaluation), and in the linear solver (Ipopt's augmented-system
-  // solves: MUMPS's analysis, factorizations and back-solves).
+  // solves: analysis, factorizations and back-solves).
   double wall_time = 0.0;
   double function_time = 0.0;
   double linear_solver_time = 0.0;
@@ -63,9 +68,15 @@ struct IpoptResult {
   // (inertia correction; a number in the lg(rg) column of Ipopt's log):
   // each costs at least one extra factorization.
   int inertia_corrections = 0;
+  // SparseLdl's counts (linear_solver "ldl"): factorizations, those that
+  // stopped at a wrong inertia, and pivots raised to the static-pivot
+  // floor.
+  int ldl_factorizations = 0;
+  int ldl_early_stops = 0;
+  long ldl_perturbed_pivots = 0;
 };
 
-// Solves the NLP with Ipopt (MUMPS). Never throws for solver failures:
+// Solves the NLP with Ipopt. Never throws for solver failures:
 // they are reported in the status. Throws InputError for an option Ipopt
 // rejects.
 IpoptResult SolveWithIpopt(const SparseNlp& nlp, const IpoptSettings& settings);

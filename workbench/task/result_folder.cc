@@ -137,6 +137,8 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["hessian_cpu_time_s"] = st.result.hessian_cpu_time;
     j["jacobian_cpu_time_s"] = st.result.jacobian_cpu_time;
     j["inertia_corrections"] = st.result.inertia_corrections;
+    j["ldl_factorizations"] = st.result.ldl_factorizations;
+    j["ldl_early_stops"] = st.result.ldl_early_stops;
     j["variables"] = st.variables;
     j["constraints"] = st.constraints;
     stages.push_back(j);
@@ -201,6 +203,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   summary["dynamics_form"] = DynamicsFormNames().Name(task.transcription.form);
   summary["complementarity_strategy"] = task.transcription.contact.strategy;
   summary["hessian"] = task.ipopt.exact_hessian ? "exact" : "limited-memory";
+  summary["linear_solver"] = task.ipopt.linear_solver;
   summary["converged"] = solution.converged;
   summary["wall_time_s"] = solution.wall_time;
   // Index into "stages" of the stage trajectory.csv holds (-1: none).
@@ -218,13 +221,12 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   }
   // Totals of all stages: iterations, function and linear-solver wall times,
   // Ipopt's process CPU time and its parts (s).
-  int iterations = 0, inertia_corrections = 0;
-  for (const nlohmann::json& st : stages) {
-    iterations += st["iterations"].get<int>();
-    inertia_corrections += st["inertia_corrections"].get<int>();
+  for (const char* key : {"iterations", "inertia_corrections",
+                          "ldl_factorizations", "ldl_early_stops"}) {
+    int total = 0;
+    for (const nlohmann::json& st : stages) total += st[key].get<int>();
+    summary[key] = total;
   }
-  summary["iterations"] = iterations;
-  summary["inertia_corrections"] = inertia_corrections;
   for (const char* key : {"function_time_s", "linear_solver_time_s",
                           "cpu_time_s", "linear_solver_cpu_time_s",
                           "hessian_cpu_time_s", "jacobian_cpu_time_s"}) {

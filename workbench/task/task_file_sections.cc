@@ -150,7 +150,7 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   const int line = LineOf(*table);
   CheckKeys(*table, "ipopt", line,
             {"max_iter", "tol", "acceptable_tol", "hessian", "max_wall_time",
-             "print_level", "carry_hessian_shift", "options"});
+             "print_level", "carry_hessian_shift", "linear_solver", "options"});
   if (const toml::node* n = table->get("max_iter")) {
     ipopt->max_iterations = static_cast<int>(
         Integer(*n, "ipopt.max_iter", 0, std::numeric_limits<int>::max(),
@@ -177,6 +177,11 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   if (const toml::node* n = table->get("carry_hessian_shift")) {
     ipopt->carry_hessian_shift = Bool(*n, "ipopt.carry_hessian_shift");
   }
+  if (const toml::node* n = table->get("linear_solver")) {
+    ipopt->linear_solver =
+        Choice(*n, "ipopt.linear_solver", {"ldl", "mumps"}) == 0 ? "ldl"
+                                                                 : "mumps";
+  }
   if (const toml::node* n = table->get("options")) {
     ParseIpoptOptions(Table(*n, "ipopt.options", "{ option = value, ... }"),
                       ipopt);
@@ -194,7 +199,8 @@ void TaskFileParser::ParseIpoptOptions(const toml::table& table,
       {"acceptable_tol", "acceptable_tol"},
       {"hessian_approximation", "hessian"},
       {"max_cpu_time", "max_wall_time"},
-      {"print_level", "print_level"}};
+      {"print_level", "print_level"},
+      {"linear_solver", "linear_solver"}};
   struct Entry {
     int line, column;
     std::string name, value;

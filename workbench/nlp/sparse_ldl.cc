@@ -1,0 +1,237 @@
+#include "workbench/nlp/sparse_ldl.h"
+
+#include <suitesparse/amd.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace workbench {
+
+bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
+                        const int* cols) {
+  if (n < 0 || num_primal < 0 || num_primal > n || nnz < 0) return false;
+  for (int e = 0; e < nnz; ++e) {
+    if (rows[e] < 0 || rows[e] >= n || cols[e] < 0 || cols[e] >= n) {
+      return false;
+    }
+  }
+  n_ = n;
+  num_primal_ = num_primal;
+  nnz_ = nnz;
+
+  // Fill-reducing order of the symmetric pattern (both triangles, no
+  // diagonal), by approximate minimum degree.
+  std::vector<int> full_start(n + 1, 0);
+  for (int e = 0; e < nnz; ++e) {
+    if (rows[e] == cols[e]) continue;
+    ++full_start[rows[e] + 1];
+    ++full_start[cols[e] + 1];
+  }
+  for (int j = 0; j < n; ++j) full_start[j + 1] += full_start[j];
+  std::vector<int> full_rows(full_start[n]);
+  std::vector<int> next(full_start.begin(), full_start.end() - 1);
+  for (int e = 0; e < nnz; ++e) {
+    if (rows[e] == cols[e]) continue;
+    full_rows[next[cols[e]]++] = rows[e];
+    full_rows[next[rows[e]]++] = cols[e];
+  }
+  order_.assign(n, 0);
+  for (int k = 0; k < n; ++k) order_[k] = k;  // a diagonal matrix's order
+  if (full_start[n] > 0) {
+    double control[AMD_CONTROL], info[AMD_INFO];
+    amd_defaults(control);
+    const int status = amd_order(n, full_start.data(), full_rows.data(),
+                                 order_.data(), control, info);
+    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) return false;
+  }
+  position_.assign(n, 0);
+  for (int k = 0; k < n; ++k) position_[order_[k]] = k;
+
+  // Upper triangle of the permuted matrix, by columns.
+  entry_row_.resize(nnz);
+  entry_col_.resize(nnz);
+  col_start_.assign(n + 1, 0);
+  for (int e = 0; e < nnz; ++e) {
+    const int a = position_[rows[e]], b = position_[cols[e]];
+    entry_row_[e] = std::min(a, b);
+    entry_col_[e] = std::max(a, b);
+    ++col_start_[entry_col_[e] + 1];
+  }
+  for (int j = 0; j < n; ++j) col_start_[j + 1] += col_start_[j];
+  col_entries_.resize(nnz);
+  next.assign(col_start_.begin(), col_start_.end() - 1);
+  for (int e = 0; e < nnz; ++e) col_entries_[next[entry_col_[e]]++] = e;
+
+  // Elimination tree and the column counts of L (Davis 2006, §4.1).
+  parent_.assign(n, -1);
+  std::vector<int> flag(n), count(n, 0);
+  for (int k = 0; k < n; ++k) {
+    flag[k] = k;
+    for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
+      for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != k;
+           i = parent_[i]) {
+        if (parent_[i] == -1) parent_[i] = k;
+        ++count[i];
+        flag[i] = k;
+      }
+    }
+  }
+  l_start_.assign(n + 1, 0);
+  for (int j = 0; j < n; ++j) l_start_[j + 1] = l_start_[j] + count[j];
+  l_rows_.assign(l_start_[n], 0);
+  l_values_.assign(l_start_[n], 0.0);
+  pivots_.assign(n, 0.0);
+  scaling_.assign(n, 1.0);
+  scaled_.assign(nnz, 0.0);
+  zero_row_.assign(n, 0);
+  return true;
+}
+
+void SparseLdl::Scale(const double* values) {
+  // Symmetric Ruiz equilibration, in pivot order: each pass divides row
+  // and column k by the square root of row k's largest |entry|.
+  std::fill(scaling_.begin(), scaling_.end(), 1.0);
+  std::vector<double> row_max(n_);
+  for (int pass = 0; pass < settings_.scaling_passes; ++pass) {
+    std::fill(row_max.begin(), row_max.end(), 0.0);
+    for (int e = 0; e < nnz_; ++e) {
+      const int i = entry_row_[e], j = entry_col_[e];
+      const double a = std::abs(scaling_[i] * values[e] * scaling_[j]);
+      row_max[i] = std::max(row_max[i], a);
+      row_max[j] = std::max(row_max[j], a);
+    }
+    for (int k = 0; k < n_; ++k) {
+      if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
+        scaling_[k] /= std::sqrt(row_max[k]);
+      }
+    }
+  }
+  std::fill(row_max.begin(), row_max.end(), 0.0);
+  for (int e = 0; e < nnz_; ++e) {
+    const int i = entry_row_[e], j = entry_col_[e];
+    scaled_[e] = scaling_[i] * values[e] * scaling_[j];
+    row_max[i] = std::max(row_max[i], std::abs(scaled_[e]));
+    row_max[j] = std::max(row_max[j], std::abs(scaled_[e]));
+  }
+  for (int k = 0; k < n_; ++k) zero_row_[k] = row_max[k] == 0.0;
+}
+
+SparseLdl::FactorInfo SparseLdl::Factorize(const double* values,
+                                           int stop_above) {
+  FactorInfo info;
+  complete_ = false;
+  Scale(values);
+  std::vector<double> y(n_, 0.0);
+  std::vector<int> flag(n_), filled(n_, 0), pattern(n_);
+  for (int k = 0; k < n_; ++k) {
+    // Row k of L from the reach of column k's pattern in the tree.
+    int top = n_;
+    flag[k] = k;
+    for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
+      const int e = col_entries_[p];
+      int i = entry_row_[e];
+      y[i] += scaled_[e];
+      int length = 0;
+      for (; i < k && flag[i] != k; i = parent_[i]) {
+        pattern[length++] = i;
+        flag[i] = k;
+      }
+      while (length > 0) pattern[--top] = pattern[--length];
+    }
+    double d = y[k];
+    double magnitude = std::abs(d);  // of the terms d sums
+    y[k] = 0.0;
+    for (; top < n_; ++top) {
+      const int i = pattern[top];
+      const double yi = y[i];
+      y[i] = 0.0;
+      const int end = l_start_[i] + filled[i];
+      for (int p = l_start_[i]; p < end; ++p) {
+        y[l_rows_[p]] -= l_values_[p] * yi;
+      }
+      const double lki = yi / pivots_[i];
+      d -= lki * yi;
+      magnitude += std::abs(lki * yi);
+      l_rows_[end] = k;
+      l_values_[end] = lki;
+      ++filled[i];
+    }
+    // A dual zero row, or a dual pivot lost to cancellation: K is
+    // singular, with a dependent constraint row (e.g. a complementarity
+    // product's gradient at φ = λ = 0). Reported, so Ipopt regularizes the
+    // constraint block itself.
+    const bool dual = order_[k] >= num_primal_;
+    if (dual &&
+        (zero_row_[k] || (magnitude > 0.0 &&
+                          std::abs(d) <= settings_.cancellation * magnitude))) {
+      ++info.singular_pivots;
+    }
+    if (dual) d -= settings_.dual_regularization;
+    if (!(std::abs(d) >= settings_.tiny_pivot)) {  // also NaN
+      d = dual ? -settings_.tiny_pivot : settings_.tiny_pivot;
+      ++info.perturbed_pivots;
+    }
+    pivots_[k] = d;
+    if (d < 0.0 && ++info.negative_pivots > stop_above && stop_above >= 0) {
+      info.stopped_early = true;
+      return info;
+    }
+  }
+  complete_ = true;
+  return info;
+}
+
+void SparseLdl::SolveFactored(double* x) const {
+  for (int j = 0; j < n_; ++j) {
+    const double xj = x[j];
+    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) {
+      x[l_rows_[p]] -= l_values_[p] * xj;
+    }
+  }
+  for (int j = 0; j < n_; ++j) x[j] /= pivots_[j];
+  for (int j = n_ - 1; j >= 0; --j) {
+    double xj = x[j];
+    for (int p = l_start_[j]; p < l_start_[j + 1]; ++p) {
+      xj -= l_values_[p] * x[l_rows_[p]];
+    }
+    x[j] = xj;
+  }
+}
+
+void SparseLdl::Residual(const double* x, const double* b, double* r) const {
+  std::copy(b, b + n_, r);
+  for (int e = 0; e < nnz_; ++e) {
+    const int i = entry_row_[e], j = entry_col_[e];
+    r[i] -= scaled_[e] * x[j];
+    if (i != j) r[j] -= scaled_[e] * x[i];
+  }
+}
+
+void SparseLdl::Solve(double* rhs) const {
+  std::vector<double> b(n_), x(n_), r(n_);
+  double b_norm = 0.0;
+  for (int k = 0; k < n_; ++k) {
+    b[k] = scaling_[k] * rhs[order_[k]];
+    b_norm = std::max(b_norm, std::abs(b[k]));
+  }
+  x = b;
+  SolveFactored(x.data());
+  double previous = INFINITY;
+  for (int step = 0; step < settings_.refinement_steps; ++step) {
+    Residual(x.data(), b.data(), r.data());
+    double r_norm = 0.0;
+    for (double v : r) r_norm = std::max(r_norm, std::abs(v));
+    if (!(r_norm > settings_.refinement_tolerance * b_norm) ||
+        !(r_norm < 0.5 * previous)) {
+      break;
+    }
+    previous = r_norm;
+    SolveFactored(r.data());
+    for (int k = 0; k < n_; ++k) x[k] += r[k];
+  }
+  for (int k = 0; k < n_; ++k) {
+    rhs[order_[k]] = scaling_[k] * x[k];
+  }
+}
+
+}  // namespace workbench
