@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libceres-dev coinor-libipopt-dev libsundials-dev
+  libsuitesparse-dev libmumps-seq-dev  # AMD and MUMPS of workbench/nlp/sparse_ldl
   libboost-program-options-dev libboost-iostreams-dev libboost-filesystem-dev
   libgnuplot-iostream-dev gnuplot-nox
   libtomlplusplus-dev nlohmann-json3-dev

@@ -50,7 +50,7 @@ workbench_include_directories(workbench_core)
 target_link_libraries(workbench_core
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE nlohmann_json::nlohmann_json
-  PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT amd)
+  PRIVATE workbench_warnings tomlplusplus::tomlplusplus PkgConfig::IPOPT amd dmumps_seq)
 target_compile_definitions(workbench_core PRIVATE
   WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}"
   WORKBENCH_INSTALL_DATA_DIR="${WORKBENCH_INSTALL_DATA_DIR}")

@@ -148,8 +148,11 @@ TEST(SolveTaskOnMeshTest, WarmStartSkipsTheHomotopy) {
 // per solve, the shortcut (45 iterations when unlimited) fails, and the
 // whole homotopy from the same warm start (27 to 40 iterations per step)
 // converges. Both attempts are in `stages`; `converged` is the fallback's.
+// The counts are MUMPS's (with "ldl" the shortcut takes 42 and the last
+// homotopy step more, so no limit separates them).
 TEST(SolveTaskOnMeshTest, FailedShortcutFallsBackToTheWholeHomotopy) {
   TaskSpec task = SlidingBlockTask();
+  task.ipopt.linear_solver = "mumps";
   const TaskSolution coarse = SolveTask(task);
   ASSERT_TRUE(coarse.converged);
   const TaskMesh mesh = UniformTrapezoidalMesh(30);

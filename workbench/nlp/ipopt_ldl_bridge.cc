@@ -1,19 +1,105 @@
 #include "workbench/nlp/ipopt_ldl_bridge.h"
 
 #include <HSLLoader.h>
+#include <dmumps_c.h>
 
+#include <algorithm>
 #include <mutex>
+
+#include "workbench/nlp/sparse_ldl.h"
 
 namespace workbench {
 namespace {
 
 thread_local LdlSolveScope* current_scope = nullptr;
 
+// MUMPS on one symmetric indefinite system, set up as Ipopt's own MUMPS
+// interface does (IpMumpsSolverInterface.cpp: pivot tolerance 1e-6,
+// automatic scaling, inertia-safe root, approximate minimum degree).
+class MumpsSystem {
+ public:
+  MumpsSystem(int n, const std::vector<int>& irn, const std::vector<int>& icn)
+      : values_(irn.size()) {
+    data_.job = -1;
+    data_.par = 1;
+    data_.sym = 2;
+    data_.comm_fortran = -987654;  // USE_COMM_WORLD, sequential MUMPS
+    dmumps_c(&data_);
+    data_.icntl[0] = data_.icntl[1] = data_.icntl[2] = data_.icntl[3] = 0;
+    data_.n = n;
+    data_.nz = static_cast<int>(irn.size());
+    irn_ = irn;
+    icn_ = icn;
+    data_.irn = irn_.data();
+    data_.jcn = icn_.data();
+    data_.a = values_.data();
+    data_.icntl[5] = 7;      // permuting and scaling: automatic
+    data_.icntl[6] = 0;      // approximate minimum degree
+    data_.icntl[7] = 77;     // scaling: automatic
+    data_.icntl[9] = 0;      // no iterative refinement (Ipopt refines)
+    data_.icntl[12] = 1;     // no ScaLAPACK root: exact inertia
+    data_.icntl[13] = 1000;  // % workspace over the estimate
+    data_.cntl[0] = 1e-6;    // pivot tolerance
+    data_.job = 1;
+    dmumps_c(&data_);
+    analysed_ = data_.info[0] >= 0;
+  }
+  ~MumpsSystem() {
+    data_.job = -2;
+    dmumps_c(&data_);
+  }
+  MumpsSystem(const MumpsSystem&) = delete;
+  MumpsSystem& operator=(const MumpsSystem&) = delete;
+
+  // MA27's INFO(1) for the factorization of `values`: 0, 3 (singular) or
+  // -1 (failed); negative eigenvalues in `negative`.
+  int Factorize(const double* values, int* negative) {
+    if (!analysed_) return -1;
+    std::copy(values, values + values_.size(), values_.begin());
+    data_.job = 2;
+    dmumps_c(&data_);
+    for (int attempt = 0;
+         attempt < 10 && (data_.info[0] == -8 || data_.info[0] == -9);
+         ++attempt) {
+      data_.icntl[13] *= 2;  // more workspace
+      dmumps_c(&data_);
+    }
+    *negative = data_.infog[11];
+    factorized_ = data_.info[0] >= 0;
+    if (data_.info[0] == -10) return 3;
+    return factorized_ ? 0 : -1;
+  }
+  bool factorized() const { return factorized_; }
+  void Solve(double* rhs) {
+    data_.rhs = rhs;
+    data_.job = 3;
+    dmumps_c(&data_);
+  }
+
+ private:
+  DMUMPS_STRUC_C data_{};
+  std::vector<int> irn_, icn_;
+  std::vector<double> values_;
+  bool analysed_ = false, factorized_ = false;
+};
+
+}  // namespace
+
+struct LdlSolveScope::System {
+  SparseLdl ldl;
+  int n = 0;
+  std::vector<int> irn, icn;            // 1-based pattern, for MUMPS
+  std::unique_ptr<MumpsSystem> mumps;   // after a fallback
+  double first_pivot_tolerance = -1.0;  // MA27's CNTL(1) at the first call
+};
+
+namespace {
+
 // MA27's calling convention (Ipopt's IpMa27TSolverInterface.cpp): MA27AD
 // analyses the pattern (IKEEP persists to the factorization), MA27BD
 // factorizes the values in A(1:NZ), MA27CD solves with A and IW. IKEEP(1)
-// and IW(1) carry the scope's solver index; A and IW need no more room
-// than the matrix, since SparseLdl keeps its own factor (INFO(5), INFO(6)
+// and IW(1) carry the scope's system index; A and IW need no more room
+// than the matrix, since the system keeps its own factor (INFO(5), INFO(6)
 // ask for one entry).
 void LdlAnalyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
                 ipfint* /*iw*/, ipfint* /*liw*/, ipfint* ikeep, ipfint* /*iw1*/,
@@ -27,14 +113,8 @@ void LdlAnalyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
     info[0] = -1;
     return;
   }
-  const int index = scope->AddSolver();
-  std::vector<int> rows(irn, irn + *nz), cols(icn, icn + *nz);
-  for (int e = 0; e < *nz; ++e) {
-    --rows[e];
-    --cols[e];
-  }
-  if (!scope->Solver(index)->Analyze(*n, *n - scope->num_dual_rows(), *nz,
-                                     rows.data(), cols.data())) {
+  const int index = scope->AddSystem(*n, *nz, irn, icn);
+  if (index < 0) {
     info[0] = 1;  // an index out of range
     return;
   }
@@ -47,21 +127,39 @@ void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
                   const ipfint* /*icn*/, double* a, ipfint* /*la*/, ipfint* iw,
                   ipfint* /*liw*/, ipfint* ikeep, ipfint* /*nsteps*/,
                   ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/,
-                  double* /*cntl*/, ipfint* info) {
+                  double* cntl, ipfint* info) {
   for (int i = 0; i < 20; ++i) info[i] = 0;
   *maxfrt = 1;
   LdlSolveScope* scope = LdlSolveScope::Current();
-  SparseLdl* solver = scope != nullptr ? scope->Solver(ikeep[0]) : nullptr;
-  if (solver == nullptr) {
+  LdlSolveScope::System* system =
+      scope != nullptr ? scope->GetSystem(ikeep[0]) : nullptr;
+  if (system == nullptr) {
     info[0] = -1;
+    return;
+  }
+  iw[0] = ikeep[0];
+  // Ipopt raises MA27's pivot tolerance when its iterative refinement of a
+  // step fails: a factorization without pivoting gone unstable. This and
+  // every later factorization of the system then go to MUMPS.
+  if (system->first_pivot_tolerance < 0.0) {
+    system->first_pivot_tolerance = cntl[0];
+  }
+  if (system->mumps == nullptr && cntl[0] > system->first_pivot_tolerance) {
+    scope->CountFallback();
+    system->mumps =
+        std::make_unique<MumpsSystem>(system->n, system->irn, system->icn);
+  }
+  if (system->mumps != nullptr) {
+    info[0] = system->mumps->Factorize(a, &info[14]);
+    if (info[0] == 3) info[1] = *n - 1;
+    scope->CountFactorization(false, 0);
     return;
   }
   // Ipopt asks for exactly m negative eigenvalues; past that the inertia
   // is wrong and Ipopt will refactorize with a larger shift.
   const SparseLdl::FactorInfo factor =
-      solver->Factorize(a, scope->num_dual_rows());
-  scope->Count(factor);
-  iw[0] = ikeep[0];
+      system->ldl.Factorize(a, scope->num_dual_rows());
+  scope->CountFactorization(factor.stopped_early, factor.perturbed_pivots);
   info[14] = factor.negative_pivots;
   if (factor.singular_pivots > 0 && !factor.stopped_early) {
     info[0] = 3;  // rank deficient: Ipopt then perturbs the dual block
@@ -74,12 +172,20 @@ void LdlSolve(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw,
               ipfint* /*iw1*/, ipfint* /*nsteps*/, ipfint* /*icntl*/,
               double* /*cntl*/) {
   LdlSolveScope* scope = LdlSolveScope::Current();
-  SparseLdl* solver = scope != nullptr ? scope->Solver(iw[0]) : nullptr;
-  if (solver == nullptr) return;
+  LdlSolveScope::System* system =
+      scope != nullptr ? scope->GetSystem(iw[0]) : nullptr;
+  if (system == nullptr) return;
+  if (system->mumps != nullptr) {
+    if (system->mumps->factorized()) system->mumps->Solve(rhs);
+    return;
+  }
   // A factorization stopped at the wrong inertia is only solved with when
   // Ipopt skips its inertia check: complete it first.
-  if (!solver->complete()) scope->Count(solver->Factorize(a));
-  solver->Solve(rhs);
+  if (!system->ldl.complete()) {
+    const SparseLdl::FactorInfo factor = system->ldl.Factorize(a);
+    scope->CountFactorization(false, factor.perturbed_pivots);
+  }
+  system->ldl.Solve(rhs);
 }
 
 void LdlDefaults(ipfint* icntl, double* cntl) {
@@ -98,20 +204,34 @@ LdlSolveScope::~LdlSolveScope() { current_scope = previous_; }
 
 LdlSolveScope* LdlSolveScope::Current() { return current_scope; }
 
-int LdlSolveScope::AddSolver() {
-  solvers_.push_back(std::make_unique<SparseLdl>());
-  return static_cast<int>(solvers_.size()) - 1;
+int LdlSolveScope::AddSystem(int n, int nz, const int* irn, const int* icn) {
+  auto system = std::make_unique<System>();
+  system->n = n;
+  system->irn.assign(irn, irn + nz);
+  system->icn.assign(icn, icn + nz);
+  std::vector<int> rows(nz), cols(nz);
+  for (int e = 0; e < nz; ++e) {
+    rows[e] = irn[e] - 1;
+    cols[e] = icn[e] - 1;
+  }
+  if (!system->ldl.Analyze(n, n - num_dual_rows_, nz, rows.data(),
+                           cols.data())) {
+    return -1;
+  }
+  systems_.push_back(std::move(system));
+  return static_cast<int>(systems_.size()) - 1;
 }
 
-SparseLdl* LdlSolveScope::Solver(int index) {
-  if (index < 0 || index >= static_cast<int>(solvers_.size())) return nullptr;
-  return solvers_[index].get();
+LdlSolveScope::System* LdlSolveScope::GetSystem(int index) {
+  if (index < 0 || index >= static_cast<int>(systems_.size())) return nullptr;
+  return systems_[index].get();
 }
 
-void LdlSolveScope::Count(const SparseLdl::FactorInfo& info) {
+void LdlSolveScope::CountFactorization(bool stopped_early,
+                                       int perturbed_pivots) {
   ++factorizations_;
-  if (info.stopped_early) ++early_stops_;
-  perturbed_pivots_ += info.perturbed_pivots;
+  if (stopped_early) ++early_stops_;
+  perturbed_pivots_ += perturbed_pivots;
 }
 
 void RegisterLdlWithIpopt() {

@@ -4,17 +4,18 @@
 #include <memory>
 #include <vector>
 
-#include "workbench/nlp/sparse_ldl.h"
-
 namespace workbench {
 
-// Ipopt's linear solver "ldl": SparseLdl behind the MA27 calling
-// convention, handed to Ipopt through its linear-solver loader
+// Ipopt's linear solver "ldl": SparseLdl (sparse_ldl.h) behind the MA27
+// calling convention, handed to Ipopt through its linear-solver loader
 // (LSL_setMA27, Ipopt 3.11's HSLLoader.h), so Ipopt's own MA27 interface
-// drives it (inertia from INFO(15), the pivot-tolerance quality steps).
-// No HSL code is involved. The factorizations live in a scope around
-// one Ipopt solve on the calling thread; outside one, the entry points
-// report an error to Ipopt.
+// drives it (inertia from INFO(15), rank deficiency from INFO(1) = 3). No
+// HSL code is involved. When Ipopt asks for better solutions (its
+// iterative refinement of a step failed, and its MA27 interface raises
+// the pivot tolerance), the linear system goes to MUMPS with threshold
+// pivoting for the rest of the Ipopt solve. The factorizations live in a scope
+// around one Ipopt solve on the calling thread; outside one, the entry
+// points report an error to Ipopt.
 class LdlSolveScope {
  public:
   // `num_dual_rows`: the NLP's constraint count m, the last m rows of
@@ -28,20 +29,23 @@ class LdlSolveScope {
   int factorizations() const { return factorizations_; }
   int early_stops() const { return early_stops_; }
   long perturbed_pivots() const { return perturbed_pivots_; }
+  int mumps_fallbacks() const { return mumps_fallbacks_; }
 
-  // Entry points' view of the scope (nullptr outside one).
+  // The entry points' view of the scope (nullptr outside one).
   static LdlSolveScope* Current();
   int num_dual_rows() const { return num_dual_rows_; }
-  // A new factorization slot; its index is what the MA27 work arrays
-  // carry between calls.
-  int AddSolver();
-  SparseLdl* Solver(int index);
-  void Count(const SparseLdl::FactorInfo& info);
+  struct System;  // one linear system Ipopt analysed (ipopt_ldl_bridge.cc)
+  // A new system of the pattern (1-based, as Ipopt gives it); its index
+  // is what the MA27 work arrays carry between calls. -1 for a bad index.
+  int AddSystem(int n, int nz, const int* irn, const int* icn);
+  System* GetSystem(int index);
+  void CountFactorization(bool stopped_early, int perturbed_pivots);
+  void CountFallback() { ++mumps_fallbacks_; }
 
  private:
   int num_dual_rows_;
-  std::vector<std::unique_ptr<SparseLdl>> solvers_;
-  int factorizations_ = 0, early_stops_ = 0;
+  std::vector<std::unique_ptr<System>> systems_;
+  int factorizations_ = 0, early_stops_ = 0, mumps_fallbacks_ = 0;
   long perturbed_pivots_ = 0;
   LdlSolveScope* previous_;
 };

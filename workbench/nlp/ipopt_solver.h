@@ -24,11 +24,12 @@ struct IpoptSettings {
   // 1.4 factorizations per iteration instead of 2 on the walker, but more
   // iterations (docs/results.md), so off by default. Exact Hessians only.
   bool carry_hessian_shift = false;
-  // The augmented-system solver: "mumps" (Debian's sequential MUMPS,
-  // threshold pivoting) or "ldl" (SparseLdl, sparse_ldl.h, through Ipopt's
-  // MA27 interface: about twice as fast on the walker, less robust on
-  // degenerate problems; docs/results.md).
-  std::string linear_solver = "mumps";
+  // The augmented-system solver: "ldl" (SparseLdl, sparse_ldl.h, through
+  // Ipopt's MA27 interface, handing a system to MUMPS when Ipopt asks for
+  // better solutions; ipopt_ldl_bridge.h) or "mumps" (Debian's sequential
+  // MUMPS, threshold pivoting). "ldl" halves the walker's CPU time per
+  // iteration (docs/results.md).
+  std::string linear_solver = "ldl";
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
   std::vector<std::pair<std::string, std::string>> options;
@@ -69,11 +70,12 @@ struct IpoptResult {
   // each costs at least one extra factorization.
   int inertia_corrections = 0;
   // SparseLdl's counts (linear_solver "ldl"): factorizations, those that
-  // stopped at a wrong inertia, and pivots raised to the static-pivot
-  // floor.
+  // stopped at a wrong inertia, pivots raised to the static-pivot floor,
+  // and linear systems handed to MUMPS (ipopt_ldl_bridge.h).
   int ldl_factorizations = 0;
   int ldl_early_stops = 0;
   long ldl_perturbed_pivots = 0;
+  int ldl_mumps_fallbacks = 0;
 };
 
 // Solves the NLP with Ipopt. Never throws for solver failures:

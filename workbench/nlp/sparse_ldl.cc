@@ -207,31 +207,40 @@ void SparseLdl::Residual(const double* x, const double* b, double* r) const {
   }
 }
 
-void SparseLdl::Solve(double* rhs) const {
+double SparseLdl::Solve(double* rhs) const {
   std::vector<double> b(n_), x(n_), r(n_);
   double b_norm = 0.0;
   for (int k = 0; k < n_; ++k) {
     b[k] = scaling_[k] * rhs[order_[k]];
     b_norm = std::max(b_norm, std::abs(b[k]));
   }
+  auto residual_norm = [&] {
+    Residual(x.data(), b.data(), r.data());
+    double norm = 0.0;
+    for (double v : r) norm = std::max(norm, std::abs(v));
+    return norm;
+  };
   x = b;
   SolveFactored(x.data());
-  double previous = INFINITY;
-  for (int step = 0; step < settings_.refinement_steps; ++step) {
-    Residual(x.data(), b.data(), r.data());
-    double r_norm = 0.0;
-    for (double v : r) r_norm = std::max(r_norm, std::abs(v));
-    if (!(r_norm > settings_.refinement_tolerance * b_norm) ||
-        !(r_norm < 0.5 * previous)) {
+  double r_norm = residual_norm();
+  for (int step = 0; step < settings_.refinement_steps &&
+                     r_norm > settings_.refinement_tolerance * b_norm;
+       ++step) {
+    std::vector<double> dx = r;
+    SolveFactored(dx.data());
+    for (int k = 0; k < n_; ++k) x[k] += dx[k];
+    const double previous = r_norm;
+    r_norm = residual_norm();
+    if (!(r_norm < 0.5 * previous)) {  // stalled: keep the better x
+      if (!(r_norm < previous)) {
+        for (int k = 0; k < n_; ++k) x[k] -= dx[k];
+        r_norm = previous;
+      }
       break;
     }
-    previous = r_norm;
-    SolveFactored(r.data());
-    for (int k = 0; k < n_; ++k) x[k] += r[k];
   }
-  for (int k = 0; k < n_; ++k) {
-    rhs[order_[k]] = scaling_[k] * x[k];
-  }
+  for (int k = 0; k < n_; ++k) rhs[order_[k]] = scaling_[k] * x[k];
+  return b_norm > 0.0 ? r_norm / b_norm : 0.0;
 }
 
 }  // namespace workbench

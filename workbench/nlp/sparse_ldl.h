@@ -65,8 +65,9 @@ class SparseLdl {
   // is known to be wrong and the factor unusable); -1 never stops.
   FactorInfo Factorize(const double* values, int stop_above = -1);
 
-  // Overwrites `rhs` (size n) with K⁻¹ rhs.
-  void Solve(double* rhs) const;
+  // Overwrites `rhs` (size n) with K⁻¹ rhs; returns the relative residual
+  // left (∞-norm, in the scaled space).
+  double Solve(double* rhs) const;
 
   int dimension() const { return n_; }
   // False after a factorization that stopped early.
