@@ -32,6 +32,7 @@ set(WORKBENCH_SANITIZE_TESTS
   dynamics_model_test
   chain_dynamics_test
   sparse_nlp_test
+  sparse_ldl_test
   model_file_test
   cli_errors_test
   collocation_scheme_test

@@ -40,9 +40,6 @@ class MumpsSystem {
     data_.icntl[12] = 1;     // no ScaLAPACK root: exact inertia
     data_.icntl[13] = 1000;  // % workspace over the estimate
     data_.cntl[0] = 1e-6;    // pivot tolerance
-    data_.job = 1;
-    dmumps_c(&data_);
-    analysed_ = data_.info[0] >= 0;
   }
   ~MumpsSystem() {
     data_.job = -2;
@@ -54,8 +51,15 @@ class MumpsSystem {
   // MA27's INFO(1) for the factorization of `values`: 0, 3 (singular) or
   // -1 (failed); negative eigenvalues in `negative`.
   int Factorize(const double* values, int* negative) {
-    if (!analysed_) return -1;
     std::copy(values, values + values_.size(), values_.begin());
+    if (!analysed_) {
+      // The analysis reads the values too (its weighted matching and
+      // scaling), so it waits for the first matrix.
+      data_.job = 1;
+      dmumps_c(&data_);
+      if (data_.info[0] < 0) return -1;
+      analysed_ = true;
+    }
     data_.job = 2;
     dmumps_c(&data_);
     for (int attempt = 0;
