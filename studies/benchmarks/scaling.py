@@ -10,6 +10,7 @@ linear cost: the KKT system is banded).
 
 usage: studies/benchmarks/scaling.py [--knots 25,50,100,200,400]
            [--iterations 15] [--runs 1] [--strategy relaxed]
+           [--linear-solver ldl|mumps]
            [--workbench build/workbench/cli/workbench]
 """
 import argparse
@@ -40,6 +41,8 @@ def main():
     parser.add_argument("--iterations", type=int, default=15)
     parser.add_argument("--runs", type=int, default=1)
     parser.add_argument("--strategy", default="relaxed")
+    parser.add_argument("--linear-solver", default="ldl",
+                        choices=["ldl", "mumps"])
     parser.add_argument("--workbench", default="build/workbench/cli/workbench")
     args = parser.parse_args()
     knots = [int(k) for k in args.knots.split(",")]
@@ -62,7 +65,8 @@ def main():
                 out = os.path.join(scratch, f"n{n}_{r}")
                 # One homotopy step: the first value of the strategy's own
                 # schedule for relaxed (0.1), else its default.
-                flags = ["--knots", str(n), "--strategy", args.strategy]
+                flags = ["--knots", str(n), "--strategy", args.strategy,
+                         "--linear-solver", args.linear_solver]
                 if args.strategy == "relaxed":
                     flags += ["--homotopy", "0.1"]
                 done = subprocess.run(
