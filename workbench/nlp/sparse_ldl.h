@@ -23,8 +23,9 @@ namespace workbench {
 // LDLᵀ factorization in every order (Vanderbei, SIAM J. Optim. 5(1),
 // 1995). The inertia is read from the signs of D (Sylvester's law of
 // inertia: D is congruent to K̃, whose inertia equals K's when δ is below
-// K's smallest singular value). Solves refine iteratively against K
-// itself, so δ changes the solution only where K is near-singular.
+// K's smallest singular value). A pivot still below a floor is raised to
+// it (static pivoting). Solves refine iteratively against K itself, so δ
+// and the floor change the solution only where K is near-singular.
 class SparseLdl {
  public:
   struct Settings {
@@ -47,7 +48,8 @@ class SparseLdl {
   struct FactorInfo {
     int negative_pivots = 0;
     int perturbed_pivots = 0;    // pivots replaced under `tiny_pivot`
-    int singular_pivots = 0;     // zero rows and cancelled pivots of K
+    int singular_pivots = 0;     // dual pivots found zero or cancelled
+                                 // (K singular: a dependent constraint)
     bool stopped_early = false;  // more negative pivots than `stop_above`
   };
 
