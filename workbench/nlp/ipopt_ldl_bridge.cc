@@ -156,14 +156,14 @@ void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
   if (system->mumps != nullptr) {
     info[0] = system->mumps->Factorize(a, &info[14]);
     if (info[0] == 3) info[1] = *n - 1;
-    scope->CountFactorization(false, 0);
+    scope->CountFactorization(false);
     return;
   }
   // Ipopt asks for exactly m negative eigenvalues; past that the inertia
   // is wrong and Ipopt will refactorize with a larger shift.
   const SparseLdl::FactorInfo factor =
       system->ldl.Factorize(a, scope->num_dual_rows());
-  scope->CountFactorization(factor.stopped_early, factor.perturbed_pivots);
+  scope->CountFactorization(factor.stopped_early);
   info[14] = factor.negative_pivots;
   if (factor.singular_pivots > 0 && !factor.stopped_early) {
     info[0] = 3;  // rank deficient: Ipopt then perturbs the dual block
@@ -186,8 +186,8 @@ void LdlSolve(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw,
   // A factorization stopped at the wrong inertia is only solved with when
   // Ipopt skips its inertia check: complete it first.
   if (!system->ldl.complete()) {
-    const SparseLdl::FactorInfo factor = system->ldl.Factorize(a);
-    scope->CountFactorization(false, factor.perturbed_pivots);
+    system->ldl.Factorize(a);
+    scope->CountFactorization(false);
   }
   system->ldl.Solve(rhs);
 }
@@ -231,11 +231,9 @@ LdlSolveScope::System* LdlSolveScope::GetSystem(int index) {
   return systems_[index].get();
 }
 
-void LdlSolveScope::CountFactorization(bool stopped_early,
-                                       int perturbed_pivots) {
+void LdlSolveScope::CountFactorization(bool stopped_early) {
   ++factorizations_;
   if (stopped_early) ++early_stops_;
-  perturbed_pivots_ += perturbed_pivots;
 }
 
 void RegisterLdlWithIpopt() {

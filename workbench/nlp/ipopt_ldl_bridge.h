@@ -28,7 +28,6 @@ class LdlSolveScope {
   // Totals over the scope's factorizations (for the solve summary).
   int factorizations() const { return factorizations_; }
   int early_stops() const { return early_stops_; }
-  long perturbed_pivots() const { return perturbed_pivots_; }
   int mumps_fallbacks() const { return mumps_fallbacks_; }
 
   // The entry points' view of the scope (nullptr outside one).
@@ -39,14 +38,13 @@ class LdlSolveScope {
   // is what the MA27 work arrays carry between calls. -1 for a bad index.
   int AddSystem(int n, int nz, const int* irn, const int* icn);
   System* GetSystem(int index);
-  void CountFactorization(bool stopped_early, int perturbed_pivots);
+  void CountFactorization(bool stopped_early);
   void CountFallback() { ++mumps_fallbacks_; }
 
  private:
   int num_dual_rows_;
   std::vector<std::unique_ptr<System>> systems_;
   int factorizations_ = 0, early_stops_ = 0, mumps_fallbacks_ = 0;
-  long perturbed_pivots_ = 0;
   LdlSolveScope* previous_;
 };
 

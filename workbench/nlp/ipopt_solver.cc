@@ -397,7 +397,6 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   if (ldl_scope != nullptr) {
     result.ldl_factorizations = ldl_scope->factorizations();
     result.ldl_early_stops = ldl_scope->early_stops();
-    result.ldl_perturbed_pivots = ldl_scope->perturbed_pivots();
     result.ldl_mumps_fallbacks = ldl_scope->mumps_fallbacks();
   }
   result.status = StatusName(status);

@@ -70,11 +70,10 @@ struct IpoptResult {
   // each costs at least one extra factorization.
   int inertia_corrections = 0;
   // SparseLdl's counts (linear_solver "ldl"): factorizations, those that
-  // stopped at a wrong inertia, pivots raised to the static-pivot floor,
-  // and linear systems handed to MUMPS (ipopt_ldl_bridge.h).
+  // stopped at a wrong inertia, and linear systems handed to MUMPS
+  // (ipopt_ldl_bridge.h).
   int ldl_factorizations = 0;
   int ldl_early_stops = 0;
-  long ldl_perturbed_pivots = 0;
   int ldl_mumps_fallbacks = 0;
 };
 
