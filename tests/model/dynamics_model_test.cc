@@ -54,7 +54,7 @@ TEST(MultibodyDynamicsTest, StateDerivativeIsVelocityAndForwardDynamics) {
 }
 
 // The double integrator written as a functor: pdot = v, vdot = u, exactly,
-// and its derivatives through Jet1 and the nested Jet2 are the constant
+// and its derivatives through Jet1 and TapedJet2 are the constant
 // Jacobian [[0 1 0], [0 0 1]] with zero second derivatives.
 TEST(FunctorModelTest, DoubleIntegratorEvaluatesWithEveryScalar) {
   const auto model = MakeDoubleIntegrator();
@@ -84,18 +84,20 @@ TEST(FunctorModelTest, DoubleIntegratorEvaluatesWithEveryScalar) {
   expected << 0, 1, 0, 0, 0, 1;
   EXPECT_EQ(jac, expected);
 
-  VectorX<Jet2> zj(3);
-  for (int i = 0; i < 3; ++i) {
-    zj[i] = Jet2(Dual1(z[i], i));
-    zj[i].v[i] = Dual1(1.0);
-  }
-  VectorX<Jet2> out;
-  model->StateDerivative(zj.head(2), zj.tail(1), VectorX<Jet2>(0), &out);
+  // Forward over reverse: each row's gradient is its Jacobian row, and its
+  // Hessian is zero.
   for (int r = 0; r < 2; ++r) {
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_DOUBLE_EQ(out[r].v[i].a, expected(r, i));
-      for (int j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(out[r].v[i].v[j], 0.0);
-    }
+    Eigen::VectorXd gradient;
+    const Eigen::MatrixXd hessian = testing::TapedHessian(
+        [&](const VectorX<TapedJet2>& zt) {
+          VectorX<TapedJet2> out;
+          model->StateDerivative(zt.head(2), zt.tail(1), VectorX<TapedJet2>(0),
+                                 &out);
+          return out[r];
+        },
+        z, &gradient);
+    EXPECT_EQ(gradient, Eigen::VectorXd(expected.row(r).transpose()));
+    EXPECT_EQ(hessian, Eigen::MatrixXd::Zero(3, 3));
   }
 }
 

@@ -317,9 +317,10 @@ TEST_P(MultibodyPropertiesTest, JetDerivativesMatchFiniteDifferences) {
   RecordProperty("contact_kinematics_fd_rel", Sci(worst_kinematics));
 }
 
-// Second derivatives from the nested dual type Jet2: the Hessian of
-// w^T qdd(z) (a scalar) against central differences of its Jet1 gradient.
-TEST_P(MultibodyPropertiesTest, NestedJetSecondDerivativesMatchDifferences) {
+// Second derivatives by forward over reverse (TapedJet2, the library's
+// instantiation): the Hessian of w^T qdd(z) (a scalar) against central
+// differences of its Jet1 gradient.
+TEST_P(MultibodyPropertiesTest, TapedSecondDerivativesMatchDifferences) {
   const int m = model().actuated_count();
   const int nz = 2 * n() + m;  // z = (q, qd, u), no contact force
   const Eigen::VectorXd weights = RandomVector(n(), 1.0, &rng_);
@@ -335,24 +336,7 @@ TEST_P(MultibodyPropertiesTest, NestedJetSecondDerivativesMatchDifferences) {
   Eigen::VectorXd z(nz);
   z << RandomConfiguration(model(), &rng_), RandomVector(n(), 2.0, &rng_),
       RandomVector(m, 20.0, &rng_);
-  // Hessian block (rows a0.., cols b0..) per pair of kJetChunk chunks.
-  Eigen::MatrixXd hessian(nz, nz);
-  for (int a0 = 0; a0 < nz; a0 += kJetChunk) {
-    for (int b0 = 0; b0 < nz; b0 += kJetChunk) {
-      VectorX<Jet2> zj(nz);
-      for (int i = 0; i < nz; ++i) {
-        zj[i] = Jet2(Dual1(z[i]));
-        if (i >= a0 && i < a0 + kJetChunk) zj[i].v[i - a0] = Dual1(1.0);
-        if (i >= b0 && i < b0 + kJetChunk) zj[i].a.v[i - b0] = 1.0;
-      }
-      const Jet2 value = objective(zj);
-      for (int i = a0; i < std::min(nz, a0 + kJetChunk); ++i) {
-        for (int j = b0; j < std::min(nz, b0 + kJetChunk); ++j) {
-          hessian(i, j) = value.v[i - a0].v[j - b0];
-        }
-      }
-    }
-  }
+  const Eigen::MatrixXd hessian = testing::TapedHessian(objective, z);
   auto gradient = [&](const Eigen::VectorXd& x) {
     const Eigen::MatrixXd g = JetJacobian(
         [&](const VectorX<Jet1>& xj) {

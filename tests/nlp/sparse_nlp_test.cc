@@ -255,10 +255,11 @@ struct SeparableSquares {
   }
 };
 
-// Forward over reverse and forward over forward give the same Hessian
-// entries (pairs with a nonlinear input), for declared linear inputs,
-// several chunks of nonlinear inputs, and a separable block.
-TEST(SparseNlpTest, ForwardOverReverseMatchesForwardOverForward) {
+// The forward-over-reverse Hessian against central differences of the
+// block's forward-mode gradient (Jet1, an independent code path), for
+// declared linear inputs, several chunks of nonlinear inputs, and a
+// separable block.
+TEST(SparseNlpTest, ForwardOverReverseMatchesDifferencesOfTheGradient) {
   std::vector<int> chain_nonlinear(17);
   for (int i = 0; i < 17; ++i) chain_nonlinear[i] = i;
   const std::shared_ptr<const NlpFunction> functions[] = {
@@ -274,13 +275,14 @@ TEST(SparseNlpTest, ForwardOverReverseMatchesForwardOverForward) {
           testing::RandomVector(f->input_size(), 1.0, &rng);
       const Eigen::VectorXd w =
           testing::RandomVector(f->output_size(), 1.0, &rng);
-      const Eigen::MatrixXd reverse =
-          BlockWeightedHessian(*f, z, w, HessianMode::kForwardOverReverse);
-      const Eigen::MatrixXd forward =
-          BlockWeightedHessian(*f, z, w, HessianMode::kForwardOverForward);
-      EXPECT_GT(forward.cwiseAbs().maxCoeff(), 0.1) << f->name();
-      EXPECT_LE((reverse - forward).cwiseAbs().maxCoeff(),
-                1e-12 * (1.0 + forward.cwiseAbs().maxCoeff()))
+      const Eigen::MatrixXd hessian = BlockWeightedHessian(*f, z, w);
+      auto weighted_gradient = [&](const Eigen::VectorXd& v) {
+        return Eigen::VectorXd(BlockJacobian(*f, v).transpose() * w);
+      };
+      EXPECT_GT(hessian.cwiseAbs().maxCoeff(), 0.1) << f->name();
+      EXPECT_LE(RelativeDifference(hessian, CentralDifferenceJacobian(
+                                                weighted_gradient, z, 1e-5)),
+                1e-7)
           << f->name();
     }
   }

@@ -13,14 +13,15 @@ namespace workbench {
 // Scalar types every model evaluates with. Forward-mode automatic
 // differentiation seeds kJetChunk directions per pass (the chunking of Ceres'
 // DynamicAutoDiffCostFunction). Jet1 gives first derivatives and is the type
-// Ceres cost functors see; Jet2 nests two dual levels for second
-// derivatives (see dual.h for why it is not a nested ceres::Jet); TapedJet2
-// gives the same second derivatives by forward over reverse (taped_dual.h),
-// kJetChunk Hessian columns per taped evaluation.
+// Ceres cost functors see; TapedJet2 gives second derivatives by forward
+// over reverse (taped_dual.h), kJetChunk Hessian columns per taped
+// evaluation. Forward over forward (Dual<Dual1, N>, dual.h) computes the
+// same columns in n / kJetChunk times more passes; it is not instantiated for
+// the models and blocks, and the tests use it as an independent reference on
+// elementary functions (taped_dual_test).
 inline constexpr int kJetChunk = 8;
 using Jet1 = ceres::Jet<double, kJetChunk>;
 using Dual1 = Dual<double, kJetChunk>;
-using Jet2 = Dual<Dual1, kJetChunk>;
 using TapedJet2 = TapedDual<kJetChunk>;
 
 template <typename T>
@@ -62,7 +63,6 @@ double ToDouble(const Dual<T, N>& value) {
 #define WORKBENCH_FOR_EACH_SCALAR(MACRO) \
   MACRO(double)                          \
   MACRO(::workbench::Jet1)               \
-  MACRO(::workbench::Jet2)               \
   MACRO(::workbench::TapedJet2)
 
 }  // namespace workbench

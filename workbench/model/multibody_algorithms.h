@@ -2,8 +2,8 @@
 #define WORKBENCH_MODEL_MULTIBODY_ALGORITHMS_H_
 
 // Rigid-body algorithms for planar trees, templated on the scalar type
-// (double, ceres::Jet and nested Jets). Sizes: n = model.dof(),
-// m = model.actuated_count(), c = model.contact_count().
+// (WORKBENCH_FOR_EACH_SCALAR: double, ceres::Jet, TapedJet2). Sizes: n =
+// model.dof(), m = model.actuated_count(), c = model.contact_count().
 //
 // Two independent roads to the equations of motion (thesis eq. 3.3.1):
 //  * MassMatrix sums m J_c^T J_c + I J_w^T J_w over the bodies (the

@@ -28,8 +28,6 @@ void SplitInputs(const NlpFunction& function, std::vector<int>* nonlinear,
   }
 }
 
-int ChunkCount(int n) { return (n + kJetChunk - 1) / kJetChunk; }
-
 // Per-thread buffers reused by every block evaluation (no allocation once
 // they have grown to the largest block).
 struct Scratch {
@@ -150,55 +148,9 @@ struct WeightedHessianInputs {
   bool separable;
 };
 
-// Hessian of sum_r w_r c_r(z) by Jet2 chunk pairs (forward over forward):
-// outer directions over the nonlinear inputs (ordered[0, nonlinear_count)),
-// inner directions over all inputs (`ordered`). Writes H(i, j) and H(j, i)
-// for every pair with a nonlinear input into `dense` (n x n, entries
-// elsewhere untouched).
-void WeightedHessianForwardOverForward(const WeightedHessianInputs& in,
-                                       Eigen::MatrixXd* dense) {
-  const auto& [function, z, weights, ordered, nonlinear_count, n, m,
-               separable] = in;
-  const int nonlinear_chunks = ChunkCount(nonlinear_count);
-  const int ordered_chunks = ChunkCount(n);
-  auto& [zj, cj] = LocalPassBuffers<Jet2>(n, m);
-  for (int i = 0; i < n; ++i) zj[i] = Jet2(Dual1(z[i]));
-  for (int a = 0; a < nonlinear_chunks; ++a) {
-    const int a0 = a * kJetChunk;
-    const int a_width = std::min(kJetChunk, nonlinear_count - a0);
-    for (int b = 0; b < ordered_chunks; ++b) {
-      // Chunk pairs inside the nonlinear block are symmetric: do each once.
-      if (b < nonlinear_chunks && b < a) continue;
-      // A separable function has a diagonal Hessian.
-      if (separable && b != a) continue;
-      const int b0 = b * kJetChunk;
-      const int b_width = std::min(kJetChunk, n - b0);
-      for (int k = 0; k < a_width; ++k) zj[ordered[a0 + k]].v[k] = 1.0;
-      for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 1.0;
-      function.Evaluate(zj.data(), cj.data());
-      Jet2 s(0.0);
-      for (int r = 0; r < m; ++r) {
-        if (weights[r] == 0.0) continue;
-        // s += w_r c_r, the weight a constant.
-        s.a += cj[r].a * weights[r];
-        for (int k = 0; k < kJetChunk; ++k) s.v[k] += cj[r].v[k] * weights[r];
-      }
-      for (int k = 0; k < a_width; ++k) {
-        for (int l = 0; l < b_width; ++l) {
-          const int i = ordered[a0 + k];
-          const int j = ordered[b0 + l];
-          (*dense)(i, j) = s.v[k].v[l];
-          (*dense)(j, i) = s.v[k].v[l];
-        }
-      }
-      for (int k = 0; k < a_width; ++k) zj[ordered[a0 + k]].v[k] = 0.0;
-      for (int l = 0; l < b_width; ++l) zj[ordered[b0 + l]].a.v[l] = 0.0;
-    }
-  }
-}
-
-// The same Hessian entries by forward over reverse (taped_dual.h): per chunk
-// of up to kJetChunk nonlinear inputs, one taped evaluation with those
+// Hessian of sum_r w_r c_r(z) on every pair with a nonlinear input
+// (ordered[0, nonlinear_count)), by forward over reverse (taped_dual.h): per
+// chunk of up to kJetChunk nonlinear inputs, one taped evaluation with those
 // inputs' tangents seeded and one reverse sweep from the weighted outputs;
 // the inputs' adjoints' tangents are the chunk's Hessian columns
 // H(all inputs, chunk).
@@ -238,8 +190,7 @@ void WeightedHessianForwardOverReverse(const WeightedHessianInputs& in,
 
 Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
                                      const Eigen::VectorXd& z,
-                                     const Eigen::VectorXd& weights,
-                                     HessianMode mode) {
+                                     const Eigen::VectorXd& weights) {
   std::vector<int> nonlinear, linear;
   SplitInputs(function, &nonlinear, &linear);
   std::vector<int> ordered = nonlinear;
@@ -249,11 +200,7 @@ Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
   const WeightedHessianInputs inputs(function, z.data(), weights.data(),
                                      ordered,
                                      static_cast<int>(nonlinear.size()));
-  if (mode == HessianMode::kForwardOverForward) {
-    WeightedHessianForwardOverForward(inputs, &hessian);
-  } else {
-    WeightedHessianForwardOverReverse(inputs, &hessian);
-  }
+  WeightedHessianForwardOverReverse(inputs, &hessian);
   return hessian;
 }
 

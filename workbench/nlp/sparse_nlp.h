@@ -140,12 +140,6 @@ class SparseNlp {
   bool finalized_ = false;
 };
 
-// How a block's second derivatives are computed: nested forward duals
-// (Jet2) over chunk pairs of (nonlinear inputs) x (all inputs), or one
-// taped evaluation and reverse sweep per chunk of nonlinear inputs
-// (TapedJet2), what SparseNlp uses.
-enum class HessianMode { kForwardOverForward, kForwardOverReverse };
-
 // Dense derivatives of one block at z by AD, whether or not the block has a
 // closed form (exposed for tests):
 // jacobian (m x n) by Jet1 chunks, and the Hessian (n x n) of
@@ -154,10 +148,9 @@ enum class HessianMode { kForwardOverForward, kForwardOverReverse };
 Eigen::MatrixXd BlockJacobian(const NlpFunction& function,
                               const Eigen::VectorXd& z,
                               Eigen::VectorXd* value = nullptr);
-Eigen::MatrixXd BlockWeightedHessian(
-    const NlpFunction& function, const Eigen::VectorXd& z,
-    const Eigen::VectorXd& weights,
-    HessianMode mode = HessianMode::kForwardOverReverse);
+Eigen::MatrixXd BlockWeightedHessian(const NlpFunction& function,
+                                     const Eigen::VectorXd& z,
+                                     const Eigen::VectorXd& weights);
 
 }  // namespace workbench
 
