@@ -8,7 +8,11 @@
 # run; make each one a fix and a regression input in tests/fuzz/TARGET/.
 #
 #   scripts/fuzz.sh [--time SECONDS] [--timeout SECONDS] [--parallel N]
-#                   [--build DIR] [TARGET...]
+#                   [--cpu-time SECONDS] [--build DIR] [TARGET...]
+#
+# --cpu-time gives each target about SECONDS of CPU instead: all targets run
+# at once for SECONDS x targets / nproc of wall time (no core left idle by a
+# last round with fewer targets than cores).
 #
 # --timeout is the wall time an input may take (libFuzzer -timeout); raise
 # it only on a machine so loaded that a fast input can wait for a core.
@@ -21,6 +25,7 @@ root="$(pwd)"
 seconds=30
 timeout=1
 parallel="$(nproc)"
+cpu_time=""
 build_dir=build-asan
 targets=()
 while [ $# -gt 0 ]; do
@@ -28,6 +33,7 @@ while [ $# -gt 0 ]; do
     --time) seconds="$2"; shift 2 ;;
     --timeout) timeout="$2"; shift 2 ;;
     --parallel) parallel="$2"; shift 2 ;;
+    --cpu-time) cpu_time="$2"; shift 2 ;;
     --build) build_dir="$2"; shift 2 ;;
     -*) echo "error: $0: unknown option '$1'" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
@@ -36,6 +42,15 @@ done
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(model_toml task_toml study_toml trajectory_csv multipliers_csv
            summary_json pi_expression)
+fi
+if [ -n "$cpu_time" ]; then
+  if ! [[ "$cpu_time" =~ ^[1-9][0-9]*$ ]]; then
+    echo "error: $0: --cpu-time: expected a whole number of seconds > 0," \
+      "got '$cpu_time'" >&2
+    exit 2
+  fi
+  parallel=${#targets[@]}
+  seconds=$(( (cpu_time * ${#targets[@]} + $(nproc) - 1) / $(nproc) ))
 fi
 
 work="$root/$build_dir/fuzz"

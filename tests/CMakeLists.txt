@@ -15,6 +15,17 @@ function(workbench_add_test name)
   # are the libraries' optimized code, and -O3 costs a third more compile
   # time for no test-time gain.
   target_compile_options(${name} PRIVATE -O1)
+  # One precompiled header for every test (tests/support/precompiled.h):
+  # GoogleTest, Eigen and the task interfaces are parsed once, not in each
+  # test object (about 1.7 s of CPU each at -O1).
+  get_property(pch_owner GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER)
+  if(pch_owner)
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  else()
+    target_precompile_headers(${name} PRIVATE
+                              ${CMAKE_CURRENT_SOURCE_DIR}/support/precompiled.h)
+    set_property(GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER ${name})
+  endif()
   set(labels unit)
   if(name IN_LIST WORKBENCH_SANITIZE_TESTS)
     set(labels sanitize)
