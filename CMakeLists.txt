@@ -17,6 +17,11 @@ option(WORKBENCH_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WORKBENCH_FUZZ
        "Build the libFuzzer targets of fuzz/ (clang; needs WORKBENCH_SANITIZE)" OFF)
+# Precompiled headers (workbench/common/precompiled.h for the two largest
+# libraries, tests/support/precompiled.h for the tests) cut the build's CPU
+# time; OFF builds every object from its own includes only, which shows an
+# include a file forgot.
+option(WORKBENCH_PRECOMPILED_HEADERS "Precompile the common headers" ON)
 
 add_library(workbench_warnings INTERFACE)
 target_compile_options(workbench_warnings INTERFACE -Wall -Wextra -Wpedantic

@@ -19,7 +19,8 @@ function(workbench_add_test name)
   # GoogleTest, Eigen and the task interfaces are parsed once, not in each
   # test object (about 1.7 s of CPU each at -O1).
   get_property(pch_owner GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER)
-  if(pch_owner)
+  if(NOT WORKBENCH_PRECOMPILED_HEADERS)
+  elseif(pch_owner)
     target_precompile_headers(${name} REUSE_FROM ${pch_owner})
   else()
     target_precompile_headers(${name} PRIVATE

@@ -54,6 +54,10 @@ target_link_libraries(workbench_core
 target_compile_definitions(workbench_core PRIVATE
   WORKBENCH_SOURCE_DATA_DIR="${WORKBENCH_SOURCE_DATA_DIR}"
   WORKBENCH_INSTALL_DATA_DIR="${WORKBENCH_INSTALL_DATA_DIR}")
+if(WORKBENCH_PRECOMPILED_HEADERS)
+  target_precompile_headers(workbench_core PRIVATE
+                            ${CMAKE_CURRENT_SOURCE_DIR}/common/precompiled.h)
+endif()
 
 # Tasks: task files, guesses, staged solves and result folders. Above the
 # core and the integrators (physics-based guesses and error measurements
@@ -78,3 +82,7 @@ target_link_libraries(workbench_task
   PUBLIC workbench_core workbench_integrators
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
           workbench_warnings)
+if(WORKBENCH_PRECOMPILED_HEADERS)
+  target_precompile_headers(workbench_task PRIVATE
+                            ${CMAKE_CURRENT_SOURCE_DIR}/common/precompiled.h)
+endif()

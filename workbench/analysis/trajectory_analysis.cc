@@ -59,7 +59,7 @@ std::string ErrorsCsv(const DynamicsModel& model,
   add("max_residual.", eps_units);
   add("replay_drift.", units);
   add("segment_defect.", units);
-  header.push_back("quadrature_converged");
+  header.emplace_back("quadrature_converged");
   std::string text = CsvLine(header);
   const int nx = model.state_size();
   for (size_t s = 0; s < report.errors.size(); ++s) {
