@@ -18,14 +18,15 @@ function(workbench_add_test name)
   # One precompiled header for every test (tests/support/precompiled.h):
   # GoogleTest, Eigen and the task interfaces are parsed once, not in each
   # test object (about 1.7 s of CPU each at -O1).
-  get_property(pch_owner GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER)
-  if(NOT WORKBENCH_PRECOMPILED_HEADERS)
-  elseif(pch_owner)
-    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
-  else()
-    target_precompile_headers(${name} PRIVATE
-                              ${CMAKE_CURRENT_SOURCE_DIR}/support/precompiled.h)
-    set_property(GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER ${name})
+  if(WORKBENCH_PRECOMPILED_HEADERS)
+    get_property(pch_owner GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER)
+    if(pch_owner)
+      target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+    else()
+      target_precompile_headers(${name} PRIVATE
+                                ${CMAKE_CURRENT_SOURCE_DIR}/support/precompiled.h)
+      set_property(GLOBAL PROPERTY WORKBENCH_TEST_PCH_OWNER ${name})
+    endif()
   endif()
   set(labels unit)
   if(name IN_LIST WORKBENCH_SANITIZE_TESTS)

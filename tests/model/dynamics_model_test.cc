@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <type_traits>
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
 #include "workbench/model/double_integrator.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
+#include "workbench/nlp/nlp_function.h"
+#include "workbench/nlp/sparse_nlp.h"
 
 namespace workbench {
 namespace {
@@ -84,21 +87,18 @@ TEST(FunctorModelTest, DoubleIntegratorEvaluatesWithEveryScalar) {
   expected << 0, 1, 0, 0, 0, 1;
   EXPECT_EQ(jac, expected);
 
-  // Forward over reverse: each row's gradient is its Jacobian row, and its
-  // Hessian is zero.
-  for (int r = 0; r < 2; ++r) {
-    Eigen::VectorXd gradient;
-    const Eigen::MatrixXd hessian = testing::TapedHessian(
-        [&](const VectorX<TapedJet2>& zt) {
-          VectorX<TapedJet2> out;
-          model->StateDerivative(zt.head(2), zt.tail(1), VectorX<TapedJet2>(0),
-                                 &out);
-          return out[r];
-        },
-        z, &gradient);
-    EXPECT_EQ(gradient, Eigen::VectorXd(expected.row(r).transpose()));
-    EXPECT_EQ(hessian, Eigen::MatrixXd::Zero(3, 3));
-  }
+  // Forward over reverse (the library's BlockWeightedHessian): the
+  // weighted rows' Hessian is zero.
+  const auto block =
+      MakeNlpFunction("double_integrator", 3, 2, [&](const auto* zp, auto* c) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(zp)>>;
+        const Eigen::Map<const VectorX<T>> zt(zp, 3);
+        VectorX<T> out;
+        model->StateDerivative(zt.head(2), zt.tail(1), VectorX<T>(0), &out);
+        for (int r = 0; r < 2; ++r) c[r] = out[r];
+      });
+  EXPECT_EQ(BlockWeightedHessian(*block, z, Eigen::Vector2d(1.0, -2.0)),
+            Eigen::MatrixXd::Zero(3, 3));
 }
 
 }  // namespace

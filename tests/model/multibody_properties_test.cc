@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
 
 #include "tests/support/finite_difference.h"
 #include "tests/support/random_state.h"
@@ -17,6 +18,8 @@
 #include "workbench/common/number_format.h"
 #include "workbench/model/model_file.h"
 #include "workbench/model/multibody_algorithms.h"
+#include "workbench/nlp/nlp_function.h"
+#include "workbench/nlp/sparse_nlp.h"
 
 namespace workbench {
 namespace {
@@ -318,8 +321,8 @@ TEST_P(MultibodyPropertiesTest, JetDerivativesMatchFiniteDifferences) {
 }
 
 // Second derivatives by forward over reverse (TapedJet2, the library's
-// instantiation): the Hessian of w^T qdd(z) (a scalar) against central
-// differences of its Jet1 gradient.
+// instantiation, through BlockWeightedHessian): the Hessian of w^T qdd(z) (a
+// scalar) against central differences of its Jet1 gradient.
 TEST_P(MultibodyPropertiesTest, TapedSecondDerivativesMatchDifferences) {
   const int m = model().actuated_count();
   const int nz = 2 * n() + m;  // z = (q, qd, u), no contact force
@@ -336,7 +339,14 @@ TEST_P(MultibodyPropertiesTest, TapedSecondDerivativesMatchDifferences) {
   Eigen::VectorXd z(nz);
   z << RandomConfiguration(model(), &rng_), RandomVector(n(), 2.0, &rng_),
       RandomVector(m, 20.0, &rng_);
-  const Eigen::MatrixXd hessian = testing::TapedHessian(objective, z);
+  // The library's forward-over-reverse Hessian of w^T qdd as a block.
+  const auto block =
+      MakeNlpFunction("weighted_qdd", nz, 1, [&](const auto* zp, auto* c) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(zp)>>;
+        c[0] = objective(Eigen::Map<const VectorX<T>>(zp, nz));
+      });
+  const Eigen::MatrixXd hessian =
+      BlockWeightedHessian(*block, z, Eigen::VectorXd::Ones(1));
   auto gradient = [&](const Eigen::VectorXd& x) {
     const Eigen::MatrixXd g = JetJacobian(
         [&](const VectorX<Jet1>& xj) {

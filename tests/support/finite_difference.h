@@ -3,7 +3,6 @@
 
 #include <Eigen/Core>
 #include <functional>
-#include <vector>
 
 #include "workbench/autodiff/scalar_types.h"
 
@@ -45,41 +44,6 @@ Eigen::MatrixXd JetJacobian(const Function& f, const Eigen::VectorXd& x) {
     }
   }
   return jac;
-}
-
-// Hessian of a scalar f at x by forward over reverse (TapedJet2, the
-// library's second-order scalar): per chunk of kJetChunk inputs, one taped
-// evaluation with their tangents seeded and one reverse sweep from f. The
-// sweep's value parts, the gradient, go to `gradient` when it is given.
-template <typename Function>
-Eigen::MatrixXd TapedHessian(const Function& f, const Eigen::VectorXd& x,
-                             Eigen::VectorXd* gradient = nullptr) {
-  const int n = static_cast<int>(x.size());
-  Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
-  if (gradient != nullptr) gradient->setZero(n);
-  HessianTape<kJetChunk> tape;
-  for (int start = 0; start < n; start += kJetChunk) {
-    tape.Clear();
-    VectorX<TapedJet2> xt(n);
-    for (int i = 0; i < n; ++i) xt[i] = TapedJet2::Leaf(Dual1(x[i]), &tape);
-    for (int k = 0; k < kJetChunk && start + k < n; ++k) {
-      xt[start + k].value.v[k] = 1.0;
-    }
-    const TapedJet2 y = f(xt);
-    std::vector<Dual1>& adjoints = tape.ResetAdjoints();
-    if (y.index < 0) continue;  // f does not depend on x
-    adjoints[y.index].a = 1.0;
-    tape.Reverse();
-    for (int k = 0; k < kJetChunk && start + k < n; ++k) {
-      for (int i = 0; i < n; ++i) {
-        hessian(i, start + k) = adjoints[xt[i].index].v[k];
-      }
-    }
-    if (gradient != nullptr) {
-      for (int i = 0; i < n; ++i) (*gradient)[i] = adjoints[xt[i].index].a;
-    }
-  }
-  return hessian;
 }
 
 // Relative max-norm difference |a - b|_max / max(1, |b|_max).
