@@ -22,6 +22,19 @@ option(WORKBENCH_FUZZ
 # time; OFF builds every object from its own includes only, which shows an
 # include a file forgot.
 option(WORKBENCH_PRECOMPILED_HEADERS "Precompile the common headers" ON)
+# GNU gold links the static libraries into each executable in about a
+# third of the CPU time of the default GNU ld (docs/commands.md). Not with
+# the sanitizers (clang's ASan runtime makes gold warn at every link); OFF,
+# or a toolchain without gold, links with the compiler's default.
+option(WORKBENCH_GOLD_LINKER "Link with GNU gold when the toolchain has it" ON)
+
+if(WORKBENCH_GOLD_LINKER AND NOT WORKBENCH_SANITIZE)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=gold WORKBENCH_HAS_GOLD)
+  if(WORKBENCH_HAS_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
 
 add_library(workbench_warnings INTERFACE)
 target_compile_options(workbench_warnings INTERFACE -Wall -Wextra -Wpedantic
