@@ -646,6 +646,19 @@ TEST(ModelFileTest, ResolvesShippedNamesInTheDataDirectory) {
   EXPECT_EQ(ResolveShippedFile("models", "zz.toml", ".toml"),
             (dir.path() / "workbench" / "models" / "zz.toml").string());
   EXPECT_DOUBLE_EQ(LoadModel("zz")->total_mass(), 2.0);
+  {
+    // A folder named like a shipped file in the working folder does not
+    // hide it; a folder named like nothing shipped is returned, for its
+    // reader to refuse.
+    const std::filesystem::path cwd = std::filesystem::current_path();
+    std::filesystem::create_directories(dir.path() / "run" / "zz");
+    std::filesystem::create_directories(dir.path() / "run" / "yy");
+    std::filesystem::current_path(dir.path() / "run");
+    EXPECT_EQ(ResolveShippedFile("models", "zz", ".toml"),
+              (dir.path() / "workbench" / "models" / "zz.toml").string());
+    EXPECT_EQ(ResolveShippedFile("models", "yy", ".toml"), "yy");
+    std::filesystem::current_path(cwd);
+  }
   try {
     ResolveShippedFile("models", "pendulum", ".toml");
     FAIL() << "no InputError";

@@ -1,7 +1,8 @@
 // Solver failures come back as exit 3 with the solver's status and the last
 // iterate written, never as a crash: CVODE on a mass matrix that turns
-// singular along the motion, Ipopt on dynamics that are not finite (a
-// singular mass matrix at a boundary state, a model whose forces overflow).
+// singular along the motion, Ipopt on a singular mass matrix at a boundary
+// state (stopped by its iteration limit) and on dynamics that are not
+// finite (a model whose forces overflow).
 
 #include <gtest/gtest.h>
 

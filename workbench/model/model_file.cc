@@ -570,9 +570,9 @@ std::string DataDirectory() {
   const char* env = std::getenv("WORKBENCH_DATA_DIR");
   if (env != nullptr && *env != '\0') return env;
   std::error_code error;
-  if (fs::is_directory(fs::path(WORKBENCH_SOURCE_DATA_DIR) / "workbench" /
-                           "models",
-                       error)) {
+  if (fs::is_directory(
+          fs::path(WORKBENCH_SOURCE_DATA_DIR) / "workbench" / "models",
+          error)) {
     return WORKBENCH_SOURCE_DATA_DIR;
   }
   return WORKBENCH_INSTALL_DATA_DIR;
@@ -608,7 +608,7 @@ std::string ResolveShippedFile(const std::string& subdir,
   if (name_or_path.empty()) {
     ThrowInputError("", 0, "", "expected a file path or a shipped name");
   }
-  if (fs::exists(name_or_path, error)) return name_or_path;
+  if (fs::is_regular_file(name_or_path, error)) return name_or_path;
   const bool bare = name_or_path.find('/') == std::string::npos;
   if (bare) {
     const fs::path dir = fs::path(DataDirectory()) / "workbench" / subdir;
@@ -620,6 +620,8 @@ std::string ResolveShippedFile(const std::string& subdir,
         dir / (has_extension ? name_or_path : name_or_path + extension);
     if (fs::is_regular_file(candidate, error)) return candidate.string();
   }
+  // Not a file, but there (a folder, say): its reader says what it is.
+  if (fs::exists(name_or_path, error)) return name_or_path;
   const std::vector<std::string> names = ShippedFileNames(subdir, extension);
   ThrowInputError(
       name_or_path, 0, "",

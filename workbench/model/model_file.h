@@ -119,10 +119,12 @@ std::string DataDirectory();
 std::vector<std::string> ShippedFileNames(const std::string& subdir,
                                           const std::string& extension);
 
-// `name_or_path` itself when it names an existing file; otherwise the
+// `name_or_path` itself when it names a regular file; otherwise the
 // shipped file `<data dir>/workbench/<subdir>/<name><extension>` (the
-// extension may already be part of the name). Throws InputError listing
-// the shipped names when neither exists.
+// extension may already be part of the name), so that a folder named like
+// a shipped file (a result folder `gait/`, say) does not hide it; otherwise
+// `name_or_path` if it exists at all (its reader then reports what it is).
+// Throws InputError listing the shipped names when nothing exists.
 std::string ResolveShippedFile(const std::string& subdir,
                                const std::string& name_or_path,
                                const std::string& extension);
