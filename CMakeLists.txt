@@ -22,17 +22,24 @@ option(WORKBENCH_FUZZ
 # time; OFF builds every object from its own includes only, which shows an
 # include a file forgot.
 option(WORKBENCH_PRECOMPILED_HEADERS "Precompile the common headers" ON)
-# GNU gold links the static libraries into each executable in about a
-# third of the CPU time of the default GNU ld (docs/commands.md). Not with
-# the sanitizers (clang's ASan runtime makes gold warn at every link); OFF,
-# or a toolchain without gold, links with the compiler's default.
-option(WORKBENCH_GOLD_LINKER "Link with GNU gold when the toolchain has it" ON)
+# A faster linker than the default GNU ld: GNU gold with GCC, LLVM lld
+# with clang (clang's ASan runtime makes gold warn at every link). Each
+# links the static libraries into an executable in a third to a half of
+# GNU ld's CPU time (docs/reliability.md). OFF, or a toolchain without it,
+# links with the compiler's default.
+option(WORKBENCH_FAST_LINKER "Link with gold (GCC) or lld (clang) when available" ON)
 
-if(WORKBENCH_GOLD_LINKER AND NOT WORKBENCH_SANITIZE)
+if(WORKBENCH_FAST_LINKER)
   include(CheckLinkerFlag)
-  check_linker_flag(CXX -fuse-ld=gold WORKBENCH_HAS_GOLD)
-  if(WORKBENCH_HAS_GOLD)
-    add_link_options(-fuse-ld=gold)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(workbench_linker lld)
+  else()
+    set(workbench_linker gold)
+  endif()
+  check_linker_flag(CXX -fuse-ld=${workbench_linker}
+                    WORKBENCH_HAS_${workbench_linker})
+  if(WORKBENCH_HAS_${workbench_linker})
+    add_link_options(-fuse-ld=${workbench_linker})
   endif()
 endif()
 

@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev
   clang libclang-rt-14-dev          # sanitizer build and libFuzzer targets
+  lld                               # its linker (WORKBENCH_FAST_LINKER)
   slurm-wlm munge                   # tests/slurm/slurm_study_test.sh
 )
 
