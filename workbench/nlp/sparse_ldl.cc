@@ -80,6 +80,34 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   for (int j = 0; j < n; ++j) l_start_[j + 1] = l_start_[j] + count[j];
   l_rows_.assign(l_start_[n], 0);
   l_values_.assign(l_start_[n], 0.0);
+
+  // The rows of L in the order the numeric factorization visits them: the
+  // reach of column k's pattern in the tree, in topological order (Davis
+  // 2006, §4.4), each with the slot L(k, i) takes in column i.
+  row_start_.assign(n + 1, 0);
+  row_columns_.resize(l_start_[n]);
+  row_slots_.resize(l_start_[n]);
+  std::vector<int> filled(n, 0), stack(n);
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag[k] = -1 - k;  // a mark distinct from the tree pass's
+    for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
+      int length = 0;
+      for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != -1 - k;
+           i = parent_[i]) {
+        stack[length++] = i;
+        flag[i] = -1 - k;
+      }
+      while (length > 0) stack[--top] = stack[--length];
+    }
+    row_start_[k + 1] = row_start_[k] + (n - top);
+    for (int q = row_start_[k]; top < n; ++top, ++q) {
+      const int i = stack[top];
+      row_columns_[q] = i;
+      row_slots_[q] = l_start_[i] + filled[i]++;
+      l_rows_[row_slots_[q]] = k;
+    }
+  }
   pivots_.assign(n, 0.0);
   scaling_.assign(n, 1.0);
   scaled_.assign(nnz, 0.0);
@@ -122,39 +150,27 @@ SparseLdl::FactorInfo SparseLdl::Factorize(const double* values,
   complete_ = false;
   Scale(values);
   std::vector<double> y(n_, 0.0);
-  std::vector<int> flag(n_), filled(n_, 0), pattern(n_);
   for (int k = 0; k < n_; ++k) {
-    // Row k of L from the reach of column k's pattern in the tree.
-    int top = n_;
-    flag[k] = k;
+    // Row k of L, by sparse triangular solves with the rows above it.
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       const int e = col_entries_[p];
-      int i = entry_row_[e];
-      y[i] += scaled_[e];
-      int length = 0;
-      for (; i < k && flag[i] != k; i = parent_[i]) {
-        pattern[length++] = i;
-        flag[i] = k;
-      }
-      while (length > 0) pattern[--top] = pattern[--length];
+      y[entry_row_[e]] += scaled_[e];
     }
     double d = y[k];
     double magnitude = std::abs(d);  // of the terms d sums
     y[k] = 0.0;
-    for (; top < n_; ++top) {
-      const int i = pattern[top];
+    for (int q = row_start_[k]; q < row_start_[k + 1]; ++q) {
+      const int i = row_columns_[q];
       const double yi = y[i];
       y[i] = 0.0;
-      const int end = l_start_[i] + filled[i];
-      for (int p = l_start_[i]; p < end; ++p) {
+      const int slot = row_slots_[q];
+      for (int p = l_start_[i]; p < slot; ++p) {
         y[l_rows_[p]] -= l_values_[p] * yi;
       }
       const double lki = yi / pivots_[i];
       d -= lki * yi;
       magnitude += std::abs(lki * yi);
-      l_rows_[end] = k;
-      l_values_[end] = lki;
-      ++filled[i];
+      l_values_[slot] = lki;
     }
     // A dual zero row, or a dual pivot lost to cancellation: K is
     // singular, with a dependent constraint row (e.g. a complementarity

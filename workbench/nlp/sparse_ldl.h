@@ -95,6 +95,10 @@ class SparseLdl {
   std::vector<int> parent_;   // elimination tree
   std::vector<int> l_start_;  // column starts of L (strictly lower)
   std::vector<int> l_rows_;
+  // Rows of L (strictly lower), as Factorize computes them: the columns i
+  // of row k at row_columns_[row_start_[k] ...], and the index of L(k, i)
+  // in l_rows_ / l_values_.
+  std::vector<int> row_start_, row_columns_, row_slots_;
   std::vector<double> l_values_;
   std::vector<double> pivots_;   // D
   std::vector<double> scaling_;  // S, in pivot order
