@@ -12,59 +12,24 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "studies/benchmarks/benchmark_common.h"
 #include "workbench/nlp/sparse_nlp.h"
-#include "workbench/task/solve.h"
-#include "workbench/task/task.h"
-#include "workbench/transcription/transcription.h"
 
-namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-// Process CPU time (ms): on a shared machine it is far less noisy than
-// wall time for a single-threaded computation.
-double CpuMilliseconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) +
-         1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-template <typename F>
-double MedianMilliseconds(int repetitions, const F& f) {
-  std::vector<double> times;
-  for (int r = 0; r < repetitions; ++r) {
-    const double start = CpuMilliseconds();
-    f();
-    times.push_back(CpuMilliseconds() - start);
-  }
-  return Median(times);
-}
-
-}  // namespace
+using workbench::benchmarks::MedianMilliseconds;
 
 int main(int argc, char** argv) {
-  const std::string task_name = argc > 1 ? argv[1] : "gait";
-  workbench::TaskSpec task = workbench::LoadTask(task_name);
-  workbench::TranscriptionOptions options = task.transcription;
-  options.knots = argc > 2 ? std::stoi(argv[2]) : task.knots.back();
-  const int repetitions = argc > 3 ? std::stoi(argv[3]) : 5;
-  if (!task.homotopy.empty())
-    options.contact.homotopy_value = task.homotopy.back();
-  const workbench::Transcription transcription(task.model, options);
-  const workbench::SparseNlp& nlp = transcription.nlp();
-  const Eigen::VectorXd x =
-      transcription.Pack(workbench::MakeGuess(task), options.duration);
+  const workbench::benchmarks::BenchmarkArguments arguments =
+      workbench::benchmarks::ParseBenchmarkArguments(argc, argv, 5);
+  const std::string& task_name = arguments.task_name;
+  const workbench::TranscriptionOptions& options = arguments.options;
+  const int repetitions = arguments.repetitions;
+  const workbench::SparseNlp& nlp = arguments.transcription->nlp();
+  const Eigen::VectorXd& x = arguments.guess;
   const Eigen::VectorXd y = Eigen::VectorXd::Ones(nlp.num_constraints());
 
   // Blocks by function name; each group's times are those of its blocks'

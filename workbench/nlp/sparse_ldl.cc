@@ -62,10 +62,21 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   next.assign(col_start_.begin(), col_start_.end() - 1);
   for (int e = 0; e < nnz; ++e) col_entries_[next[entry_col_[e]]++] = e;
 
+  AnalyzeFactor();
+  pivots_.assign(n, 0.0);
+  scaling_.assign(n, 1.0);
+  scaled_.assign(nnz, 0.0);
+  zero_row_.assign(n, 0);
+
+  AnalyzeRows();
+  return true;
+}
+
+void SparseLdl::AnalyzeFactor() {
   // Elimination tree and the column counts of L (Davis 2006, §4.1).
-  parent_.assign(n, -1);
-  std::vector<int> flag(n), count(n, 0);
-  for (int k = 0; k < n; ++k) {
+  parent_.assign(n_, -1);
+  std::vector<int> flag(n_), count(n_, 0);
+  for (int k = 0; k < n_; ++k) {
     flag[k] = k;
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != k;
@@ -76,20 +87,20 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
       }
     }
   }
-  l_start_.assign(n + 1, 0);
-  for (int j = 0; j < n; ++j) l_start_[j + 1] = l_start_[j] + count[j];
-  l_rows_.assign(l_start_[n], 0);
-  l_values_.assign(l_start_[n], 0.0);
+  l_start_.assign(n_ + 1, 0);
+  for (int j = 0; j < n_; ++j) l_start_[j + 1] = l_start_[j] + count[j];
+  l_rows_.assign(l_start_[n_], 0);
+  l_values_.assign(l_start_[n_], 0.0);
 
   // The rows of L in the order the numeric factorization visits them: the
   // reach of column k's pattern in the tree, in topological order (Davis
   // 2006, §4.4), each with the slot L(k, i) takes in column i.
-  row_start_.assign(n + 1, 0);
-  row_columns_.resize(l_start_[n]);
-  row_slots_.resize(l_start_[n]);
-  std::vector<int> filled(n, 0), stack(n);
-  for (int k = 0; k < n; ++k) {
-    int top = n;
+  row_start_.assign(n_ + 1, 0);
+  row_columns_.resize(l_start_[n_]);
+  row_slots_.resize(l_start_[n_]);
+  std::vector<int> filled(n_, 0), stack(n_);
+  for (int k = 0; k < n_; ++k) {
+    int top = n_;
     flag[k] = -1 - k;  // a mark distinct from the tree pass's
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       int length = 0;
@@ -100,19 +111,37 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
       }
       while (length > 0) stack[--top] = stack[--length];
     }
-    row_start_[k + 1] = row_start_[k] + (n - top);
-    for (int q = row_start_[k]; top < n; ++top, ++q) {
+    row_start_[k + 1] = row_start_[k] + (n_ - top);
+    for (int q = row_start_[k]; top < n_; ++top, ++q) {
       const int i = stack[top];
       row_columns_[q] = i;
       row_slots_[q] = l_start_[i] + filled[i]++;
       l_rows_[row_slots_[q]] = k;
     }
   }
-  pivots_.assign(n, 0.0);
-  scaling_.assign(n, 1.0);
-  scaled_.assign(nnz, 0.0);
-  zero_row_.assign(n, 0);
-  return true;
+}
+
+void SparseLdl::AnalyzeRows() {
+  // Both triangles by rows, each row's entries in input order (an entry
+  // off the diagonal in its row and in its column).
+  sym_start_.assign(n_ + 1, 0);
+  for (int e = 0; e < nnz_; ++e) {
+    ++sym_start_[entry_row_[e] + 1];
+    if (entry_row_[e] != entry_col_[e]) ++sym_start_[entry_col_[e] + 1];
+  }
+  for (int k = 0; k < n_; ++k) sym_start_[k + 1] += sym_start_[k];
+  sym_entry_.resize(sym_start_[n_]);
+  sym_other_.resize(sym_start_[n_]);
+  std::vector<int> next(sym_start_.begin(), sym_start_.end() - 1);
+  for (int e = 0; e < nnz_; ++e) {
+    const int i = entry_row_[e], j = entry_col_[e];
+    sym_entry_[next[i]] = e;
+    sym_other_[next[i]++] = j;
+    if (i != j) {
+      sym_entry_[next[j]] = e;
+      sym_other_[next[j]++] = i;
+    }
+  }
 }
 
 void SparseLdl::Scale(const double* values) {
@@ -215,11 +244,13 @@ void SparseLdl::SolveFactored(double* x) const {
 }
 
 void SparseLdl::Residual(const double* x, const double* b, double* r) const {
-  std::copy(b, b + n_, r);
-  for (int e = 0; e < nnz_; ++e) {
-    const int i = entry_row_[e], j = entry_col_[e];
-    r[i] -= scaled_[e] * x[j];
-    if (i != j) r[j] -= scaled_[e] * x[i];
+  // By rows, each row's terms in input order.
+  for (int k = 0; k < n_; ++k) {
+    double sum = b[k];
+    for (int p = sym_start_[k]; p < sym_start_[k + 1]; ++p) {
+      sum -= scaled_[sym_entry_[p]] * x[sym_other_[p]];
+    }
+    r[k] = sum;
   }
 }
 

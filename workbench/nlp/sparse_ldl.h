@@ -77,6 +77,10 @@ class SparseLdl {
   long factor_entries() const { return static_cast<long>(l_rows_.size()); }
 
  private:
+  // Analyze's symbolic steps: the elimination tree, the pattern of L and
+  // its rows (AnalyzeFactor), the rows of K (AnalyzeRows).
+  void AnalyzeFactor();
+  void AnalyzeRows();
   void Scale(const double* values);
   void SolveFactored(double* x) const;  // K̃⁻¹ in the permuted, scaled space
   // r = b − S K S x in the permuted space (upper-stored, symmetric).
@@ -92,6 +96,10 @@ class SparseLdl {
   // Upper triangle of the permuted K by columns: entries sorted by column,
   // as indices into the input entries.
   std::vector<int> col_start_, col_entries_;
+  // Both triangles of the permuted K by rows: row k's entries (indices
+  // into the input entries, in input order) at sym_entry_[sym_start_[k]
+  // ...], with their column in sym_other_.
+  std::vector<int> sym_start_, sym_entry_, sym_other_;
   std::vector<int> parent_;   // elimination tree
   std::vector<int> l_start_;  // column starts of L (strictly lower)
   std::vector<int> l_rows_;
