@@ -146,30 +146,48 @@ void SparseLdl::AnalyzeRows() {
 
 void SparseLdl::Scale(const double* values) {
   // Symmetric Ruiz equilibration, in pivot order: each pass divides row
-  // and column k by the square root of row k's largest |entry|.
+  // and column k by the square root of row k's largest |entry|. The
+  // entries' two halves go to two arrays of row maxima (independent chains
+  // of memory updates; a max is exact in any order).
   std::fill(scaling_.begin(), scaling_.end(), 1.0);
-  std::vector<double> row_max(n_);
-  for (int pass = 0; pass < settings_.scaling_passes; ++pass) {
+  std::vector<double> row_max(n_), row_max_second(n_);
+  const int half = nnz_ / 2;
+  auto row_maxima = [&](const auto& magnitude) {
     std::fill(row_max.begin(), row_max.end(), 0.0);
-    for (int e = 0; e < nnz_; ++e) {
+    std::fill(row_max_second.begin(), row_max_second.end(), 0.0);
+    for (int e = 0; e < half; ++e) {
       const int i = entry_row_[e], j = entry_col_[e];
-      const double a = std::abs(scaling_[i] * values[e] * scaling_[j]);
+      const int f = e + half, i2 = entry_row_[f], j2 = entry_col_[f];
+      const double a = magnitude(e, i, j), b = magnitude(f, i2, j2);
+      row_max[i] = std::max(row_max[i], a);
+      row_max_second[i2] = std::max(row_max_second[i2], b);
+      row_max[j] = std::max(row_max[j], a);
+      row_max_second[j2] = std::max(row_max_second[j2], b);
+    }
+    for (int e = 2 * half; e < nnz_; ++e) {
+      const int i = entry_row_[e], j = entry_col_[e];
+      const double a = magnitude(e, i, j);
       row_max[i] = std::max(row_max[i], a);
       row_max[j] = std::max(row_max[j], a);
     }
+    for (int k = 0; k < n_; ++k) {
+      row_max[k] = std::max(row_max[k], row_max_second[k]);
+    }
+  };
+  for (int pass = 0; pass < settings_.scaling_passes; ++pass) {
+    row_maxima([&](int e, int i, int j) {
+      return std::abs(scaling_[i] * values[e] * scaling_[j]);
+    });
     for (int k = 0; k < n_; ++k) {
       if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
         scaling_[k] /= std::sqrt(row_max[k]);
       }
     }
   }
-  std::fill(row_max.begin(), row_max.end(), 0.0);
-  for (int e = 0; e < nnz_; ++e) {
-    const int i = entry_row_[e], j = entry_col_[e];
+  row_maxima([&](int e, int i, int j) {
     scaled_[e] = scaling_[i] * values[e] * scaling_[j];
-    row_max[i] = std::max(row_max[i], std::abs(scaled_[e]));
-    row_max[j] = std::max(row_max[j], std::abs(scaled_[e]));
-  }
+    return std::abs(scaled_[e]);
+  });
   for (int k = 0; k < n_; ++k) zero_row_[k] = row_max[k] == 0.0;
 }
 
