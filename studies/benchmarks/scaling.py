@@ -6,7 +6,9 @@ iterations (one homotopy step, `max_iter` cut to --iterations) and prints
 per knot count: NLP variables, iterations, CPU ms per iteration (Ipopt's
 process CPU time) split into Hessian / Jacobian / linear solver / rest, and
 the least-squares slope of log(ms per iteration) against log(knots) (1 is
-linear cost: the KKT system is banded).
+linear cost: the KKT system is banded), with the factorizations per
+iteration and the systems handed to MUMPS (linear solver ldl), which move
+the linear solver's cost apart from the factor's size.
 
 usage: studies/benchmarks/scaling.py [--knots 25,50,100,200,400]
            [--iterations 15] [--runs 1] [--strategy relaxed]
@@ -84,16 +86,20 @@ def main():
                          stage["linear_solver_cpu_time_s"]]
                 parts.append(parts[0] - sum(parts[1:]))
                 per_iteration.append([1e3 * p / its for p in parts])
+                counts = (stage.get("ldl_factorizations", 0) / its,
+                          stage.get("ldl_mumps_fallbacks", 0))
             median = [statistics.median(col) for col in zip(*per_iteration)]
-            rows.append((n, stage["variables"], its, median))
+            rows.append((n, stage["variables"], its, median, counts))
             print(f"  {n} knots: {median[0]:.1f} ms per iteration", flush=True)
     print()
     print("| knots | variables | iterations | ms/iteration total | Hessian | "
-          "Jacobian | linear solver | rest |")
-    print("|---|---|---|---|---|---|---|---|")
-    for n, variables, its, m in rows:
+          "Jacobian | linear solver | rest | factorizations / iteration | "
+          "systems handed to MUMPS |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, variables, its, m, (factorizations, fallbacks) in rows:
         print(f"| {n} | {variables} | {its} | " +
-              " | ".join(f"{x:.1f}" for x in m) + " |")
+              " | ".join(f"{x:.1f}" for x in m) +
+              f" | {factorizations:.2f} | {fallbacks} |")
     total = slope([r[0] for r in rows], [r[3][0] for r in rows])
     linear = slope([r[0] for r in rows], [max(r[3][3], 1e-9) for r in rows])
     print(f"\nlog-log slope of ms per iteration against knots: {total:.2f} "

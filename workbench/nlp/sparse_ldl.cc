@@ -132,6 +132,7 @@ void SparseLdl::AnalyzeRows() {
   for (int k = 0; k < n_; ++k) sym_start_[k + 1] += sym_start_[k];
   sym_entry_.resize(sym_start_[n_]);
   sym_other_.resize(sym_start_[n_]);
+  sym_values_.assign(sym_start_[n_], 0.0);
   std::vector<int> next(sym_start_.begin(), sym_start_.end() - 1);
   for (int e = 0; e < nnz_; ++e) {
     const int i = entry_row_[e], j = entry_col_[e];
@@ -189,6 +190,9 @@ void SparseLdl::Scale(const double* values) {
     return std::abs(scaled_[e]);
   });
   for (int k = 0; k < n_; ++k) zero_row_[k] = row_max[k] == 0.0;
+  for (size_t p = 0; p < sym_entry_.size(); ++p) {
+    sym_values_[p] = scaled_[sym_entry_[p]];
+  }
 }
 
 SparseLdl::FactorInfo SparseLdl::Factorize(const double* values,
@@ -266,7 +270,7 @@ void SparseLdl::Residual(const double* x, const double* b, double* r) const {
   for (int k = 0; k < n_; ++k) {
     double sum = b[k];
     for (int p = sym_start_[k]; p < sym_start_[k + 1]; ++p) {
-      sum -= scaled_[sym_entry_[p]] * x[sym_other_[p]];
+      sum -= sym_values_[p] * x[sym_other_[p]];
     }
     r[k] = sum;
   }

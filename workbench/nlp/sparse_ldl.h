@@ -98,8 +98,10 @@ class SparseLdl {
   std::vector<int> col_start_, col_entries_;
   // Both triangles of the permuted K by rows: row k's entries (indices
   // into the input entries, in input order) at sym_entry_[sym_start_[k]
-  // ...], with their column in sym_other_.
+  // ...], with their column in sym_other_ and their S K S value in
+  // sym_values_ (copied by Scale, so the residual reads it in order).
   std::vector<int> sym_start_, sym_entry_, sym_other_;
+  std::vector<double> sym_values_;
   std::vector<int> parent_;   // elimination tree
   std::vector<int> l_start_;  // column starts of L (strictly lower)
   std::vector<int> l_rows_;
