@@ -277,7 +277,12 @@ void SparseLdl::Residual(const double* x, const double* b, double* r) const {
 }
 
 double SparseLdl::Solve(double* rhs) const {
-  std::vector<double> b(n_), x(n_), r(n_);
+  // Work vectors kept between solves (every entry is written before read).
+  std::vector<double>& b = work_[0];
+  std::vector<double>& x = work_[1];
+  std::vector<double>& r = work_[2];
+  std::vector<double>& dx = work_[3];
+  for (std::vector<double>* v : {&b, &x, &r, &dx}) v->resize(n_);
   double b_norm = 0.0;
   for (int k = 0; k < n_; ++k) {
     b[k] = scaling_[k] * rhs[order_[k]];
@@ -289,13 +294,13 @@ double SparseLdl::Solve(double* rhs) const {
     for (double v : r) norm = std::max(norm, std::abs(v));
     return norm;
   };
-  x = b;
+  std::copy(b.begin(), b.end(), x.begin());
   SolveFactored(x.data());
   double r_norm = residual_norm();
   for (int step = 0; step < settings_.refinement_steps &&
                      r_norm > settings_.refinement_tolerance * b_norm;
        ++step) {
-    std::vector<double> dx = r;
+    std::copy(r.begin(), r.end(), dx.begin());
     SolveFactored(dx.data());
     for (int k = 0; k < n_; ++k) x[k] += dx[k];
     const double previous = r_norm;

@@ -68,7 +68,8 @@ class SparseLdl {
   FactorInfo Factorize(const double* values, int stop_above = -1);
 
   // Overwrites `rhs` (size n) with K⁻¹ rhs; returns the relative residual
-  // left (∞-norm, in the scaled space).
+  // left (∞-norm, in the scaled space). Uses the object's work vectors: one
+  // solve at a time per object.
   double Solve(double* rhs) const;
 
   int dimension() const { return n_; }
@@ -110,10 +111,11 @@ class SparseLdl {
   // in l_rows_ / l_values_.
   std::vector<int> row_start_, row_columns_, row_slots_;
   std::vector<double> l_values_;
-  std::vector<double> pivots_;   // D
-  std::vector<double> scaling_;  // S, in pivot order
-  std::vector<double> scaled_;   // S K S entries, in input order
-  std::vector<char> zero_row_;   // rows of K without a nonzero value
+  std::vector<double> pivots_;           // D
+  std::vector<double> scaling_;          // S, in pivot order
+  std::vector<double> scaled_;           // S K S entries, in input order
+  std::vector<char> zero_row_;           // rows of K without a nonzero value
+  mutable std::vector<double> work_[4];  // Solve's b, x, r, dx
 };
 
 }  // namespace workbench
