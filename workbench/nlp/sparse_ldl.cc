@@ -124,23 +124,23 @@ void SparseLdl::AnalyzeFactor() {
 void SparseLdl::AnalyzeRows() {
   // Both triangles by rows, each row's entries in input order (an entry
   // off the diagonal in its row and in its column).
-  sym_start_.assign(n_ + 1, 0);
+  kkt_row_start_.assign(n_ + 1, 0);
   for (int e = 0; e < nnz_; ++e) {
-    ++sym_start_[entry_row_[e] + 1];
-    if (entry_row_[e] != entry_col_[e]) ++sym_start_[entry_col_[e] + 1];
+    ++kkt_row_start_[entry_row_[e] + 1];
+    if (entry_row_[e] != entry_col_[e]) ++kkt_row_start_[entry_col_[e] + 1];
   }
-  for (int k = 0; k < n_; ++k) sym_start_[k + 1] += sym_start_[k];
-  sym_entry_.resize(sym_start_[n_]);
-  sym_other_.resize(sym_start_[n_]);
-  sym_values_.assign(sym_start_[n_], 0.0);
-  std::vector<int> next(sym_start_.begin(), sym_start_.end() - 1);
+  for (int k = 0; k < n_; ++k) kkt_row_start_[k + 1] += kkt_row_start_[k];
+  kkt_row_entry_.resize(kkt_row_start_[n_]);
+  kkt_row_column_.resize(kkt_row_start_[n_]);
+  kkt_row_value_.assign(kkt_row_start_[n_], 0.0);
+  std::vector<int> next(kkt_row_start_.begin(), kkt_row_start_.end() - 1);
   for (int e = 0; e < nnz_; ++e) {
     const int i = entry_row_[e], j = entry_col_[e];
-    sym_entry_[next[i]] = e;
-    sym_other_[next[i]++] = j;
+    kkt_row_entry_[next[i]] = e;
+    kkt_row_column_[next[i]++] = j;
     if (i != j) {
-      sym_entry_[next[j]] = e;
-      sym_other_[next[j]++] = i;
+      kkt_row_entry_[next[j]] = e;
+      kkt_row_column_[next[j]++] = i;
     }
   }
 }
@@ -190,8 +190,8 @@ void SparseLdl::Scale(const double* values) {
     return std::abs(scaled_[e]);
   });
   for (int k = 0; k < n_; ++k) zero_row_[k] = row_max[k] == 0.0;
-  for (size_t p = 0; p < sym_entry_.size(); ++p) {
-    sym_values_[p] = scaled_[sym_entry_[p]];
+  for (size_t p = 0; p < kkt_row_entry_.size(); ++p) {
+    kkt_row_value_[p] = scaled_[kkt_row_entry_[p]];
   }
 }
 
@@ -269,8 +269,8 @@ void SparseLdl::Residual(const double* x, const double* b, double* r) const {
   // By rows, each row's terms in input order.
   for (int k = 0; k < n_; ++k) {
     double sum = b[k];
-    for (int p = sym_start_[k]; p < sym_start_[k + 1]; ++p) {
-      sum -= sym_values_[p] * x[sym_other_[p]];
+    for (int p = kkt_row_start_[k]; p < kkt_row_start_[k + 1]; ++p) {
+      sum -= kkt_row_value_[p] * x[kkt_row_column_[p]];
     }
     r[k] = sum;
   }

@@ -97,12 +97,13 @@ class SparseLdl {
   // Upper triangle of the permuted K by columns: entries sorted by column,
   // as indices into the input entries.
   std::vector<int> col_start_, col_entries_;
-  // Both triangles of the permuted K by rows: row k's entries (indices
-  // into the input entries, in input order) at sym_entry_[sym_start_[k]
-  // ...], with their column in sym_other_ and their S K S value in
-  // sym_values_ (copied by Scale, so the residual reads it in order).
-  std::vector<int> sym_start_, sym_entry_, sym_other_;
-  std::vector<double> sym_values_;
+  // Both triangles of the permuted K by rows: row k's entries are
+  // kkt_row_entry_[kkt_row_start_[k] ...] (indices into the input entries,
+  // in input order), with their columns in kkt_row_column_ and their S K S
+  // values in kkt_row_value_ (copied by Scale, so the residual reads them
+  // in order).
+  std::vector<int> kkt_row_start_, kkt_row_entry_, kkt_row_column_;
+  std::vector<double> kkt_row_value_;
   std::vector<int> parent_;   // elimination tree
   std::vector<int> l_start_;  // column starts of L (strictly lower)
   std::vector<int> l_rows_;
