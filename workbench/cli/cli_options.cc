@@ -248,7 +248,8 @@ TaskSolution ReadSolution(const std::string& program, const std::string& flag,
 void PrintStage(const SolveStage& st) {
   std::printf(
       "  knots %3d%s: %-28s %4d iterations, objective %.6g, "
-      "max violation %.2e, complementarity %.2e m N / %.2e N m/s, %.2f s\n",
+      "max violation %.2e (NLP units), complementarity %.2e m N / %.2e N "
+      "m/s, %.2f s\n",
       st.knots,
       st.homotopy > 0
           ? (" (homotopy " + std::to_string(st.homotopy) +
