@@ -74,14 +74,14 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
 
 void SparseLdl::AnalyzeFactor() {
   // Elimination tree and the column counts of L (Davis 2006, §4.1).
-  parent_.assign(n_, -1);
+  std::vector<int> parent(n_, -1);  // elimination tree
   std::vector<int> flag(n_), count(n_, 0);
   for (int k = 0; k < n_; ++k) {
     flag[k] = k;
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != k;
-           i = parent_[i]) {
-        if (parent_[i] == -1) parent_[i] = k;
+           i = parent[i]) {
+        if (parent[i] == -1) parent[i] = k;
         ++count[i];
         flag[i] = k;
       }
@@ -105,7 +105,7 @@ void SparseLdl::AnalyzeFactor() {
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       int length = 0;
       for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != -1 - k;
-           i = parent_[i]) {
+           i = parent[i]) {
         stack[length++] = i;
         flag[i] = -1 - k;
       }

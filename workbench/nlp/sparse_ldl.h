@@ -104,7 +104,6 @@ class SparseLdl {
   // in order).
   std::vector<int> kkt_row_start_, kkt_row_entry_, kkt_row_column_;
   std::vector<double> kkt_row_value_;
-  std::vector<int> parent_;   // elimination tree
   std::vector<int> l_start_;  // column starts of L (strictly lower)
   std::vector<int> l_rows_;
   // Rows of L (strictly lower), as Factorize computes them: the columns i
