@@ -207,6 +207,7 @@ RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
       std::min(task.transcription.degree, task.refine.max_degree);
   options.max_passes = task.refine.max_passes;
   options.max_knots = task.refine.max_knots;
+  options.settings.max_new_knots = task.refine.max_new_knots;
   if (task.refine.reentry > 0.0) {
     options.homotopy = HomotopyPlan::kReentryThenAll;
   }

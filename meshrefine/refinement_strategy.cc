@@ -132,10 +132,35 @@ std::vector<SegmentAction> BettsActions(const RefinableMesh& mesh,
                                         const StrategySettings& settings,
                                         double threshold, Exponent exponent) {
   std::vector<SegmentAction> actions = KeepAll(mesh);
+  int added = 0;
   for (int k = 0; k < mesh.segments(); ++k) {
     if (error[k] > threshold) {
       actions[k].pieces = BettsPieces(error[k], settings.tol, exponent(k),
                                       settings.safety, settings.max_pieces);
+      added += actions[k].pieces - 1;
+    }
+  }
+  if (settings.max_new_knots > 0 && added > settings.max_new_knots) {
+    // B4: the budget's points one at a time, each to the segment of largest
+    // predicted error e_k n_k^-q_k, none past its B3 count.
+    std::vector<int> wanted(actions.size());
+    for (size_t k = 0; k < actions.size(); ++k) {
+      wanted[k] = actions[k].pieces;
+      actions[k].pieces = 1;
+    }
+    for (int point = 0; point < settings.max_new_knots; ++point) {
+      int best = -1;
+      double best_error = 0.0;
+      for (int k = 0; k < mesh.segments(); ++k) {
+        if (actions[k].pieces >= wanted[k]) continue;
+        const double predicted =
+            error[k] * std::pow(actions[k].pieces, -exponent(k));
+        if (best < 0 || predicted > best_error) {
+          best = k;
+          best_error = predicted;
+        }
+      }
+      ++actions[best].pieces;
     }
   }
   return actions;
@@ -253,6 +278,7 @@ bool StrategySettings::IsValid(std::string* why) const {
   if (!(merge_ratio > 0.0 && merge_ratio < 1.0)) {
     return fail("a merge ratio in (0, 1)");
   }
+  if (max_new_knots < 0) return fail("a budget of new knots >= 0");
   return true;
 }
 

@@ -31,6 +31,13 @@
 // (Betts adds the points one at a time to the segment of largest predicted
 // error, at most 5 per segment and pass; the closed form B3 with the same cap
 // is the per-segment equivalent.)
+// With a budget of M new knots per pass (max_new_knots) smaller than B3's
+// total, the points go one at a time, as Betts adds them, to the segment
+// whose predicted error (B1 at its current pieces n_k) is largest,
+//   k* = argmax e_k n_k^-q_k  over segments with n_k below B3's count,  (B4)
+// ties to the earliest segment, until M are placed. On a contact problem
+// a refined mesh is a new complementarity problem; a small budget keeps
+// each pass's re-entry close to the solve it starts from.
 //
 // ph method (Patterson, Hager and Rao, "A ph mesh refinement method for
 // optimal control", Optimal Control Appl. Methods 36(4), 2015): a Radau
@@ -53,8 +60,8 @@
 //   uniform  every segment halved, whatever its error: the baseline of
 //            uniform doubling (h halves, degrees kept).
 //   h        segments above tol split by B3 (order reduction from B2 where
-//            the segment was split on the previous pass), degrees and
-//            scheme kept.
+//            the segment was split on the previous pass; B4 under a knot
+//            budget), degrees and scheme kept.
 //   hp       the order raised where the scheme allows, points added where
 //            the error is far above tol (the thesis §6.2.2.3; Kelly, "An
 //            introduction to trajectory optimization", SIAM Review 59(4),
@@ -111,6 +118,9 @@ struct StrategySettings {
   double far_ratio = 1e4;  // hp on fixed schemes: e_k / tol to split too
   bool merge = false;
   double merge_ratio = 1e-3;  // e_k / tol below which segments may merge
+  // Knots the B3 splits of one pass may add in all (0: no limit). Over
+  // the limit, B4 chooses where they go.
+  int max_new_knots = 0;
 
   // False with the reason for the first invalid setting.
   bool IsValid(std::string* why) const;

@@ -278,10 +278,15 @@ TEST_F(RefineCommandTest, ScheduleErrors) {
 TEST_F(RefineCommandTest, BadInputWritesNothing) {
   const fs::path out = dir_ / "out";
   const std::vector<std::vector<std::string>> cases = {
-      {"--strategy", "bisect"}, {"--tol", "nan"},
-      {"--tol", "-1"},          {"--max-passes", "0"},
-      {"--max-degree", "12"},   {"--knots", "1"},
-      {"--scheme", "euler"},    {"--degree", "0"},
+      {"--strategy", "bisect"},
+      {"--tol", "nan"},
+      {"--tol", "-1"},
+      {"--max-passes", "0"},
+      {"--max-degree", "12"},
+      {"--knots", "1"},
+      {"--scheme", "euler"},
+      {"--degree", "0"},
+      {"--max-new-knots", "0"},
       {"--reentry", "1e-3"}};  // block_move has no homotopy
   for (const std::vector<std::string>& flags : cases) {
     std::vector<std::string> args = {"refine", "block_move"};

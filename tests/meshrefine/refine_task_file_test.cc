@@ -1,7 +1,7 @@
 // Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
-// max_knots, max_degree, reentry) and the path bounds [bounds] lower / upper
-// that the Bryson-Denham task needs (p <= 1/9 m at every point). Bad values
-// stop with one line naming the file, line and key.
+// max_knots, max_new_knots, max_degree, reentry) and the path bounds [bounds]
+// lower / upper that the Bryson-Denham task needs (p <= 1/9 m at every point).
+// Bad values stop with one line naming the file, line and key.
 
 #include <gtest/gtest.h>
 
@@ -33,6 +33,7 @@ TEST(RefineTaskFileTest, DefaultsWithoutARefineSection) {
   EXPECT_EQ(task.refine.strategy, "hp");
   EXPECT_EQ(task.refine.max_passes, 8);
   EXPECT_EQ(task.refine.max_knots, 2000);
+  EXPECT_EQ(task.refine.max_new_knots, 0);  // no limit
   EXPECT_EQ(task.refine.max_degree, 9);
   EXPECT_EQ(task.transcription.state_lower.size(), 0);  // the model's
 }
@@ -40,13 +41,17 @@ TEST(RefineTaskFileTest, DefaultsWithoutARefineSection) {
 TEST(RefineTaskFileTest, RefineKeys) {
   const TaskSpec task =
       ParseTask(BlockMove("[refine]\ntol = 1e-5\nstrategy = \"uniform\"\n"
-                          "max_passes = 3\nmax_knots = 300\nmax_degree = 6\n"),
+                          "max_passes = 3\nmax_knots = 300\nmax_degree = 6\n"
+                          "max_new_knots = 12\n"),
                 "t.toml");
   EXPECT_DOUBLE_EQ(task.refine.tol, 1e-5);
   EXPECT_EQ(task.refine.strategy, "uniform");
   EXPECT_EQ(task.refine.max_passes, 3);
   EXPECT_EQ(task.refine.max_knots, 300);
   EXPECT_EQ(task.refine.max_degree, 6);
+  EXPECT_EQ(task.refine.max_new_knots, 12);
+  EXPECT_EQ(meshrefine::RefineOptions::FromTask(task).settings.max_new_knots,
+            12);
 }
 
 TEST(RefineTaskFileTest, ReentryIsOneOfTheHomotopyValues) {
@@ -118,6 +123,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "refine.max_degree", "1..9"},
         BadCase{"NoPasses", "[refine]\nmax_passes = 0\n", 12,
                 "refine.max_passes", "1..1000"},
+        BadCase{"NoNewKnots", "[refine]\nmax_new_knots = 0\n", 12,
+                "refine.max_new_knots", "knots"},
         BadCase{"UnknownRefineKey", "[refine]\nmerge = true\n", 12,
                 "refine.merge", "max_degree"},
         BadCase{"ReentryWithoutHomotopy", "[refine]\nreentry = 1e-3\n", 12,

@@ -1,5 +1,5 @@
 // The refinement strategies on hand-made meshes and errors: Betts' piece
-// count (B1-B3 of meshrefine/refinement_strategy.h), the ph rule (P1-P3),
+// count (B1-B4 of meshrefine/refinement_strategy.h), the ph rule (P1-P3),
 // uniform doubling, the hp scheme change, merging and the registry. The
 // references are the formulas evaluated by hand in each test's comment.
 
@@ -169,6 +169,37 @@ TEST(RefinementStrategyTest, HSplitsOnlySegmentsAboveTolerance) {
   EXPECT_EQ(second.segments_added, 5);
 }
 
+TEST(RefinementStrategyTest, HUnderAKnotBudgetSplitsTheLargestPredictedFirst) {
+  const RefinableMesh mesh =
+      Mesh("trapezoidal", {0.0, 0.25, 0.5, 0.75, 1.0}, {1, 1, 1, 1});
+  const std::vector<double> errors = {1e-7, 4e-5, 9e-7, 2e-6};
+  // B3 wants segment 1 in 5 pieces and segment 3 in 2 (the test above):
+  // 5 new knots. B4 with 3: e n^-3 at the current pieces n; point 1 to
+  // segment 1 (4e-5 > 2e-6, then 5e-6), point 2 to segment 1 (5e-6 >
+  // 2e-6, then 4e-5 / 27 = 1.48e-6), point 3 to segment 3 (2e-6 > 1.48e-6).
+  StrategySettings settings = Settings(1e-6);
+  settings.max_new_knots = 3;
+  const RefinementPlan plan =
+      FindRefinementStrategy("h")->Refine(mesh, errors, settings);
+  ExpectFractions(
+      plan.next.mesh.fractions,
+      {0.0, 0.25, 0.25 + 0.25 / 3, 0.25 + 0.5 / 3, 0.5, 0.75, 0.875, 1.0});
+  EXPECT_EQ(plan.segments_split, 2);
+  EXPECT_EQ(plan.segments_added, 3);
+  // Point 4 to segment 1 (1.48e-6; segment 3 is at its B3 count of 2).
+  settings.max_new_knots = 4;
+  EXPECT_EQ(FindRefinementStrategy("h")
+                ->Refine(mesh, errors, settings)
+                .segments_added,
+            4);
+  // A budget B3 stays within changes nothing.
+  settings.max_new_knots = 5;
+  const RefinementPlan within =
+      FindRefinementStrategy("h")->Refine(mesh, errors, settings);
+  ExpectFractions(within.next.mesh.fractions,
+                  {0.0, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.75, 0.875, 1.0});
+}
+
 TEST(RefinementStrategyTest, HpOnRadauRaisesNearAndSplitsFar) {
   const RefinableMesh mesh = Mesh("radau", {0.0, 0.5, 0.75, 1.0}, {3, 3, 3});
   StrategySettings settings = Settings(1e-6);
@@ -261,6 +292,10 @@ TEST(RefinementStrategyTest, RejectsBadInput) {
   settings = Settings(1e-3);
   settings.safety = 1.5;
   EXPECT_FALSE(settings.IsValid(&why));
+  settings = Settings(1e-3);
+  settings.max_new_knots = -1;
+  EXPECT_FALSE(settings.IsValid(&why));
+  EXPECT_NE(why.find("new knots"), std::string::npos) << why;
   EXPECT_TRUE(Settings(1e-3).IsValid(&why));
 }
 

@@ -79,7 +79,8 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 struct RefineFlags {
   std::string strategy, scheme, knots, out, warm_start, from, schedule;
   double tol = 0.0, max_time = 0.0, reentry = 0.0, min_mode_duration = 0.0;
-  int max_passes = 0, max_knots = 0, max_degree = 0, degree = 0;
+  int max_passes = 0, max_knots = 0, max_new_knots = 0, max_degree = 0;
+  int degree = 0;
 };
 
 po::options_description RefineFlagDescription(RefineFlags* f) {
@@ -93,7 +94,11 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "max-passes", po::value(&f->max_passes),
       "solves, the first one included")("max-knots", po::value(&f->max_knots),
                                         "largest mesh a pass may have")(
-      "max-degree", po::value(&f->max_degree), "Radau degree limit (hp), 1..9")(
+      "max-new-knots", po::value(&f->max_new_knots),
+      "knots one pass's splits may add, given to the segments of largest "
+      "predicted error first (default: the task's [refine] max_new_knots, "
+      "else no limit)")("max-degree", po::value(&f->max_degree),
+                        "Radau degree limit (hp), 1..9")(
       "max-time", po::value(&f->max_time), "wall-time budget in s (0 = none)")(
       "reentry", po::value(&f->reentry),
       "refined passes solve the task's homotopy from this value (one of "
@@ -157,7 +162,8 @@ ContactSchedule ReadScheduleFile(const std::string& path,
   return schedule;
 }
 
-// --tol, --strategy, --max-passes, --max-knots, --max-degree and --reentry
+// --tol, --strategy, --max-passes, --max-knots, --max-new-knots,
+// --max-degree and --reentry
 // over the task's [refine] settings.
 void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
                       const RefineFlags& f, TaskSpec* task) {
@@ -172,6 +178,14 @@ void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
   if (vm.count("strategy")) task->refine.strategy = f.strategy;
   if (vm.count("max-passes")) task->refine.max_passes = f.max_passes;
   if (vm.count("max-knots")) task->refine.max_knots = f.max_knots;
+  if (vm.count("max-new-knots")) {
+    if (f.max_new_knots < 1) {
+      ThrowInputError(program, 0, "--max-new-knots",
+                      "expected at least 1 knot per pass, got " +
+                          std::to_string(f.max_new_knots));
+    }
+    task->refine.max_new_knots = f.max_new_knots;
+  }
   if (vm.count("max-degree")) task->refine.max_degree = f.max_degree;
   if (vm.count("reentry")) {
     // Checked here too, so a bad value stops before pass 0 is solved.

@@ -112,6 +112,8 @@
 //   strategy = "hp"                  # uniform | h | hp
 //   max_passes = 8                   # solves, the first included, >= 1
 //   max_knots = 2000                 # >= 2, largest mesh of a pass
+//   max_new_knots = 10               # >= 1, knots one pass's splits may
+//                                    #   add (default: no limit)
 //   max_degree = 9                   # 1..9, Radau degree limit (hp)
 //   reentry = 1e-3                   # one of [contact] homotopy's values:
 //                                    #   refined passes solve from it down

@@ -375,9 +375,9 @@ void TaskFileParser::ParseRefine(const toml::table* table,
                                  const std::vector<double>& homotopy,
                                  RefineSpec* refine) const {
   if (table == nullptr) return;
-  CheckKeys(
-      *table, "refine", LineOf(*table),
-      {"tol", "strategy", "max_passes", "max_knots", "max_degree", "reentry"});
+  CheckKeys(*table, "refine", LineOf(*table),
+            {"tol", "strategy", "max_passes", "max_knots", "max_new_knots",
+             "max_degree", "reentry"});
   if (const toml::node* n = table->get("reentry")) {
     const double value = Positive(*n, "refine.reentry", "a homotopy value");
     if (!IsHomotopyValue(homotopy, value)) {
@@ -401,6 +401,10 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   if (const toml::node* n = table->get("max_knots")) {
     refine->max_knots = static_cast<int>(
         Integer(*n, "refine.max_knots", 2, kMaxKnots, "knots"));
+  }
+  if (const toml::node* n = table->get("max_new_knots")) {
+    refine->max_new_knots = static_cast<int>(
+        Integer(*n, "refine.max_new_knots", 1, kMaxKnots, "knots"));
   }
   if (const toml::node* n = table->get("max_degree")) {
     refine->max_degree = static_cast<int>(
