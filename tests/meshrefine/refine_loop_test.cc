@@ -252,6 +252,34 @@ TEST(RefineLoopTest, BudgetsEndTheLoop) {
   EXPECT_THROW(RefineTask(task, options), InputError);
 }
 
+// With max_new_knots, each pass adds at most that many knots (B4 of
+// refinement_strategy.h), where the unlimited h pass adds more.
+TEST(RefineLoopTest, KnotBudgetBoundsEachPass) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "h";
+  options.settings.tol = 1e-6;
+  options.max_passes = 3;
+  options.replay = false;
+  const RefineResult free = RefineTask(task, options);
+  ASSERT_GE(free.passes.size(), 2u) << History(free);
+  const int free_added =
+      free.passes[1].mesh.knots() - free.passes[0].mesh.knots();
+  EXPECT_GT(free_added, 3) << History(free);
+
+  options.settings.max_new_knots = 3;
+  const RefineResult budgeted = RefineTask(task, options);
+  ASSERT_EQ(budgeted.passes.size(), 3u) << History(budgeted);
+  for (size_t p = 1; p < budgeted.passes.size(); ++p) {
+    ASSERT_TRUE(budgeted.passes[p].converged) << History(budgeted);
+    EXPECT_EQ(budgeted.passes[p].mesh.knots(),
+              budgeted.passes[p - 1].mesh.knots() + 3)
+        << History(budgeted);
+  }
+  EXPECT_LT(budgeted.passes[2].max_relative_eta,
+            budgeted.passes[0].max_relative_eta);
+}
+
 TEST(RefineLoopTest, PassRecordsMeasureEveryRow) {
   const TaskSpec task = LoadTask("pendulum_swing_up");
   RefineOptions options = RefineOptions::FromTask(task);
