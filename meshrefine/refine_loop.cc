@@ -50,12 +50,14 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
   }
   for (const SolveStage& stage : solution.stages) {
     record.iterations += stage.result.iterations;
+    record.cpu_time += stage.result.cpu_time;
   }
   if (!solution.stages.empty()) {
     const SolveStage& last = solution.stages.back();
     record.status = last.result.status;
     if (last.target_missed) record.status += " (slack above its target)";
-    record.objective = last.result.objective;
+    record.objective =
+        last.result.objective - last.complementarity.objective_term;
     record.variables = last.variables;
     record.constraints = last.constraints;
   }
@@ -402,7 +404,7 @@ std::string RefinementCsv(const DynamicsModel& model,
     header.push_back("max_replay_drift." + UnitToken(unit) + " [" + unit + "]");
   }
   for (const char* name : {"replay_status", "iterations", "status", "converged",
-                           "wall_time [s]"}) {
+                           "objective", "cpu_time [s]", "wall_time [s]"}) {
     header.push_back(name);
   }
   std::string text = CsvLine(header);
@@ -427,6 +429,8 @@ std::string RefinementCsv(const DynamicsModel& model,
     row.push_back(std::to_string(p.iterations));
     row.push_back(p.status);
     row.push_back(p.converged ? "true" : "false");
+    row.push_back(FormatCsvNumber(p.objective));
+    row.push_back(FormatCsvNumber(p.cpu_time));
     row.push_back(FormatCsvNumber(p.wall_time));
     text += CsvLine(row);
   }

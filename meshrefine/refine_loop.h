@@ -108,7 +108,10 @@ struct RefinePass {
   int iterations = 0;                // Ipopt, every stage of the pass
   std::string status;                // Ipopt status of the pass's last stage
   bool converged = false;
-  double objective = 0.0;  // of the last stage, in the task's units
+  // The last stage's task objective, in the task's units (without the
+  // contact strategy's penalty or slack terms).
+  double objective = 0.0;
+  double cpu_time = 0.0;   // s: Ipopt's process CPU time, every stage
   double wall_time = 0.0;  // s: solve, error and replay
 
   // "3:10 4:2": degree:count over the segments, by degree.

@@ -21,12 +21,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/io/csv_table.h"
 #include "workbench/task/solve.h"
 #include "workbench/task/task.h"
 
@@ -227,6 +229,18 @@ TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
             std::string::npos)
       << lines[3];
   EXPECT_NE(lines[2].find(",ok,"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[0].find(",converged,objective,cpu_time [s],wall_time [s]"),
+            std::string::npos)
+      << lines[0];
+  // The objective column is the pass's task objective, as summary.json
+  // has it; the CPU time is Ipopt's, summed over the pass's stages.
+  const CsvTable table = CsvTable::Read(dir / "refinement.csv");
+  const nlohmann::json json = nlohmann::json::parse(text.str());
+  EXPECT_DOUBLE_EQ(table.Numbers("objective")[1],
+                   json.at("task_objective").get<double>());
+  EXPECT_NEAR(table.Numbers("cpu_time")[1], json.at("cpu_time_s").get<double>(),
+              1e-9);
+  EXPECT_GT(table.Numbers("cpu_time")[1], 0.0);
   std::filesystem::remove_all(dir);
 }
 
