@@ -67,6 +67,14 @@ TEST(ResultReaderTest, ReadsBackWhatWriteSolutionWrote) {
     WriteSolution(task, solution, dir.string());
     const SolveResult read = ReadSolveResult(dir.string());
     EXPECT_EQ(read.scheme, c.scheme);
+    // The stages' CPU times and task objectives come back too.
+    ASSERT_EQ(read.stages.size(), solution.stages.size());
+    for (size_t i = 0; i < read.stages.size(); ++i) {
+      EXPECT_DOUBLE_EQ(read.stages[i].result.cpu_time,
+                       solution.stages[i].result.cpu_time);
+      EXPECT_DOUBLE_EQ(read.stages[i].complementarity.objective_term,
+                       solution.stages[i].complementarity.objective_term);
+    }
     EXPECT_TRUE(read.converged);
     EXPECT_TRUE(read.notes.empty());
     const CollocationTrajectory& original = *solution.trajectory;

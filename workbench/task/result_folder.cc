@@ -94,6 +94,12 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
     stage.result.objective = number("objective");
     stage.result.constraint_violation = number("max_constraint_violation");
     stage.result.wall_time = number("wall_time_s");
+    // Written by later versions; older folders lack them.
+    if (j.contains("cpu_time_s")) stage.result.cpu_time = number("cpu_time_s");
+    if (j.contains("task_objective")) {
+      stage.complementarity.objective_term =
+          stage.result.objective - number("task_objective");
+    }
     stage.complementarity.normal = number("complementarity_normal_m_N");
     stage.complementarity.friction =
         number("complementarity_friction_N_m_per_s");
