@@ -56,8 +56,7 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
     const SolveStage& last = solution.stages.back();
     record.status = last.result.status;
     if (last.target_missed) record.status += " (slack above its target)";
-    record.objective =
-        last.result.objective - last.complementarity.objective_term;
+    record.objective = last.TaskObjective();
     record.variables = last.variables;
     record.constraints = last.constraints;
   }

@@ -132,9 +132,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     if (st.complementarity.slack >= 0.0) {
       j["complementarity_slack"] = st.complementarity.slack;
     }
-    // The objective without the strategy's own terms (penalty, slack).
-    j["task_objective"] =
-        st.result.objective - st.complementarity.objective_term;
+    j["task_objective"] = st.TaskObjective();
     j["wall_time_s"] = st.result.wall_time;
     j["function_time_s"] = st.result.function_time;
     j["linear_solver_time_s"] = st.result.linear_solver_time;

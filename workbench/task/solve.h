@@ -44,6 +44,12 @@ struct SolveStage {
   // weight `homotopy` repeats. One that failed leaves the solution at that
   // step, and the weight grows from there.
   bool closing = false;
+
+  // The task's own objective (task units): Ipopt's, without the contact
+  // strategy's penalty or slack terms.
+  double TaskObjective() const {
+    return result.objective - complementarity.objective_term;
+  }
 };
 
 struct TaskSolution {

@@ -28,7 +28,7 @@ struct RefineSpec {
   std::string strategy = "hp";  // RefinementStrategyNames()
   int max_passes = 8;           // solves, the first one included
   int max_knots = 2000;         // largest mesh a pass may have
-  int max_new_knots = 0;        // knots one h pass may add (0: no limit)
+  int max_new_knots = 0;        // knots one pass's splits may add (0: no limit)
   int max_degree = 9;           // Radau degree limit of the hp strategy
   // Homotopy value at which refined passes re-enter the task's homotopy
   // (one of its values, HomotopyPlan::kReentryThenAll; 0 = straight to the
