@@ -134,6 +134,7 @@ workbench_add_test(refine_task_file_test meshrefine/refine_task_file_test.cc LIB
 # Task file
 workbench_add_test(task_file_test task/task_file_test.cc)
 workbench_add_test(polish_test task/polish_test.cc LIBS workbench_meshrefine)
+workbench_add_test(polish_order_test task/polish_order_test.cc LIBS workbench_meshrefine workbench_integrators)
 workbench_add_test(transcription_derivatives_test transcription/transcription_derivatives_test.cc)
 workbench_add_test(dynamics_terms_test transcription/dynamics_terms_test.cc)
 

@@ -51,6 +51,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/log_log_slope.h"
 #include "workbench/common/number_format.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/integrators/replay.h"
@@ -60,6 +61,7 @@
 namespace workbench::integrators {
 namespace {
 
+using workbench::testing::LogLogSlope;
 // Scientific notation for recorded values.
 std::string Sci(double value) { return FormatScientific(value, 3); }
 
@@ -75,19 +77,6 @@ struct OrderCase {
 
 void PrintTo(const OrderCase& c, std::ostream* out) {
   *out << c.task << "/" << c.scheme << "(" << c.degree << ")";
-}
-
-double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx;
-    sy += ly;
-    sxx += lx * lx;
-    sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 CollocationTrajectory Solve(const std::string& task_name,

@@ -23,8 +23,9 @@ constexpr double kBlockGravity = 9.81;    // m/s^2
 constexpr double kBlockInitialSpeed = 2;  // m/s
 
 // One floating body with a contact point at its CoM (the floor exerts no
-// moment).
-inline std::shared_ptr<const MultibodyModel> SlidingBlockModel() {
+// moment); with `pushed`, a horizontal force u [N] acts on it (x actuated).
+inline std::shared_ptr<const MultibodyModel> SlidingBlockModel(
+    bool pushed = false) {
   ModelSpec spec;
   spec.name = "block";
   spec.source = "<test>";
@@ -39,6 +40,7 @@ inline std::shared_ptr<const MultibodyModel> SlidingBlockModel() {
   for (const char* name : {"x", "y", "theta"}) {
     CoordinateSpec c;
     c.name = name;
+    c.actuated = pushed && c.name == "x";
     block.joint.coordinates.push_back(c);
   }
   spec.bodies = {block};
@@ -81,6 +83,39 @@ inline TaskSpec SlidingBlockTask(const std::string& scheme, int knots,
                 Eigen::VectorXd::Constant(6, kInfinity), x0};
   task.guess.method = GuessMethod::kHold;
   task.ipopt.tolerance = 1e-9;
+  return task;
+}
+
+// The block pushed to a stop: from x = 0 at v0 to rest at x = 0.5 m by
+// t = 0.8 s, minimizing the integral of u^2 (with a 1e-3 force cost for the
+// trapezoid's free force split, as above), the relaxed homotopy 1e-1 ..
+// 1e-8 and Ipopt tol 1e-10. Its optimum slides with u linear in t (the
+// double integrator's minimum-effort control under the constant
+// deceleration mu g), reaches rest at about 0.47 s with u = 0 there, and
+// sticks with u = 0 after: a slide-stick switch inside a segment of a
+// uniform mesh, where the friction force jumps from mu m g to 0.
+inline constexpr double kPushedBlockTarget = 0.5;    // m
+inline constexpr double kPushedBlockDuration = 0.8;  // s
+inline TaskSpec PushedBlockTask(const std::string& scheme, int knots) {
+  TaskSpec task = SlidingBlockTask(scheme, knots);
+  task.name = "pushed_block";
+  task.model =
+      std::make_shared<const MultibodyDynamics>(SlidingBlockModel(true));
+  TranscriptionOptions& options = task.transcription;
+  options.duration = kPushedBlockDuration;
+  options.objective.control_weight = 1.0;
+  options.objective.force_weight = 1e-3;
+  Eigen::VectorXd final_lower = Eigen::VectorXd::Constant(6, -kInfinity);
+  Eigen::VectorXd final_upper = Eigen::VectorXd::Constant(6, kInfinity);
+  final_lower[0] = final_upper[0] = kPushedBlockTarget;  // x [m]
+  final_lower[3] = final_upper[3] = 0.0;                 // xdot [m/s]
+  Eigen::VectorXd final_guess(6);
+  final_guess << kPushedBlockTarget, 0, 0, 0, 0, 0;
+  task.final = {final_lower, final_upper, final_guess};
+  options.final_lower = final_lower;
+  options.final_upper = final_upper;
+  task.guess.method = GuessMethod::kLinear;
+  task.ipopt.tolerance = 1e-10;
   return task;
 }
 
