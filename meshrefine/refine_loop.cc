@@ -197,6 +197,37 @@ Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
   return polished;
 }
 
+// Whether the loop ends after converged pass `record` (tolerance met,
+// non-finite eta, the pass or time budget spent: `elapsed` s so far),
+// setting result's stop and its one-line detail.
+bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
+                   double elapsed, RefineResult* result) {
+  const std::string where = "pass " + std::to_string(record.pass) + ": ";
+  const double tol = options.settings.tol;
+  if (std::isnan(record.max_relative_eta)) {
+    result->stop = RefineStop::kErrorFailure;
+    result->stop_detail = where + "non-finite eta";
+  } else if (record.max_relative_eta <= tol) {
+    result->stop = RefineStop::kTolerance;
+    result->stop_detail = where + "max relative eta " +
+                          Scientific(record.max_relative_eta) + " <= tol " +
+                          Scientific(tol);
+  } else if (record.pass + 1 >= options.max_passes) {
+    result->stop = RefineStop::kMaxPasses;
+    result->stop_detail = where + "max relative eta " +
+                          Scientific(record.max_relative_eta) + " > tol " +
+                          Scientific(tol) + " after " +
+                          std::to_string(options.max_passes) + " passes";
+  } else if (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) {
+    result->stop = RefineStop::kMaxWallTime;
+    result->stop_detail = where + Scientific(elapsed) +
+                          " s >= " + Scientific(options.max_wall_time) + " s";
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
@@ -299,6 +330,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   TaskSpec active = task;
   const bool polish = options.polish && EnabledContactCount(task) > 0;
   TaskSolution solution = solve_initial(task);
+  TaskSolution latest;  // the last converged pass's solution
   std::string strategy_name = "initial";
   std::string refinement = "the task's mesh";
   std::vector<SegmentOrigin> origins;
@@ -324,44 +356,21 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
                : "; no pass converged");
       break;
     }
-    result.best_pass = pass;
-    result.best = std::move(solution);
+    // Later passes go on from this one; the result is the most accurate.
+    latest = std::move(solution);
+    if (BestPass(result.passes) == pass) {
+      result.best_pass = pass;
+      result.best = latest;
+    }
     if (pass == 0 && polish && options.max_passes > 1) {
-      Polish polished = PolishPass(active, *result.best.trajectory, options,
+      Polish polished = PolishPass(active, *latest.trajectory, options,
                                    callbacks.on_stage, &refinement);
       active = std::move(polished.task);
       strategy_name = "polish";
       solution = std::move(polished.solution);
       continue;
     }
-    const double tol = options.settings.tol;
-    if (std::isnan(record.max_relative_eta)) {
-      result.stop = RefineStop::kErrorFailure;
-      result.stop_detail = where + "non-finite eta";
-      break;
-    }
-    if (record.max_relative_eta <= tol) {
-      result.stop = RefineStop::kTolerance;
-      result.stop_detail = where + "max relative eta " +
-                           Scientific(record.max_relative_eta) + " <= tol " +
-                           Scientific(tol);
-      break;
-    }
-    if (pass + 1 >= options.max_passes) {
-      result.stop = RefineStop::kMaxPasses;
-      result.stop_detail = where + "max relative eta " +
-                           Scientific(record.max_relative_eta) + " > tol " +
-                           Scientific(tol) + " after " +
-                           std::to_string(options.max_passes) + " passes";
-      break;
-    }
-    if (options.max_wall_time > 0.0 &&
-        SecondsSince(start) >= options.max_wall_time) {
-      result.stop = RefineStop::kMaxWallTime;
-      result.stop_detail = where + Scientific(SecondsSince(start)) +
-                           " s >= " + Scientific(options.max_wall_time) + " s";
-      break;
-    }
+    if (EndsAfterPass(record, options, SecondsSince(start), &result)) break;
     const RefinementPlan plan =
         strategy->Refine(record.mesh, record.segment_error, options.settings);
     if (plan.next.knots() > options.max_knots) {
@@ -380,12 +389,30 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     refinement = plan.Describe();
     origins = plan.next.origins;
     const MeshWarmStart warm = options.transfer_multipliers
-                                   ? MeshWarmStart::FromSolution(result.best)
-                                   : MeshWarmStart(result.best.trajectory);
+                                   ? MeshWarmStart::FromSolution(latest)
+                                   : MeshWarmStart(latest.trajectory);
     solution = solve_on_mesh(active, plan.next.mesh, warm, options.homotopy);
+  }
+  // A failure's detail names the result already.
+  if (result.stop != RefineStop::kSolverFailure && result.best_pass >= 0 &&
+      result.best_pass != result.passes.back().pass) {
+    result.stop_detail += "; the result is pass " +
+                          std::to_string(result.best_pass) +
+                          ", the lowest max relative eta";
   }
   result.wall_time = SecondsSince(start);
   return result;
+}
+
+int BestPass(const std::vector<RefinePass>& passes) {
+  int best = -1;
+  for (const RefinePass& p : passes) {
+    if (!p.converged || std::isnan(p.max_relative_eta)) continue;
+    if (best < 0 || p.max_relative_eta <= passes[best].max_relative_eta) {
+      best = p.pass;
+    }
+  }
+  return best;
 }
 
 std::string RefinementCsv(const DynamicsModel& model,
@@ -441,10 +468,12 @@ void WriteRefinePass(const TaskSpec& task, const std::string& directory,
                      const std::vector<RefinePass>& passes) {
   namespace fs = std::filesystem;
   // WriteSolution names the pass's own scheme (hp may have changed it).
-  const fs::path result =
-      pass.converged
-          ? fs::path(directory)
-          : fs::path(directory) / ("failed_pass_" + std::to_string(pass.pass));
+  const std::string number = std::to_string(pass.pass);
+  const fs::path result = !pass.converged
+                              ? fs::path(directory) / ("failed_pass_" + number)
+                          : BestPass(passes) == pass.pass
+                              ? fs::path(directory)
+                              : fs::path(directory) / ("pass_" + number);
   WriteSolution(task, solution, result.string());
   std::error_code error;
   fs::create_directories(directory, error);

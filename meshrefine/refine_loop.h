@@ -120,8 +120,10 @@ struct RefinePass {
 
 struct RefineResult {
   std::vector<RefinePass> passes;
-  // The last converged pass (index into passes, -1 when none) and its
-  // solution.
+  // The converged pass with the lowest max relative eta (BestPass: index
+  // into passes, -1 when none) and its solution: on a contact task each
+  // refined mesh is a new complementarity problem, and a later pass may
+  // find a less accurate motion than an earlier one.
   int best_pass = -1;
   TaskSolution best;
   RefineStop stop = RefineStop::kSolverFailure;
@@ -144,6 +146,10 @@ struct RefineCallbacks {
   std::function<void(const SolveStage&)> on_stage;
 };
 
+// The converged pass of `passes` with the lowest max relative eta, the
+// later one on a tie (index, -1 when none converged).
+int BestPass(const std::vector<RefinePass>& passes);
+
 // Runs the loop. Never throws for solver failures; throws InputError for
 // invalid options or a mesh the transcription rejects.
 RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
@@ -162,10 +168,12 @@ std::string RefinementCsv(const DynamicsModel& model,
                           const std::vector<RefinePass>& passes);
 
 // The output of `workbench refine` after each pass, into `directory`:
-// refinement.csv (atomically, every pass); for a converged pass its result
-// (WriteSolution: trajectory.csv, dense.csv, summary.json), replacing the
-// previous pass's; for a failed pass its last iterate in
-// failed_pass_<n>/, the previous result left in place.
+// refinement.csv (atomically, every pass); for the best pass so far
+// (BestPass of `passes`) its result (WriteSolution: trajectory.csv,
+// dense.csv, summary.json), replacing the previous best's; for a converged
+// pass less accurate than an earlier one its result in pass_<n>/ (a
+// --from to go on from it); for a failed pass its last iterate in
+// failed_pass_<n>/. The directory's own result is always the best pass.
 void WriteRefinePass(const TaskSpec& task, const std::string& directory,
                      const RefinePass& pass, const TaskSolution& solution,
                      const std::vector<RefinePass>& passes);

@@ -244,6 +244,74 @@ TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
   std::filesystem::remove_all(dir);
 }
 
+// A converged pass less accurate than an earlier one (here: pass 2 solved
+// on the task's own 9 knots instead of the 33 asked for, as a refined
+// contact problem may find a less accurate motion) does not replace it:
+// the result, in memory and in the directory, is the most accurate pass;
+// pass 2's is in pass_2/, and the loop goes on from it.
+TEST(RefineLoopTest, LessAccuratePassKeepsTheBestResult) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("refine_loop_best_" + std::to_string(::getpid()));
+  std::vector<int> knots_asked;
+  auto refine = [&](int max_passes) {
+    RefineOptions options = RefineOptions::FromTask(task);
+    options.strategy = "uniform";
+    options.settings.tol = 1e-12;  // unreachable: the loop must go on
+    options.max_passes = max_passes;
+    options.replay = false;
+    std::filesystem::remove_all(dir);
+    knots_asked.clear();
+    RefineCallbacks callbacks;
+    callbacks.solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& mesh,
+                                  const MeshWarmStart& w, HomotopyPlan plan) {
+      knots_asked.push_back(static_cast<int>(mesh.fractions.size()));
+      if (knots_asked.size() == 2) return SolveTask(t);
+      return SolveTaskOnMesh(t, mesh, w, plan);
+    };
+    callbacks.on_pass = [&](const RefinePass& pass,
+                            const TaskSolution& solution,
+                            const std::vector<RefinePass>& passes) {
+      WriteRefinePass(task, dir.string(), pass, solution, passes);
+    };
+    return RefineTask(task, options, callbacks);
+  };
+  auto last_stage_knots = [&](const std::filesystem::path& folder) {
+    const nlohmann::json summary =
+        nlohmann::json::parse(std::ifstream(folder / "summary.json"));
+    return summary.at("stages").back().at("knots").get<int>();
+  };
+
+  // Stopped on pass 2: the result is pass 1, and the detail says so.
+  RefineResult r = refine(3);
+  ASSERT_EQ(r.passes.size(), 3u) << History(r);
+  EXPECT_EQ(r.stop, RefineStop::kMaxPasses);
+  EXPECT_EQ(r.passes[2].mesh.knots(), 9);
+  EXPECT_GT(r.passes[2].max_relative_eta, r.passes[1].max_relative_eta);
+  EXPECT_EQ(r.best_pass, 1);
+  EXPECT_EQ(r.best.stages.back().knots, 17);
+  EXPECT_NE(
+      r.stop_detail.find("the result is pass 1, the lowest max relative eta"),
+      std::string::npos)
+      << r.stop_detail;
+  EXPECT_EQ(last_stage_knots(dir), 17);
+  EXPECT_EQ(last_stage_knots(dir / "pass_2"), 9);
+
+  // One pass more, from pass 2's 9 knots: 17 again, as accurate as pass 1
+  // (a tie goes to the later pass).
+  r = refine(4);
+  ASSERT_EQ(r.passes.size(), 4u) << History(r);
+  for (const RefinePass& p : r.passes) ASSERT_TRUE(p.converged) << p.pass;
+  EXPECT_EQ(knots_asked, (std::vector<int>{17, 33, 17}));
+  EXPECT_DOUBLE_EQ(r.passes[3].max_relative_eta, r.passes[1].max_relative_eta);
+  EXPECT_EQ(BestPass(r.passes), 3);
+  EXPECT_EQ(r.best_pass, 3);
+  EXPECT_EQ(r.stop_detail.find("the result is pass"), std::string::npos);
+  EXPECT_EQ(last_stage_knots(dir), 17);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RefineLoopTest, BudgetsEndTheLoop) {
   const TaskSpec task = BrysonDenham("trapezoidal");
   RefineResult r = Refine(task, "uniform", 1e-6, /*max_passes=*/2);
