@@ -77,6 +77,7 @@ workbench_add_test(chain_dynamics_test model/chain_dynamics_test.cc)
 # NLP
 workbench_add_test(sparse_nlp_test nlp/sparse_nlp_test.cc)
 workbench_add_test(sparse_ldl_test nlp/sparse_ldl_test.cc)
+workbench_add_test(pivoting_ldl_test nlp/pivoting_ldl_test.cc)
 
 # Model file
 workbench_add_test(model_file_test model/model_file_test.cc)

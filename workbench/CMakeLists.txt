@@ -41,6 +41,8 @@ add_library(workbench_core
   contact/contact_schedule.cc
   contact/mode_schedule.cc
   nlp/ipopt_solver.cc
+  nlp/amd_order.cc
+  nlp/pivoting_ldl.cc
   nlp/sparse_ldl.cc
   nlp/ipopt_ldl_bridge.cc
 )

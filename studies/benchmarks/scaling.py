@@ -7,12 +7,13 @@ per knot count: NLP variables, iterations, CPU ms per iteration (Ipopt's
 process CPU time) split into Hessian / Jacobian / linear solver / rest, and
 the least-squares slope of log(ms per iteration) against log(knots) (1 is
 linear cost: the KKT system is banded), with the factorizations per
-iteration and the systems handed to MUMPS (linear solver ldl), which move
+iteration and the systems SparseLdl hands to a pivoting factorization (linear solvers
+ldl, ldl_mumps), which move
 the linear solver's cost apart from the factor's size.
 
 usage: studies/benchmarks/scaling.py [--knots 25,50,100,200,400]
            [--iterations 15] [--runs 1] [--strategy relaxed]
-           [--linear-solver ldl|mumps]
+           [--linear-solver ldl|ldl_mumps|pivoting_ldl|mumps]
            [--workbench build/workbench/cli/workbench]
 """
 import argparse
@@ -44,7 +45,8 @@ def main():
     parser.add_argument("--runs", type=int, default=1)
     parser.add_argument("--strategy", default="relaxed")
     parser.add_argument("--linear-solver", default="ldl",
-                        choices=["ldl", "mumps"])
+                        choices=["ldl", "ldl_mumps", "pivoting_ldl",
+                                 "mumps"])
     parser.add_argument("--workbench", default="build/workbench/cli/workbench")
     args = parser.parse_args()
     knots = [int(k) for k in args.knots.split(",")]
@@ -87,14 +89,14 @@ def main():
                 parts.append(parts[0] - sum(parts[1:]))
                 per_iteration.append([1e3 * p / its for p in parts])
                 counts = (stage.get("ldl_factorizations", 0) / its,
-                          stage.get("ldl_mumps_fallbacks", 0))
+                          stage.get("ldl_handovers", 0))
             median = [statistics.median(col) for col in zip(*per_iteration)]
             rows.append((n, stage["variables"], its, median, counts))
             print(f"  {n} knots: {median[0]:.1f} ms per iteration", flush=True)
     print()
     print("| knots | variables | iterations | ms/iteration total | Hessian | "
           "Jacobian | linear solver | rest | factorizations / iteration | "
-          "systems handed to MUMPS |")
+          "systems handed over |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for n, variables, its, m, (factorizations, fallbacks) in rows:
         print(f"| {n} | {variables} | {its} | " +

@@ -165,7 +165,7 @@ TEST(SolveTaskOnMeshTest, LdlHandsAnUnstableSystemToMumps) {
   ASSERT_TRUE(ldl.converged) << ldl.stages.back().result.status;
   EXPECT_EQ(mumps.stages.back().result.ldl_factorizations, 0);
   EXPECT_GT(ldl.stages.back().result.ldl_factorizations, 0);
-  EXPECT_GE(ldl.stages.back().result.ldl_mumps_fallbacks, 1);
+  EXPECT_GE(ldl.stages.back().result.ldl_handovers, 1);
   const auto& a = mumps.trajectory->points();
   const auto& b = ldl.trajectory->points();
   ASSERT_EQ(a.size(), b.size());

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "workbench/nlp/ipopt_solver.h"
@@ -166,19 +167,37 @@ SparseNlp MakeChain(int n) {
   return nlp;
 }
 
+// Every MA27-interface linear solver (SparseLdl handing over to
+// PivotingLdl or to MUMPS, PivotingLdl throughout) reaches Ipopt's optimum
+// with MUMPS.
 TEST(SparseLdlTest, IpoptWithLdlReachesMumpsOptimum) {
   const SparseNlp nlp = MakeChain(41);
   IpoptSettings mumps;
   mumps.linear_solver = "mumps";
   const IpoptResult reference = SolveWithIpopt(nlp, mumps);
   ASSERT_TRUE(reference.converged) << reference.status;
-  IpoptSettings ldl;
-  ldl.linear_solver = "ldl";
-  const IpoptResult result = SolveWithIpopt(nlp, ldl);
-  ASSERT_TRUE(result.converged) << result.status;
-  EXPECT_NEAR(result.objective, reference.objective, 1e-7);
-  EXPECT_LE((result.x - reference.x).cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_LE(result.constraint_violation, 1e-6);
+  EXPECT_EQ(reference.ldl_factorizations, 0);
+  for (const char* name : {"ldl", "ldl_mumps", "pivoting_ldl"}) {
+    SCOPED_TRACE(name);
+    IpoptSettings ldl;
+    ldl.linear_solver = name;
+    const IpoptResult result = SolveWithIpopt(nlp, ldl);
+    ASSERT_TRUE(result.converged) << result.status;
+    EXPECT_GT(result.ldl_factorizations, 0);
+    EXPECT_NEAR(result.objective, reference.objective, 1e-7);
+    EXPECT_LE((result.x - reference.x).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LE(result.constraint_violation, 1e-6);
+  }
+}
+
+TEST(SparseLdlTest, UnknownLinearSolverIsInvalid) {
+  IpoptSettings settings;
+  settings.linear_solver = "ma57";
+  std::string why;
+  EXPECT_FALSE(settings.IsValid(&why));
+  EXPECT_NE(why.find("ldl, ldl_mumps, pivoting_ldl or mumps, got 'ma57'"),
+            std::string::npos)
+      << why;
 }
 
 }  // namespace

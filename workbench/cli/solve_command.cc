@@ -83,9 +83,10 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     task.ipopt.exact_hessian = hessian == "exact";
   }
   if (vm.count("linear-solver")) {
-    if (linear_solver != "ldl" && linear_solver != "mumps") {
+    if (!IsLinearSolverName(linear_solver)) {
       ThrowInputError(program, 0, "--linear-solver",
-                      "expected ldl or mumps, got '" + linear_solver + "'");
+                      "expected " + std::string(kLinearSolverNames) +
+                          ", got '" + linear_solver + "'");
     }
     task.ipopt.linear_solver = linear_solver;
   }

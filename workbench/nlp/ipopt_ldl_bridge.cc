@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <mutex>
 
+#include "workbench/nlp/pivoting_ldl.h"
 #include "workbench/nlp/sparse_ldl.h"
 
 namespace workbench {
@@ -92,8 +93,11 @@ class MumpsSystem {
 struct LdlSolveScope::System {
   SparseLdl ldl;
   int n = 0;
-  std::vector<int> irn, icn;            // 1-based pattern, for MUMPS
-  std::unique_ptr<MumpsSystem> mumps;   // after a fallback
+  std::vector<int> irn, icn;  // 1-based pattern, for MUMPS
+  // After a hand-over (or from the start, LdlHandover::kPivotingOnly):
+  // the system's factorization with pivoting.
+  std::unique_ptr<MumpsSystem> mumps;
+  std::unique_ptr<PivotingLdl> pivoting;
   double first_pivot_tolerance = -1.0;  // MA27's CNTL(1) at the first call
 };
 
@@ -144,14 +148,44 @@ void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
   iw[0] = ikeep[0];
   // Ipopt raises MA27's pivot tolerance when its iterative refinement of a
   // step fails: a factorization without pivoting gone unstable. This and
-  // every later factorization of the system then go to MUMPS.
+  // every later factorization of the system then go to a factorization
+  // with threshold pivoting.
   if (system->first_pivot_tolerance < 0.0) {
     system->first_pivot_tolerance = cntl[0];
   }
-  if (system->mumps == nullptr && cntl[0] > system->first_pivot_tolerance) {
-    scope->CountFallback();
-    system->mumps =
-        std::make_unique<MumpsSystem>(system->n, system->irn, system->icn);
+  const bool handed_over =
+      system->mumps != nullptr || system->pivoting != nullptr;
+  if (!handed_over && (scope->handover() == LdlHandover::kPivotingOnly ||
+                       cntl[0] > system->first_pivot_tolerance)) {
+    if (scope->handover() != LdlHandover::kPivotingOnly) scope->CountHandover();
+    if (scope->handover() == LdlHandover::kMumps) {
+      system->mumps =
+          std::make_unique<MumpsSystem>(system->n, system->irn, system->icn);
+    } else {
+      system->pivoting = std::make_unique<PivotingLdl>();
+      std::vector<int> rows(system->irn.size()), cols(system->icn.size());
+      for (size_t e = 0; e < rows.size(); ++e) {
+        rows[e] = system->irn[e] - 1;
+        cols[e] = system->icn[e] - 1;
+      }
+      if (!system->pivoting->Analyze(system->n, static_cast<int>(rows.size()),
+                                     rows.data(), cols.data())) {
+        info[0] = -1;
+        return;
+      }
+    }
+  }
+  if (system->pivoting != nullptr) {
+    // MA27's pivot tolerance is the threshold u of its 1×1 and 2×2 tests.
+    system->pivoting->set_pivot_threshold(cntl[0]);
+    const PivotingLdl::FactorInfo factor = system->pivoting->Factorize(a);
+    info[14] = factor.negative_pivots;
+    if (factor.zero_pivots > 0) {
+      info[0] = 3;  // singular: Ipopt then perturbs the dual block
+      info[1] = *n - factor.zero_pivots;
+    }
+    scope->CountFactorization(false);
+    return;
   }
   if (system->mumps != nullptr) {
     info[0] = system->mumps->Factorize(a, &info[14]);
@@ -183,6 +217,10 @@ void LdlSolve(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw,
     if (system->mumps->factorized()) system->mumps->Solve(rhs);
     return;
   }
+  if (system->pivoting != nullptr) {
+    system->pivoting->Solve(rhs);
+    return;
+  }
   // A factorization stopped at the wrong inertia is only solved with when
   // Ipopt skips its inertia check: complete it first.
   if (!system->ldl.complete()) {
@@ -199,8 +237,10 @@ void LdlDefaults(ipfint* icntl, double* cntl) {
 
 }  // namespace
 
-LdlSolveScope::LdlSolveScope(int num_dual_rows)
-    : num_dual_rows_(num_dual_rows), previous_(current_scope) {
+LdlSolveScope::LdlSolveScope(int num_dual_rows, LdlHandover handover)
+    : num_dual_rows_(num_dual_rows),
+      handover_(handover),
+      previous_(current_scope) {
   current_scope = this;
 }
 

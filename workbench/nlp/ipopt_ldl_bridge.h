@@ -12,15 +12,21 @@ namespace workbench {
 // drives it (inertia from INFO(15), rank deficiency from INFO(1) = 3). No
 // HSL code is involved. When Ipopt asks for better solutions (its
 // iterative refinement of a step failed, and its MA27 interface raises
-// the pivot tolerance), the linear system goes to MUMPS with threshold
-// pivoting for the rest of the Ipopt solve. The factorizations live in a scope
-// around one Ipopt solve on the calling thread; outside one, the entry
-// points report an error to Ipopt.
+// the pivot tolerance), the linear system goes to a factorization with
+// threshold pivoting for the rest of the Ipopt solve: PivotingLdl
+// (pivoting_ldl.h, with MA27's pivot tolerance as its threshold) or MUMPS.
+// The factorizations live in a scope around one Ipopt solve on the
+// calling thread; outside one, the entry points report an error to Ipopt.
+enum class LdlHandover {
+  kPivoting,      // SparseLdl, then PivotingLdl
+  kMumps,         // SparseLdl, then MUMPS (Ipopt's MUMPS settings)
+  kPivotingOnly,  // PivotingLdl from the first factorization
+};
 class LdlSolveScope {
  public:
   // `num_dual_rows`: the NLP's constraint count m, the last m rows of
   // every augmented system Ipopt factorizes (x, s, then c, d multipliers).
-  explicit LdlSolveScope(int num_dual_rows);
+  LdlSolveScope(int num_dual_rows, LdlHandover handover);
   ~LdlSolveScope();
   LdlSolveScope(const LdlSolveScope&) = delete;
   LdlSolveScope& operator=(const LdlSolveScope&) = delete;
@@ -28,7 +34,9 @@ class LdlSolveScope {
   // Totals over the scope's factorizations (for the solve summary).
   int factorizations() const { return factorizations_; }
   int early_stops() const { return early_stops_; }
-  int mumps_fallbacks() const { return mumps_fallbacks_; }
+  // Systems handed from SparseLdl to a factorization with pivoting.
+  int handovers() const { return handovers_; }
+  LdlHandover handover() const { return handover_; }
 
   // The entry points' view of the scope (nullptr outside one).
   static LdlSolveScope* Current();
@@ -39,16 +47,18 @@ class LdlSolveScope {
   int AddSystem(int n, int nz, const int* irn, const int* icn);
   System* GetSystem(int index);
   void CountFactorization(bool stopped_early);
-  void CountFallback() { ++mumps_fallbacks_; }
+  void CountHandover() { ++handovers_; }
 
  private:
   int num_dual_rows_;
+  LdlHandover handover_;
   std::vector<std::unique_ptr<System>> systems_;
-  int factorizations_ = 0, early_stops_ = 0, mumps_fallbacks_ = 0;
+  int factorizations_ = 0, early_stops_ = 0, handovers_ = 0;
   LdlSolveScope* previous_;
 };
 
-// Makes Ipopt's "ma27" call SparseLdl (once per process; idempotent).
+// Makes Ipopt's "ma27" call the scope's factorizations (once per process;
+// idempotent).
 void RegisterLdlWithIpopt();
 
 }  // namespace workbench

@@ -324,6 +324,11 @@ void SetOption(Ipopt::IpoptApplication* app, const std::string& name,
 
 }  // namespace
 
+bool IsLinearSolverName(const std::string& name) {
+  return name == "ldl" || name == "ldl_mumps" || name == "pivoting_ldl" ||
+         name == "mumps";
+}
+
 bool IpoptSettings::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {
     if (why != nullptr) *why = message;
@@ -338,8 +343,9 @@ bool IpoptSettings::IsValid(std::string* why) const {
   if (print_level < 0 || print_level > 12) {
     return fail("print_level must be in 0..12");
   }
-  if (linear_solver != "ldl" && linear_solver != "mumps") {
-    return fail("linear_solver ldl or mumps, got '" + linear_solver + "'");
+  if (!IsLinearSolverName(linear_solver)) {
+    return fail("linear_solver " + std::string(kLinearSolverNames) + ", got '" +
+                linear_solver + "'");
   }
   return true;
 }
@@ -367,13 +373,18 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
                     settings.multipliers0.size() == nlp.num_constraints();
   if (warm) app->Options()->SetStringValue("warm_start_init_point", "yes");
   std::unique_ptr<LdlSolveScope> ldl_scope;
-  if (settings.linear_solver == "ldl") {
-    // SparseLdl, through Ipopt's MA27 interface (ipopt_ldl_bridge.h); it
-    // scales the matrix itself.
+  if (settings.linear_solver != "mumps") {
+    // SparseLdl and PivotingLdl, through Ipopt's MA27 interface
+    // (ipopt_ldl_bridge.h); they scale the matrix themselves.
     RegisterLdlWithIpopt();
     app->Options()->SetStringValue("linear_solver", "ma27");
     app->Options()->SetStringValue("linear_system_scaling", "none");
-    ldl_scope = std::make_unique<LdlSolveScope>(nlp.num_constraints());
+    const LdlHandover handover =
+        settings.linear_solver == "ldl_mumps"      ? LdlHandover::kMumps
+        : settings.linear_solver == "pivoting_ldl" ? LdlHandover::kPivotingOnly
+                                                   : LdlHandover::kPivoting;
+    ldl_scope =
+        std::make_unique<LdlSolveScope>(nlp.num_constraints(), handover);
   } else {
     // MUMPS with the approximate minimum degree ordering: on the walker's
     // collocation KKT systems it factorizes about three times faster than
@@ -397,7 +408,7 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   if (ldl_scope != nullptr) {
     result.ldl_factorizations = ldl_scope->factorizations();
     result.ldl_early_stops = ldl_scope->early_stops();
-    result.ldl_mumps_fallbacks = ldl_scope->mumps_fallbacks();
+    result.ldl_handovers = ldl_scope->handovers();
   }
   result.status = StatusName(status);
   result.status_code = static_cast<int>(status);

@@ -10,6 +10,11 @@
 
 namespace workbench {
 
+// The names IpoptSettings::linear_solver takes, for messages.
+inline constexpr const char* kLinearSolverNames =
+    "ldl, ldl_mumps, pivoting_ldl or mumps";
+bool IsLinearSolverName(const std::string& name);
+
 struct IpoptSettings {
   // Exact Hessian of the Lagrangian; false selects Ipopt's limited-memory
   // quasi-Newton approximation (the thesis's setting).
@@ -24,11 +29,12 @@ struct IpoptSettings {
   // 1.4 factorizations per iteration instead of 2 on the walker, but more
   // iterations (docs/results.md), so off by default. Exact Hessians only.
   bool carry_hessian_shift = false;
-  // The augmented-system solver: "ldl" (SparseLdl, sparse_ldl.h, through
-  // Ipopt's MA27 interface, handing a system to MUMPS when Ipopt asks for
-  // better solutions; ipopt_ldl_bridge.h) or "mumps" (Debian's sequential
-  // MUMPS, threshold pivoting). "ldl" halves the walker's CPU time per
-  // iteration (docs/results.md).
+  // The augmented-system solver (docs/results.md): "ldl" (SparseLdl,
+  // sparse_ldl.h, through Ipopt's MA27 interface, handing a system to
+  // PivotingLdl, pivoting_ldl.h, when Ipopt asks for better solutions;
+  // ipopt_ldl_bridge.h), "ldl_mumps" (the same, handing it to MUMPS),
+  // "pivoting_ldl" (PivotingLdl throughout) or "mumps" (Debian's
+  // sequential MUMPS, threshold pivoting).
   std::string linear_solver = "ldl";
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
@@ -69,12 +75,13 @@ struct IpoptResult {
   // (inertia correction; a number in the lg(rg) column of Ipopt's log):
   // each costs at least one extra factorization.
   int inertia_corrections = 0;
-  // SparseLdl's counts (linear_solver "ldl"): factorizations, those that
-  // stopped at a wrong inertia, and linear systems handed to MUMPS
-  // (ipopt_ldl_bridge.h).
+  // The MA27-interface counts (linear_solver "ldl", "ldl_mumps",
+  // "pivoting_ldl"): factorizations, those that stopped at a wrong inertia,
+  // and linear systems handed from SparseLdl to a factorization with
+  // pivoting (ipopt_ldl_bridge.h).
   int ldl_factorizations = 0;
   int ldl_early_stops = 0;
-  int ldl_mumps_fallbacks = 0;
+  int ldl_handovers = 0;
 };
 
 // Solves the NLP with Ipopt. Never throws for solver failures:

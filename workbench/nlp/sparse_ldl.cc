@@ -1,9 +1,9 @@
 #include "workbench/nlp/sparse_ldl.h"
 
-#include <suitesparse/amd.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include "workbench/nlp/amd_order.h"
 
 namespace workbench {
 
@@ -19,31 +19,8 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   num_primal_ = num_primal;
   nnz_ = nnz;
 
-  // Fill-reducing order of the symmetric pattern (both triangles, no
-  // diagonal), by approximate minimum degree.
-  std::vector<int> full_start(n + 1, 0);
-  for (int e = 0; e < nnz; ++e) {
-    if (rows[e] == cols[e]) continue;
-    ++full_start[rows[e] + 1];
-    ++full_start[cols[e] + 1];
-  }
-  for (int j = 0; j < n; ++j) full_start[j + 1] += full_start[j];
-  std::vector<int> full_rows(full_start[n]);
-  std::vector<int> next(full_start.begin(), full_start.end() - 1);
-  for (int e = 0; e < nnz; ++e) {
-    if (rows[e] == cols[e]) continue;
-    full_rows[next[cols[e]]++] = rows[e];
-    full_rows[next[rows[e]]++] = cols[e];
-  }
-  order_.assign(n, 0);
-  for (int k = 0; k < n; ++k) order_[k] = k;  // a diagonal matrix's order
-  if (full_start[n] > 0) {
-    double control[AMD_CONTROL], info[AMD_INFO];
-    amd_defaults(control);
-    const int status = amd_order(n, full_start.data(), full_rows.data(),
-                                 order_.data(), control, info);
-    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) return false;
-  }
+  // Fill-reducing order of the symmetric pattern.
+  if (!AmdOrder(n, nnz, rows, cols, &order_)) return false;
   position_.assign(n, 0);
   for (int k = 0; k < n; ++k) position_[order_[k]] = k;
 
@@ -59,7 +36,7 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   }
   for (int j = 0; j < n; ++j) col_start_[j + 1] += col_start_[j];
   col_entries_.resize(nnz);
-  next.assign(col_start_.begin(), col_start_.end() - 1);
+  std::vector<int> next(col_start_.begin(), col_start_.end() - 1);
   for (int e = 0; e < nnz; ++e) col_entries_[next[entry_col_[e]]++] = e;
 
   AnalyzeFactor();

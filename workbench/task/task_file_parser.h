@@ -101,8 +101,9 @@
 //   carry_hessian_shift = false      # carry Ipopt's inertia correction to
 //                                    #   the next iteration's Hessian
 //                                    #   (workbench/nlp/ipopt_solver.h)
-//   linear_solver = "ldl"            # ldl | mumps: Ipopt's augmented
-//                                    #   systems (workbench/nlp/sparse_ldl.h)
+//   linear_solver = "ldl"            # ldl | ldl_mumps | pivoting_ldl |
+//                                    #   mumps: Ipopt's augmented systems
+//                                    #   (workbench/nlp/ipopt_ldl_bridge.h)
 //   options = { mu_strategy = "adaptive", bound_relax_factor = 0.0 }
 //                                    # any other Ipopt option by name:
 //                                    #   numbers, strings, booleans (yes/no)

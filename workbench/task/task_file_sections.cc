@@ -178,9 +178,9 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
     ipopt->carry_hessian_shift = Bool(*n, "ipopt.carry_hessian_shift");
   }
   if (const toml::node* n = table->get("linear_solver")) {
-    ipopt->linear_solver =
-        Choice(*n, "ipopt.linear_solver", {"ldl", "mumps"}) == 0 ? "ldl"
-                                                                 : "mumps";
+    const std::vector<std::string> names = {"ldl", "ldl_mumps", "pivoting_ldl",
+                                            "mumps"};
+    ipopt->linear_solver = names[Choice(*n, "ipopt.linear_solver", names)];
   }
   if (const toml::node* n = table->get("options")) {
     ParseIpoptOptions(Table(*n, "ipopt.options", "{ option = value, ... }"),
