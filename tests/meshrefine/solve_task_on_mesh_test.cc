@@ -147,10 +147,10 @@ TEST(SolveTaskOnMeshTest, WarmStartSkipsTheHomotopy) {
 // The linear solver "ldl" on the sliding block's shortcut to ε = 1e-8 on
 // 30 segments: its factorization without pivoting fails Ipopt's iterative
 // refinement there, Ipopt asks for better solutions, and the system goes to
-// MUMPS (ipopt_ldl_bridge.h; measured: one hand-over, 42 iterations). The
-// motion must be MUMPS's own (an independent factorization with threshold
-// pivoting, solved throughout).
-TEST(SolveTaskOnMeshTest, LdlHandsAnUnstableSystemToMumps) {
+// a factorization with threshold pivoting (ipopt_ldl_bridge.h): PivotingLdl
+// by default, MUMPS with "ldl_mumps". The motion must be MUMPS's own (an
+// independent factorization with threshold pivoting, solved throughout).
+TEST(SolveTaskOnMeshTest, LdlHandsAnUnstableSystemToAPivotingFactorization) {
   TaskSpec task = SlidingBlockTask();
   task.ipopt.linear_solver = "mumps";
   const TaskSolution coarse = SolveTask(task);
@@ -158,19 +158,22 @@ TEST(SolveTaskOnMeshTest, LdlHandsAnUnstableSystemToMumps) {
   const TaskMesh mesh = UniformTrapezoidalMesh(30);
   const TaskSolution mumps =
       SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kLastStep);
-  task.ipopt.linear_solver = "ldl";
-  const TaskSolution ldl =
-      SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kLastStep);
   ASSERT_TRUE(mumps.converged);
-  ASSERT_TRUE(ldl.converged) << ldl.stages.back().result.status;
   EXPECT_EQ(mumps.stages.back().result.ldl_factorizations, 0);
-  EXPECT_GT(ldl.stages.back().result.ldl_factorizations, 0);
-  EXPECT_GE(ldl.stages.back().result.ldl_handovers, 1);
-  const auto& a = mumps.trajectory->points();
-  const auto& b = ldl.trajectory->points();
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_NEAR(a[i].x[0], b[i].x[0], 1e-5) << "point " << i;  // m
+  for (const char* handover : {"ldl", "ldl_mumps"}) {
+    SCOPED_TRACE(handover);
+    task.ipopt.linear_solver = handover;
+    const TaskSolution ldl =
+        SolveTaskOnMesh(task, mesh, coarse.trajectory, HomotopyPlan::kLastStep);
+    ASSERT_TRUE(ldl.converged) << ldl.stages.back().result.status;
+    EXPECT_GT(ldl.stages.back().result.ldl_factorizations, 0);
+    EXPECT_GE(ldl.stages.back().result.ldl_handovers, 1);
+    const auto& a = mumps.trajectory->points();
+    const auto& b = ldl.trajectory->points();
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a[i].x[0], b[i].x[0], 1e-5) << "point " << i;  // m
+    }
   }
 }
 
