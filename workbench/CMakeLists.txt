@@ -43,6 +43,7 @@ add_library(workbench_core
   nlp/ipopt_solver.cc
   nlp/amd_order.cc
   nlp/pivoting_ldl.cc
+  nlp/ruiz_scaling.cc
   nlp/sparse_ldl.cc
   nlp/ipopt_ldl_bridge.cc
 )

@@ -93,7 +93,8 @@ class MumpsSystem {
 struct LdlSolveScope::System {
   SparseLdl ldl;
   int n = 0;
-  std::vector<int> irn, icn;  // 1-based pattern, for MUMPS
+  std::vector<int> irn, icn;    // 1-based pattern, for MUMPS
+  std::vector<int> rows, cols;  // the same 0-based, for the LDLᵀs
   // After a hand-over (or from the start, LdlHandover::kPivotingOnly):
   // the system's factorization with pivoting.
   std::unique_ptr<MumpsSystem> mumps;
@@ -163,13 +164,9 @@ void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
           std::make_unique<MumpsSystem>(system->n, system->irn, system->icn);
     } else {
       system->pivoting = std::make_unique<PivotingLdl>();
-      std::vector<int> rows(system->irn.size()), cols(system->icn.size());
-      for (size_t e = 0; e < rows.size(); ++e) {
-        rows[e] = system->irn[e] - 1;
-        cols[e] = system->icn[e] - 1;
-      }
-      if (!system->pivoting->Analyze(system->n, static_cast<int>(rows.size()),
-                                     rows.data(), cols.data())) {
+      if (!system->pivoting->Analyze(
+              system->n, static_cast<int>(system->rows.size()),
+              system->rows.data(), system->cols.data())) {
         info[0] = -1;
         return;
       }
@@ -253,13 +250,14 @@ int LdlSolveScope::AddSystem(int n, int nz, const int* irn, const int* icn) {
   system->n = n;
   system->irn.assign(irn, irn + nz);
   system->icn.assign(icn, icn + nz);
-  std::vector<int> rows(nz), cols(nz);
+  system->rows.resize(nz);
+  system->cols.resize(nz);
   for (int e = 0; e < nz; ++e) {
-    rows[e] = irn[e] - 1;
-    cols[e] = icn[e] - 1;
+    system->rows[e] = irn[e] - 1;
+    system->cols[e] = icn[e] - 1;
   }
-  if (!system->ldl.Analyze(n, n - num_dual_rows_, nz, rows.data(),
-                           cols.data())) {
+  if (!system->ldl.Analyze(n, n - num_dual_rows_, nz, system->rows.data(),
+                           system->cols.data())) {
     return -1;
   }
   systems_.push_back(std::move(system));

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "workbench/nlp/amd_order.h"
+#include "workbench/nlp/ruiz_scaling.h"
 
 namespace workbench {
 
@@ -126,8 +127,6 @@ bool PivotingLdl::Analyze(int n, int nnz, const int* rows, const int* cols) {
     entry_col_[e] = std::min(a, b);
     if (a != b) below[entry_col_[e]].push_back(entry_row_[e]);
   }
-  entry_orig_row_.assign(rows, rows + nnz);
-  entry_orig_col_.assign(cols, cols + nnz);
   BuildSupernodes(parent, ColumnPatterns(below, Children(parent)));
   fronts_.assign(supernodes_.size(), Front{});
   position_.assign(n, -1);
@@ -196,28 +195,9 @@ void PivotingLdl::BuildSupernodes(
 }
 
 void PivotingLdl::Scale(const double* values) {
-  // Symmetric Ruiz equilibration: each pass divides row and column i by
-  // the square root of row i's largest |entry|.
-  std::fill(scaling_.begin(), scaling_.end(), 1.0);
-  std::vector<double> row_max(n_);
-  for (int pass = 0; pass < settings_.scaling_passes; ++pass) {
-    std::fill(row_max.begin(), row_max.end(), 0.0);
-    for (int e = 0; e < nnz_; ++e) {
-      const int i = entry_orig_row_[e], j = entry_orig_col_[e];
-      const double a = std::abs(scaling_[i] * values[e] * scaling_[j]);
-      row_max[i] = std::max(row_max[i], a);
-      row_max[j] = std::max(row_max[j], a);
-    }
-    for (int i = 0; i < n_; ++i) {
-      if (row_max[i] > 0.0 && std::isfinite(row_max[i])) {
-        scaling_[i] /= std::sqrt(row_max[i]);
-      }
-    }
-  }
-  for (int e = 0; e < nnz_; ++e) {
-    scaled_[e] =
-        scaling_[entry_orig_row_[e]] * values[e] * scaling_[entry_orig_col_[e]];
-  }
+  // Symmetric Ruiz equilibration, in pivot order.
+  RuizEquilibrate(n_, nnz_, entry_row_.data(), entry_col_.data(), values,
+                  settings_.scaling_passes, &scaling_, &scaled_, &row_max_);
 }
 
 PivotingLdl::FactorInfo PivotingLdl::Factorize(const double* values) {
@@ -423,7 +403,7 @@ void PivotingLdl::FactorFront(int summed, bool force, Front* front,
 void PivotingLdl::Solve(double* rhs) const {
   work_.resize(n_);
   std::vector<double>& w = work_;
-  for (int k = 0; k < n_; ++k) w[k] = scaling_[order_[k]] * rhs[order_[k]];
+  for (int k = 0; k < n_; ++k) w[k] = scaling_[k] * rhs[order_[k]];
   for (const Front& front : fronts_) {  // L
     const int n = static_cast<int>(front.index.size());
     for (int k = 0; k < front.eliminated; ++k) {
@@ -459,7 +439,7 @@ void PivotingLdl::Solve(double* rhs) const {
       w[front.index[k]] = sum;
     }
   }
-  for (int k = 0; k < n_; ++k) rhs[order_[k]] = scaling_[order_[k]] * w[k];
+  for (int k = 0; k < n_; ++k) rhs[order_[k]] = scaling_[k] * w[k];
 }
 
 }  // namespace workbench

@@ -86,11 +86,11 @@ class PivotingLdl {
   std::vector<int> order_;      // order_[k]: original index of pivot k
   std::vector<int> entry_row_;  // permuted, row ≥ column
   std::vector<int> entry_col_;
-  std::vector<int> entry_orig_row_, entry_orig_col_;
   std::vector<Supernode> supernodes_;  // children before parents
   std::vector<Front> fronts_;
-  std::vector<double> scaling_;  // S, by original index
+  std::vector<double> scaling_;  // S, in pivot order
   std::vector<double> scaled_;   // S K S entries, in input order
+  std::vector<double> row_max_;  // S K S's largest |entry| per row
   mutable std::vector<double> work_;
   mutable std::vector<double> scratch_[2];  // FactorFront's columns
   std::vector<int> position_;  // front position of a permuted index, or -1

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "workbench/nlp/amd_order.h"
+#include "workbench/nlp/ruiz_scaling.h"
 
 namespace workbench {
 
@@ -123,50 +124,10 @@ void SparseLdl::AnalyzeRows() {
 }
 
 void SparseLdl::Scale(const double* values) {
-  // Symmetric Ruiz equilibration, in pivot order: each pass divides row
-  // and column k by the square root of row k's largest |entry|. The
-  // entries' two halves go to two arrays of row maxima (independent chains
-  // of memory updates; a max is exact in any order).
-  std::fill(scaling_.begin(), scaling_.end(), 1.0);
-  std::vector<double> row_max(n_), row_max_second(n_);
-  const int half = nnz_ / 2;
-  auto row_maxima = [&](const auto& magnitude) {
-    std::fill(row_max.begin(), row_max.end(), 0.0);
-    std::fill(row_max_second.begin(), row_max_second.end(), 0.0);
-    for (int e = 0; e < half; ++e) {
-      const int i = entry_row_[e], j = entry_col_[e];
-      const int f = e + half, i2 = entry_row_[f], j2 = entry_col_[f];
-      const double a = magnitude(e, i, j), b = magnitude(f, i2, j2);
-      row_max[i] = std::max(row_max[i], a);
-      row_max_second[i2] = std::max(row_max_second[i2], b);
-      row_max[j] = std::max(row_max[j], a);
-      row_max_second[j2] = std::max(row_max_second[j2], b);
-    }
-    for (int e = 2 * half; e < nnz_; ++e) {
-      const int i = entry_row_[e], j = entry_col_[e];
-      const double a = magnitude(e, i, j);
-      row_max[i] = std::max(row_max[i], a);
-      row_max[j] = std::max(row_max[j], a);
-    }
-    for (int k = 0; k < n_; ++k) {
-      row_max[k] = std::max(row_max[k], row_max_second[k]);
-    }
-  };
-  for (int pass = 0; pass < settings_.scaling_passes; ++pass) {
-    row_maxima([&](int e, int i, int j) {
-      return std::abs(scaling_[i] * values[e] * scaling_[j]);
-    });
-    for (int k = 0; k < n_; ++k) {
-      if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
-        scaling_[k] /= std::sqrt(row_max[k]);
-      }
-    }
-  }
-  row_maxima([&](int e, int i, int j) {
-    scaled_[e] = scaling_[i] * values[e] * scaling_[j];
-    return std::abs(scaled_[e]);
-  });
-  for (int k = 0; k < n_; ++k) zero_row_[k] = row_max[k] == 0.0;
+  // Symmetric Ruiz equilibration, in pivot order.
+  RuizEquilibrate(n_, nnz_, entry_row_.data(), entry_col_.data(), values,
+                  settings_.scaling_passes, &scaling_, &scaled_, &row_max_);
+  for (int k = 0; k < n_; ++k) zero_row_[k] = row_max_[k] == 0.0;
   for (size_t p = 0; p < kkt_row_entry_.size(); ++p) {
     kkt_row_value_[p] = scaled_[kkt_row_entry_[p]];
   }

@@ -114,6 +114,7 @@ class SparseLdl {
   std::vector<double> pivots_;           // D
   std::vector<double> scaling_;          // S, in pivot order
   std::vector<double> scaled_;           // S K S entries, in input order
+  std::vector<double> row_max_;          // S K S's largest |entry| per row
   std::vector<char> zero_row_;           // rows of K without a nonzero value
   mutable std::vector<double> work_[4];  // Solve's b, x, r, dx
 };

@@ -1,0 +1,61 @@
+#include "workbench/nlp/ruiz_scaling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace workbench {
+
+void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
+                     const double* values, int passes,
+                     std::vector<double>* scaling_out,
+                     std::vector<double>* scaled_out,
+                     std::vector<double>* row_max_out) {
+  std::vector<double>& scaling = *scaling_out;
+  std::vector<double>& scaled = *scaled_out;
+  std::vector<double>& row_max = *row_max_out;
+  scaling.assign(n, 1.0);
+  scaled.resize(nnz);
+  row_max.resize(n);
+  // The entries' two halves go to two arrays of row maxima (independent
+  // chains of memory updates; a max is exact in any order).
+  std::vector<double> row_max_second(n);
+  const int half = nnz / 2;
+  auto row_maxima = [&](const auto& magnitude) {
+    std::fill(row_max.begin(), row_max.end(), 0.0);
+    std::fill(row_max_second.begin(), row_max_second.end(), 0.0);
+    for (int e = 0; e < half; ++e) {
+      const int i = rows[e], j = cols[e];
+      const int f = e + half, i2 = rows[f], j2 = cols[f];
+      const double a = magnitude(e, i, j), b = magnitude(f, i2, j2);
+      row_max[i] = std::max(row_max[i], a);
+      row_max_second[i2] = std::max(row_max_second[i2], b);
+      row_max[j] = std::max(row_max[j], a);
+      row_max_second[j2] = std::max(row_max_second[j2], b);
+    }
+    for (int e = 2 * half; e < nnz; ++e) {
+      const int i = rows[e], j = cols[e];
+      const double a = magnitude(e, i, j);
+      row_max[i] = std::max(row_max[i], a);
+      row_max[j] = std::max(row_max[j], a);
+    }
+    for (int k = 0; k < n; ++k) {
+      row_max[k] = std::max(row_max[k], row_max_second[k]);
+    }
+  };
+  for (int pass = 0; pass < passes; ++pass) {
+    row_maxima([&](int e, int i, int j) {
+      return std::abs(scaling[i] * values[e] * scaling[j]);
+    });
+    for (int k = 0; k < n; ++k) {
+      if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
+        scaling[k] /= std::sqrt(row_max[k]);
+      }
+    }
+  }
+  row_maxima([&](int e, int i, int j) {
+    scaled[e] = scaling[i] * values[e] * scaling[j];
+    return std::abs(scaled[e]);
+  });
+}
+
+}  // namespace workbench
