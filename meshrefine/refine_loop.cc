@@ -197,6 +197,37 @@ Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
   return polished;
 }
 
+// The retry of failed pass `failed` (RefineOptions::retry_failed_passes),
+// when the pass and time budgets allow one (`elapsed` s so far): the last
+// converged pass `from` refined again with B4's budget at half the knots
+// the failed pass added, which `settings` keeps for later passes, and its
+// description in `refinement`. None when the failed pass added fewer than
+// two knots or the strategy gives no mesh with fewer knots.
+std::optional<RefinementPlan> RetryOfFailedPass(
+    const RefinementStrategy& strategy, const RefineOptions& options,
+    double elapsed, const RefinePass& from, const RefinePass& failed,
+    StrategySettings* settings, std::string* refinement) {
+  const int added = failed.mesh.knots() - from.mesh.knots();
+  if (!options.retry_failed_passes || failed.pass + 1 >= options.max_passes ||
+      (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) ||
+      added < 2) {
+    return std::nullopt;
+  }
+  StrategySettings smaller = *settings;
+  smaller.max_new_knots = added / 2;
+  RefinementPlan plan = strategy.Refine(from.mesh, from.segment_error, smaller);
+  if (plan.next.knots() >= failed.mesh.knots() ||
+      SameMesh(plan.next.mesh, from.mesh.mesh)) {
+    return std::nullopt;
+  }
+  *settings = smaller;
+  *refinement = plan.Describe() + "; retry of pass " +
+                std::to_string(failed.pass) + " from pass " +
+                std::to_string(from.pass) + " with at most " +
+                std::to_string(smaller.max_new_knots) + " new knots";
+  return plan;
+}
+
 // Whether the loop ends after converged pass `record` (tolerance met,
 // non-finite eta, the pass or time budget spent: `elapsed` s so far),
 // setting result's stop and its one-line detail.
@@ -330,7 +361,17 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   TaskSpec active = task;
   const bool polish = options.polish && EnabledContactCount(task) > 0;
   TaskSolution solution = solve_initial(task);
-  TaskSolution latest;  // the last converged pass's solution
+  TaskSolution latest;   // the last converged pass's solution
+  int latest_pass = -1;  // its index in result.passes
+  // The strategy's settings; a retried pass halves their knot budget.
+  StrategySettings settings = options.settings;
+  // A refined mesh's solve, warm-started from the last converged pass.
+  auto solve_from_latest = [&](const TaskMesh& mesh) {
+    const MeshWarmStart warm = options.transfer_multipliers
+                                   ? MeshWarmStart::FromSolution(latest)
+                                   : MeshWarmStart(latest.trajectory);
+    return solve_on_mesh(active, mesh, warm, options.homotopy);
+  };
   std::string strategy_name = "initial";
   std::string refinement = "the task's mesh";
   std::vector<SegmentOrigin> origins;
@@ -346,6 +387,15 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     result.passes.push_back(record);
     if (callbacks.on_pass) callbacks.on_pass(record, solution, result.passes);
     const std::string where = "pass " + std::to_string(pass) + ": ";
+    if (!record.converged && latest_pass >= 0 && strategy_name != "polish") {
+      if (std::optional<RefinementPlan> plan = RetryOfFailedPass(
+              *strategy, options, SecondsSince(start),
+              result.passes[latest_pass], record, &settings, &refinement)) {
+        origins = plan->next.origins;
+        solution = solve_from_latest(plan->next.mesh);
+        continue;
+      }
+    }
     if (!record.converged) {
       result.stop = RefineStop::kSolverFailure;
       result.stop_detail =
@@ -358,6 +408,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     }
     // Later passes go on from this one; the result is the most accurate.
     latest = std::move(solution);
+    latest_pass = static_cast<int>(result.passes.size()) - 1;
     if (BestPass(result.passes) == pass) {
       result.best_pass = pass;
       result.best = latest;
@@ -372,7 +423,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     }
     if (EndsAfterPass(record, options, SecondsSince(start), &result)) break;
     const RefinementPlan plan =
-        strategy->Refine(record.mesh, record.segment_error, options.settings);
+        strategy->Refine(record.mesh, record.segment_error, settings);
     if (plan.next.knots() > options.max_knots) {
       result.stop = RefineStop::kMaxKnots;
       result.stop_detail = where + "the next mesh has " +
@@ -388,10 +439,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     strategy_name = options.strategy;
     refinement = plan.Describe();
     origins = plan.next.origins;
-    const MeshWarmStart warm = options.transfer_multipliers
-                                   ? MeshWarmStart::FromSolution(latest)
-                                   : MeshWarmStart(latest.trajectory);
-    solution = solve_on_mesh(active, plan.next.mesh, warm, options.homotopy);
+    solution = solve_from_latest(plan.next.mesh);
   }
   // A failure's detail names the result already.
   if (result.stop != RefineStop::kSolverFailure && result.best_pass >= 0 &&

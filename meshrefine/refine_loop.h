@@ -60,6 +60,12 @@ struct RefineOptions {
   HomotopyPlan homotopy = HomotopyPlan::kLastStepThenAll;
   // Start each refined pass primal-dual (false: primal only).
   bool transfer_multipliers = true;
+  // A refined pass that does not converge is retried from the last
+  // converged pass with at most half the knots it added (B4's budget, kept
+  // for the passes after), until a retry converges or adds one knot; a
+  // refined contact problem closer to the solved one re-enters more
+  // easily. Retries count as passes. Not for the polish pass.
+  bool retry_failed_passes = true;
   // Pass 1 polishes pass 0 (task/polish.h): its contact modes imposed as
   // a schedule on its mesh; later passes refine the scheduled task, whose
   // phase boundaries stay knots. Contact tasks only.

@@ -362,6 +362,58 @@ TEST(RefineLoopTest, KnotBudgetBoundsEachPass) {
             budgeted.passes[0].max_relative_eta);
 }
 
+// A refined pass that fails is retried from the last converged pass with
+// half the knots it added, and that budget holds for the passes after.
+// The solver here fails every mesh that adds more than 2 knots to the
+// last converged one (a stand-in for a refined contact problem whose
+// re-entry diverges when the mesh moves too far from the solved one).
+TEST(RefineLoopTest, FailedPassIsRetriedWithHalfTheNewKnots) {
+  const TaskSpec task = BrysonDenham("trapezoidal");
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "h";
+  options.settings.tol = 1e-12;  // unreachable: the loop must go on
+  options.settings.max_new_knots = 4;
+  options.max_passes = 4;
+  options.replay = false;
+  int converged_knots = 0;  // of the last converged pass
+  RefineCallbacks callbacks;
+  callbacks.solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& mesh,
+                                const MeshWarmStart& w, HomotopyPlan plan) {
+    TaskSpec limited = t;
+    if (static_cast<int>(mesh.fractions.size()) > converged_knots + 2) {
+      limited.ipopt.max_iterations = 1;
+    }
+    return SolveTaskOnMesh(limited, mesh, w, plan);
+  };
+  callbacks.on_pass = [&](const RefinePass& pass, const TaskSolution&,
+                          const std::vector<RefinePass>&) {
+    if (pass.converged) converged_knots = pass.mesh.knots();
+  };
+  const RefineResult r = RefineTask(task, options, callbacks);
+  ASSERT_EQ(r.passes.size(), 4u) << History(r);
+  const int knots0 = r.passes[0].mesh.knots();
+  EXPECT_FALSE(r.passes[1].converged) << History(r);
+  EXPECT_EQ(r.passes[1].mesh.knots(), knots0 + 4);
+  ASSERT_TRUE(r.passes[2].converged) << History(r);
+  EXPECT_EQ(r.passes[2].mesh.knots(), knots0 + 2);
+  EXPECT_NE(r.passes[2].refinement.find(
+                "retry of pass 1 from pass 0 with at most 2 new knots"),
+            std::string::npos)
+      << r.passes[2].refinement;
+  ASSERT_TRUE(r.passes[3].converged) << History(r);
+  EXPECT_EQ(r.passes[3].mesh.knots(), knots0 + 4);
+  EXPECT_EQ(r.stop, RefineStop::kMaxPasses) << r.stop_detail;
+  EXPECT_EQ(r.best_pass, 3);
+  EXPECT_LT(r.passes[3].max_relative_eta, r.passes[0].max_relative_eta);
+
+  // Without retries the loop ends at the failed pass, keeping pass 0.
+  options.retry_failed_passes = false;
+  const RefineResult once = RefineTask(task, options, callbacks);
+  ASSERT_EQ(once.passes.size(), 2u) << History(once);
+  EXPECT_EQ(once.stop, RefineStop::kSolverFailure);
+  EXPECT_EQ(once.best_pass, 0);
+}
+
 TEST(RefineLoopTest, PassRecordsMeasureEveryRow) {
   const TaskSpec task = LoadTask("pendulum_swing_up");
   RefineOptions options = RefineOptions::FromTask(task);
