@@ -197,6 +197,35 @@ Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
   return polished;
 }
 
+// The homotopy plan of refined pass `pass`, which adds `added` knots to
+// the last converged pass: without the fallback to the whole homotopy
+// while a failure could still be retried on a smaller step
+// (RetryOfFailedPass), since the whole homotopy finds another motion; with
+// it on a one-knot step, or when retries are off.
+HomotopyPlan RefinedPassPlan(const RefineOptions& options, int added,
+                             int pass) {
+  const bool retry_possible = options.retry_failed_passes && added >= 2 &&
+                              pass + 1 < options.max_passes;
+  return retry_possible ? WithoutFallback(options.homotopy) : options.homotopy;
+}
+
+// Refined pass `pass`: `mesh` solved warm-started from the last converged
+// pass (`latest`, recorded as `from`), with RefinedPassPlan's homotopy.
+TaskSolution SolveRefinedMesh(
+    const std::function<TaskSolution(const TaskSpec&, const TaskMesh&,
+                                     const MeshWarmStart&, HomotopyPlan)>&
+        solve_on_mesh,
+    const TaskSpec& active, const RefineOptions& options,
+    const TaskSolution& latest, const RefinePass& from, int pass,
+    const TaskMesh& mesh) {
+  const MeshWarmStart warm = options.transfer_multipliers
+                                 ? MeshWarmStart::FromSolution(latest)
+                                 : MeshWarmStart(latest.trajectory);
+  const int added = static_cast<int>(mesh.fractions.size()) - from.mesh.knots();
+  return solve_on_mesh(active, mesh, warm,
+                       RefinedPassPlan(options, added, pass));
+}
+
 // The retry of failed pass `failed` (RefineOptions::retry_failed_passes),
 // when the pass and time budgets allow one (`elapsed` s so far): the last
 // converged pass `from` refined again with B4's budget at half the knots
@@ -365,12 +394,10 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   int latest_pass = -1;  // its index in result.passes
   // The strategy's settings; a retried pass halves their knot budget.
   StrategySettings settings = options.settings;
-  // A refined mesh's solve, warm-started from the last converged pass.
   auto solve_from_latest = [&](const TaskMesh& mesh) {
-    const MeshWarmStart warm = options.transfer_multipliers
-                                   ? MeshWarmStart::FromSolution(latest)
-                                   : MeshWarmStart(latest.trajectory);
-    return solve_on_mesh(active, mesh, warm, options.homotopy);
+    return SolveRefinedMesh(solve_on_mesh, active, options, latest,
+                            result.passes[latest_pass],
+                            static_cast<int>(result.passes.size()), mesh);
   };
   std::string strategy_name = "initial";
   std::string refinement = "the task's mesh";

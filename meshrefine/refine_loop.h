@@ -23,11 +23,15 @@
 // solved), wall time (checked before each solve).
 //
 // Failures: a pass whose solve does not converge is recorded (status,
-// iterations) and ends the loop; the result is the last converged pass,
-// whose solution is kept. The fallback before giving up is the full
-// homotopy from the same warm start (for tasks with one); a task without a
-// homotopy has no other fallback, since re-solving the same NLP from the
-// same point would repeat the failure.
+// iterations). With retry_failed_passes (the default) the loop retries it
+// from the last converged pass with at most half the knots it added, the
+// refined passes that could still be retried solving only their re-entry
+// (HomotopyPlan::kReentry / kLastStep); a one-knot step keeps the fallback
+// to the full homotopy from the same warm start (for tasks with one),
+// which finds another motion. A failure that cannot be retried ends the
+// loop; the result is the most accurate converged pass, whose solution is
+// kept. A task without a homotopy has no other fallback, since re-solving
+// the same NLP from the same point would repeat the failure.
 //
 // Every pass records its mesh (knots, segments, degree distribution), NLP
 // size, max relative eta, max eta per state row (in the row's unit), the
@@ -64,7 +68,8 @@ struct RefineOptions {
   // converged pass with at most half the knots it added (B4's budget, kept
   // for the passes after), until a retry converges or adds one knot; a
   // refined contact problem closer to the solved one re-enters more
-  // easily. Retries count as passes. Not for the polish pass.
+  // easily. Passes that could still be retried skip the fallback to the
+  // whole homotopy. Retries count as passes. Not for the polish pass.
   bool retry_failed_passes = true;
   // Pass 1 polishes pass 0 (task/polish.h): its contact modes imposed as
   // a schedule on its mesh; later passes refine the scheduled task, whose

@@ -375,10 +375,12 @@ TEST(RefineLoopTest, FailedPassIsRetriedWithHalfTheNewKnots) {
   options.settings.max_new_knots = 4;
   options.max_passes = 4;
   options.replay = false;
-  int converged_knots = 0;  // of the last converged pass
+  int converged_knots = 0;          // of the last converged pass
+  std::vector<HomotopyPlan> plans;  // of each refined pass's solve
   RefineCallbacks callbacks;
   callbacks.solve_on_mesh = [&](const TaskSpec& t, const TaskMesh& mesh,
                                 const MeshWarmStart& w, HomotopyPlan plan) {
+    plans.push_back(plan);
     TaskSpec limited = t;
     if (static_cast<int>(mesh.fractions.size()) > converged_knots + 2) {
       limited.ipopt.max_iterations = 1;
@@ -405,11 +407,23 @@ TEST(RefineLoopTest, FailedPassIsRetriedWithHalfTheNewKnots) {
   EXPECT_EQ(r.stop, RefineStop::kMaxPasses) << r.stop_detail;
   EXPECT_EQ(r.best_pass, 3);
   EXPECT_LT(r.passes[3].max_relative_eta, r.passes[0].max_relative_eta);
+  // Passes 1 and 2 could still be retried and solve the last homotopy
+  // step only; pass 3, the last of the budget, keeps the fallback.
+  ASSERT_EQ(options.homotopy, HomotopyPlan::kLastStepThenAll);
+  EXPECT_EQ(plans, (std::vector<HomotopyPlan>{HomotopyPlan::kLastStep,
+                                              HomotopyPlan::kLastStep,
+                                              HomotopyPlan::kLastStepThenAll}));
+  EXPECT_EQ(WithoutFallback(HomotopyPlan::kReentryThenAll),
+            HomotopyPlan::kReentry);
+  EXPECT_EQ(WithoutFallback(HomotopyPlan::kAllSteps), HomotopyPlan::kAllSteps);
 
-  // Without retries the loop ends at the failed pass, keeping pass 0.
+  // Without retries the loop ends at the failed pass, keeping pass 0, and
+  // the pass keeps the fallback.
   options.retry_failed_passes = false;
+  plans.clear();
   const RefineResult once = RefineTask(task, options, callbacks);
   ASSERT_EQ(once.passes.size(), 2u) << History(once);
+  EXPECT_EQ(plans, std::vector<HomotopyPlan>{HomotopyPlan::kLastStepThenAll});
   EXPECT_EQ(once.stop, RefineStop::kSolverFailure);
   EXPECT_EQ(once.best_pass, 0);
 }

@@ -451,6 +451,12 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh) {
   return options;
 }
 
+HomotopyPlan WithoutFallback(HomotopyPlan plan) {
+  if (plan == HomotopyPlan::kLastStepThenAll) return HomotopyPlan::kLastStep;
+  if (plan == HomotopyPlan::kReentryThenAll) return HomotopyPlan::kReentry;
+  return plan;
+}
+
 TaskSolution SolveTaskOnMesh(
     const TaskSpec& task, const TaskMesh& mesh, const MeshWarmStart& warm_start,
     HomotopyPlan plan, const std::function<void(const SolveStage&)>& on_stage) {
@@ -462,7 +468,9 @@ TaskSolution SolveTaskOnMesh(
   // Without a warm start the homotopy cannot be shortened.
   if (!warm_start.trajectory.has_value()) plan = HomotopyPlan::kAllSteps;
   std::vector<double> first_try = all_steps;
-  if (plan == HomotopyPlan::kReentryThenAll) {
+  const bool reentry =
+      plan == HomotopyPlan::kReentryThenAll || plan == HomotopyPlan::kReentry;
+  if (reentry) {
     if (!IsHomotopyValue(all_steps, task.refine.reentry)) {
       ThrowInputError(task.source, 0, "refine.reentry",
                       "expected one of the task's homotopy values, got " +
@@ -478,9 +486,9 @@ TaskSolution SolveTaskOnMesh(
   // The multipliers fit a first solve at the homotopy value they came from;
   // a re-entry starts from them at its looser value too.
   const double first_value = first_try.empty() ? 0.0 : first_try.front();
-  const bool first_duals = warm_start.has_multipliers() &&
-                           (first_value == warm_start.multipliers->homotopy ||
-                            plan == HomotopyPlan::kReentryThenAll);
+  const bool first_duals =
+      warm_start.has_multipliers() &&
+      (first_value == warm_start.multipliers->homotopy || reentry);
   solution.converged = SolveMesh(task, options, first_try, warm_start,
                                  first_duals, &solution, on_stage);
   if (!solution.converged && shortened &&

@@ -115,13 +115,20 @@ TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
 //     complementarity set, and a looser epsilon lets the solve choose its
 //     contact state continuously (kLastStepThenAll without a re-entry
 //     value).
+//   kReentry: kReentryThenAll without the fallback (mesh refinement
+//     retries a failed re-entry on a smaller mesh step first).
 // Tasks without a homotopy (strict strategy, or no values) solve once.
 enum class HomotopyPlan {
   kAllSteps,
   kLastStep,
   kLastStepThenAll,
-  kReentryThenAll
+  kReentryThenAll,
+  kReentry
 };
+
+// `plan` without its fallback to the whole homotopy (kLastStepThenAll ->
+// kLastStep, kReentryThenAll -> kReentry; the others as they are).
+HomotopyPlan WithoutFallback(HomotopyPlan plan);
 
 // A warm start for a solve on another mesh: the trajectory (primal point,
 // through its interpolant) and, when known, the multipliers of the solve it
