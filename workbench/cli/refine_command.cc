@@ -120,7 +120,8 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "end at a refined pass that does not converge (default: retry it from "
       "the last converged pass with at most half the knots it added, that "
       "budget kept for later passes, until a retry converges or adds one "
-      "knot)")(
+      "knot; the passes that could still be retried solve their re-entry "
+      "only, the whole homotopy running on a one-knot step)")(
       "primal-warm-start",
       "start each refined pass from the last pass's primal point only "
       "(default: its multipliers too, carried to the new mesh; a --from "
