@@ -125,8 +125,8 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "primal-warm-start",
       "start each refined pass from the last pass's primal point only "
       "(default: its multipliers too, carried to the new mesh; a --from "
-      "result has none)")("scheme", po::value(&f->scheme),
-                          "initial collocation scheme")(
+      "result's are those of its multipliers.csv, when it has one)")(
+      "scheme", po::value(&f->scheme), "initial collocation scheme")(
       "degree", po::value(&f->degree), "initial Radau degree 1..9")(
       "knots", po::value(&f->knots),
       "knot counts of the first solve, e.g. 4,49")(
