@@ -202,11 +202,17 @@ Polish PolishPass(const TaskSpec& task, const CollocationTrajectory& solved,
 // while a failure could still be retried on a smaller step
 // (RetryOfFailedPass), since the whole homotopy finds another motion; with
 // it on a one-knot step, or when retries are off.
+// Whether a failure of refined pass `pass`, which adds `added` knots,
+// could be retried within the pass budget.
+bool RetryAllowed(const RefineOptions& options, int added, int pass) {
+  return options.retry_failed_passes && added >= 2 &&
+         pass + 1 < options.max_passes;
+}
+
 HomotopyPlan RefinedPassPlan(const RefineOptions& options, int added,
                              int pass) {
-  const bool retry_possible = options.retry_failed_passes && added >= 2 &&
-                              pass + 1 < options.max_passes;
-  return retry_possible ? WithoutFallback(options.homotopy) : options.homotopy;
+  return RetryAllowed(options, added, pass) ? WithoutFallback(options.homotopy)
+                                            : options.homotopy;
 }
 
 // Refined pass `pass`: `mesh` solved warm-started from the last converged
@@ -237,9 +243,8 @@ std::optional<RefinementPlan> RetryOfFailedPass(
     double elapsed, const RefinePass& from, const RefinePass& failed,
     StrategySettings* settings, std::string* refinement) {
   const int added = failed.mesh.knots() - from.mesh.knots();
-  if (!options.retry_failed_passes || failed.pass + 1 >= options.max_passes ||
-      (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) ||
-      added < 2) {
+  if (!RetryAllowed(options, added, failed.pass) ||
+      (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time)) {
     return std::nullopt;
   }
   StrategySettings smaller = *settings;
