@@ -46,6 +46,7 @@ set(WORKBENCH_SANITIZE_TESTS
   chain_dynamics_test
   sparse_nlp_test
   sparse_ldl_test
+  ipopt_ldl_bridge_test
   model_file_test
   cli_errors_test
   collocation_scheme_test
@@ -78,6 +79,7 @@ workbench_add_test(chain_dynamics_test model/chain_dynamics_test.cc)
 workbench_add_test(sparse_nlp_test nlp/sparse_nlp_test.cc)
 workbench_add_test(sparse_ldl_test nlp/sparse_ldl_test.cc)
 workbench_add_test(pivoting_ldl_test nlp/pivoting_ldl_test.cc)
+workbench_add_test(ipopt_ldl_bridge_test nlp/ipopt_ldl_bridge_test.cc)
 
 # Model file
 workbench_add_test(model_file_test model/model_file_test.cc)

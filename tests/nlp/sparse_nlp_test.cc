@@ -419,5 +419,52 @@ TEST(IpoptSolverTest, CarriedHessianShiftSavesInertiaCorrections) {
   EXPECT_LT(corrections[true], corrections[false]);
 }
 
+// 0.1 (x_0 x_1)^2: couples neighbouring wells with an off-diagonal
+// Hessian entry 0.4 x_0 x_1 that changes with the iterate.
+struct ProductCoupling {
+  template <typename T>
+  void operator()(const T* x, T* f) const {
+    const T p = x[0] * x[1];
+    f[0] = T(0.1) * p * p;
+  }
+};
+
+// The inertia forecast (ipopt_ldl_bridge.h) on coupled tilted double wells
+// from x = 0.1, where the first iterations need Ipopt's inertia correction:
+// the same local minimum, with fewer factorizations.
+TEST(IpoptSolverTest, InertiaForecastSavesUnshiftedFactorizations) {
+  SparseNlp nlp;
+  const int n = 30;
+  nlp.AddVariables(n, -3.0, 3.0, 0.1);
+  auto well = MakeNlpFunction("tilted_double_well", 1, 1, TiltedDoubleWell{});
+  auto coupling = MakeNlpFunction("product_coupling", 2, 1, ProductCoupling{});
+  for (int i = 0; i < n; ++i) nlp.AddObjectiveTerm(well, {i});
+  for (int i = 0; i + 1 < n; ++i) nlp.AddObjectiveTerm(coupling, {i, i + 1});
+  nlp.Finalize();
+  IpoptResult results[2];
+  for (bool forecast : {false, true}) {
+    IpoptSettings settings;
+    settings.inertia_forecast = forecast;
+    results[forecast] = SolveWithIpopt(nlp, settings);
+    ASSERT_TRUE(results[forecast].converged) << results[forecast].status;
+  }
+  EXPECT_EQ(results[false].ldl_forecasts, 0);
+  EXPECT_GT(results[true].ldl_forecasts, 0);
+  EXPECT_LT(results[true].ldl_factorizations,
+            results[false].ldl_factorizations);
+  // The same minimum: the gradient vanishes at both (the wells' and the
+  // couplings' terms, f' of TiltedDoubleWell and ProductCoupling).
+  for (const IpoptResult& result : results) {
+    const Eigen::VectorXd& x = result.x;
+    for (int i = 0; i < n; ++i) {
+      double gradient = 4.0 * x[i] * (x[i] * x[i] - 1.0) + 0.3;
+      if (i > 0) gradient += 0.2 * x[i] * x[i - 1] * x[i - 1];
+      if (i + 1 < n) gradient += 0.2 * x[i] * x[i + 1] * x[i + 1];
+      EXPECT_NEAR(gradient, 0.0, 1e-6) << i;
+    }
+  }
+  EXPECT_LE((results[true].x - results[false].x).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 }  // namespace
 }  // namespace workbench

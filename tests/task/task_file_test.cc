@@ -93,6 +93,7 @@ hessian = "limited-memory"         # exact | limited-memory
 max_wall_time = 600                # s
 print_level = 5                    # 0..12
 carry_hessian_shift = true
+inertia_forecast = true
 linear_solver = "ldl"              # ldl | mumps
 options = { mu_strategy = "adaptive", bound_relax_factor = 0.0, max_soc = 2, warm_start_init_point = true }
 
@@ -218,6 +219,7 @@ TEST(TaskFileTest, AnnotatedExampleSetsEveryField) {
   EXPECT_DOUBLE_EQ(task.ipopt.max_wall_time, 600.0);
   EXPECT_EQ(task.ipopt.print_level, 5);
   EXPECT_TRUE(task.ipopt.carry_hessian_shift);
+  EXPECT_TRUE(task.ipopt.inertia_forecast);
   EXPECT_EQ(task.ipopt.linear_solver, "ldl");
   using Option = std::pair<std::string, std::string>;
   EXPECT_EQ(task.ipopt.options,
@@ -596,6 +598,8 @@ const std::vector<BadCase>& BadCases() {
       {"NonPositiveTolerance", Pendulum("[ipopt]\ntol = 0\n"), 6, "ipopt.tol"},
       {"CarryShiftNotBoolean", Pendulum("[ipopt]\ncarry_hessian_shift = 1\n"),
        6, "ipopt.carry_hessian_shift"},
+      {"ForecastNotBoolean", Pendulum("[ipopt]\ninertia_forecast = \"yes\"\n"),
+       6, "ipopt.inertia_forecast"},
       {"UnknownLinearSolver", Pendulum("[ipopt]\nlinear_solver = \"ma57\"\n"),
        6, "ipopt.linear_solver", "mumps"},
       {"LinearSolverAsOption",

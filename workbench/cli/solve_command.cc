@@ -38,7 +38,12 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
       "form", po::value(&form), "dynamics: explicit | implicit")(
       "hessian", po::value(&hessian), "exact | limited-memory")(
       "linear-solver", po::value(&linear_solver),
-      "Ipopt's augmented-system solver: ldl | mumps")(
+      "Ipopt's augmented-system solver: ldl | ldl_mumps | pivoting_ldl | "
+      "mumps")(
+      "inertia-forecast",
+      "answer Ipopt's unshifted attempt without a factorization after one "
+      "known to have the wrong inertia (ldl solvers; task key [ipopt] "
+      "inertia_forecast)")(
       "homotopy", po::value(&homotopy),
       "complementarity homotopy values (overrides the task), e.g. 1e-4")(
       "effort-scale", po::value(&effort_scale),
@@ -90,6 +95,7 @@ int RunSolve(const std::string& program, const std::vector<std::string>& args) {
     }
     task.ipopt.linear_solver = linear_solver;
   }
+  if (vm.count("inertia-forecast")) task.ipopt.inertia_forecast = true;
   if (vm.count("homotopy")) task.homotopy = ParseHomotopy(program, homotopy);
   if (vm.count("effort-scale")) {
     const double scale = ParseEffortScale(program, effort_scale);

@@ -100,6 +100,12 @@ struct LdlSolveScope::System {
   std::unique_ptr<MumpsSystem> mumps;
   std::unique_ptr<PivotingLdl> pivoting;
   double first_pivot_tolerance = -1.0;  // MA27's CNTL(1) at the first call
+  // The inertia forecast (ipopt_ldl_bridge.h): its decisions, the values
+  // last handed to the factorization, and whether the values in Ipopt's
+  // A are still to be factorized.
+  InertiaForecaster forecaster;
+  std::vector<double> last_values;
+  bool factorization_pending = false;
 };
 
 namespace {
@@ -132,21 +138,14 @@ void LdlAnalyse(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn,
   info[5] = 1;
 }
 
-void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
-                  const ipfint* /*icn*/, double* a, ipfint* /*la*/, ipfint* iw,
-                  ipfint* /*liw*/, ipfint* ikeep, ipfint* /*nsteps*/,
-                  ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/,
-                  double* cntl, ipfint* info) {
-  for (int i = 0; i < 20; ++i) info[i] = 0;
-  *maxfrt = 1;
-  LdlSolveScope* scope = LdlSolveScope::Current();
-  LdlSolveScope::System* system =
-      scope != nullptr ? scope->GetSystem(ikeep[0]) : nullptr;
-  if (system == nullptr) {
-    info[0] = -1;
-    return;
-  }
-  iw[0] = ikeep[0];
+// Factorizes `a` into the system's factorization as MA27BD would (INFO as
+// MA27's); SparseLdl stops at more than m negative pivots when
+// `stop_at_wrong_inertia`.
+void FactorizeSystem(LdlSolveScope* scope, LdlSolveScope::System* system,
+                     const double* a, const double* cntl,
+                     bool stop_at_wrong_inertia, ipfint* info) {
+  const int n = system->n;
+  system->factorization_pending = false;
   // Ipopt raises MA27's pivot tolerance when its iterative refinement of a
   // step fails: a factorization without pivoting gone unstable. This and
   // every later factorization of the system then go to a factorization
@@ -179,37 +178,85 @@ void LdlFactorize(ipfint* n, ipfint* /*nz*/, const ipfint* /*irn*/,
     info[14] = factor.negative_pivots;
     if (factor.zero_pivots > 0) {
       info[0] = 3;  // singular: Ipopt then perturbs the dual block
-      info[1] = *n - factor.zero_pivots;
+      info[1] = n - factor.zero_pivots;
     }
     scope->CountFactorization(false);
     return;
   }
   if (system->mumps != nullptr) {
     info[0] = system->mumps->Factorize(a, &info[14]);
-    if (info[0] == 3) info[1] = *n - 1;
+    if (info[0] == 3) info[1] = n - 1;
     scope->CountFactorization(false);
     return;
   }
   // Ipopt asks for exactly m negative eigenvalues; past that the inertia
   // is wrong and Ipopt will refactorize with a larger shift.
-  const SparseLdl::FactorInfo factor =
-      system->ldl.Factorize(a, scope->num_dual_rows());
+  const SparseLdl::FactorInfo factor = system->ldl.Factorize(
+      a, stop_at_wrong_inertia ? scope->num_dual_rows() : -1);
   scope->CountFactorization(factor.stopped_early);
   info[14] = factor.negative_pivots;
   if (factor.singular_pivots > 0 && !factor.stopped_early) {
     info[0] = 3;  // rank deficient: Ipopt then perturbs the dual block
-    info[1] = *n - factor.singular_pivots;
+    info[1] = n - factor.singular_pivots;
   }
+}
+
+// Whether `a` is the first matrix of an iteration rather than a shifted
+// retry of the last one: its off-diagonal values differ (the inertia
+// forecast, ipopt_ldl_bridge.h).
+// Keeps `a` for the next call.
+bool IsNewIterationMatrix(LdlSolveScope::System* system, const double* a) {
+  const int nz = static_cast<int>(system->rows.size());
+  bool is_new = system->last_values.empty();
+  for (int e = 0; e < nz && !is_new; ++e) {
+    is_new =
+        system->rows[e] != system->cols[e] && system->last_values[e] != a[e];
+  }
+  system->last_values.assign(a, a + nz);
+  return is_new;
+}
+
+void LdlFactorize(ipfint* /*n*/, ipfint* /*nz*/, const ipfint* /*irn*/,
+                  const ipfint* /*icn*/, double* a, ipfint* /*la*/, ipfint* iw,
+                  ipfint* /*liw*/, ipfint* ikeep, ipfint* /*nsteps*/,
+                  ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/,
+                  double* cntl, ipfint* info) {
+  for (int i = 0; i < 20; ++i) info[i] = 0;
+  *maxfrt = 1;
+  LdlSolveScope* scope = LdlSolveScope::Current();
+  LdlSolveScope::System* system =
+      scope != nullptr ? scope->GetSystem(ikeep[0]) : nullptr;
+  if (system == nullptr) {
+    info[0] = -1;
+    return;
+  }
+  iw[0] = ikeep[0];
+  const int m = scope->num_dual_rows();
+  const bool first_of_iteration =
+      scope->inertia_forecast() && IsNewIterationMatrix(system, a);
+  if (first_of_iteration && system->forecaster.AnswerUnfactorized()) {
+    info[14] = m + 1;  // more than m negative eigenvalues
+    system->factorization_pending = true;
+    scope->CountForecast();
+    return;
+  }
+  FactorizeSystem(scope, system, a, cntl, /*stop_at_wrong_inertia=*/true, info);
+  system->forecaster.Record(first_of_iteration, info[0] == 0 && info[14] > m);
 }
 
 void LdlSolve(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw,
               ipfint* /*liw*/, double* /*w*/, ipfint* /*maxfrt*/, double* rhs,
               ipfint* /*iw1*/, ipfint* /*nsteps*/, ipfint* /*icntl*/,
-              double* /*cntl*/) {
+              double* cntl) {
   LdlSolveScope* scope = LdlSolveScope::Current();
   LdlSolveScope::System* system =
       scope != nullptr ? scope->GetSystem(iw[0]) : nullptr;
   if (system == nullptr) return;
+  if (system->factorization_pending) {
+    ipfint info[20] = {};
+    FactorizeSystem(scope, system, a, cntl, /*stop_at_wrong_inertia=*/false,
+                    info);
+  }
   if (system->mumps != nullptr) {
     if (system->mumps->factorized()) system->mumps->Solve(rhs);
     return;
@@ -234,9 +281,28 @@ void LdlDefaults(ipfint* icntl, double* cntl) {
 
 }  // namespace
 
-LdlSolveScope::LdlSolveScope(int num_dual_rows, LdlHandover handover)
+bool InertiaForecaster::AnswerUnfactorized() {
+  forecast_uncertified_ = unshifted_inertia_wrong_;
+  unshifted_inertia_wrong_ = false;
+  return forecast_uncertified_;
+}
+
+void InertiaForecaster::Record(bool first_of_iteration, bool wrong_inertia) {
+  if (first_of_iteration) {
+    unshifted_inertia_wrong_ = wrong_inertia;
+  } else if (forecast_uncertified_) {
+    // The first shifted attempt after a forecast: a wrong inertia at
+    // δ_w > 0 implies one at δ_w = 0 (eigenvalues grow with the shift).
+    unshifted_inertia_wrong_ = wrong_inertia;
+  }
+  forecast_uncertified_ = false;
+}
+
+LdlSolveScope::LdlSolveScope(int num_dual_rows, LdlHandover handover,
+                             bool inertia_forecast)
     : num_dual_rows_(num_dual_rows),
       handover_(handover),
+      inertia_forecast_(inertia_forecast),
       previous_(current_scope) {
   current_scope = this;
 }

@@ -383,8 +383,8 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
         settings.linear_solver == "ldl_mumps"      ? LdlHandover::kMumps
         : settings.linear_solver == "pivoting_ldl" ? LdlHandover::kPivotingOnly
                                                    : LdlHandover::kPivoting;
-    ldl_scope =
-        std::make_unique<LdlSolveScope>(nlp.num_constraints(), handover);
+    ldl_scope = std::make_unique<LdlSolveScope>(nlp.num_constraints(), handover,
+                                                settings.inertia_forecast);
   } else {
     // MUMPS with the approximate minimum degree ordering: on the walker's
     // collocation KKT systems it factorizes about three times faster than
@@ -408,6 +408,7 @@ IpoptResult SolveWithIpopt(const SparseNlp& nlp,
   if (ldl_scope != nullptr) {
     result.ldl_factorizations = ldl_scope->factorizations();
     result.ldl_early_stops = ldl_scope->early_stops();
+    result.ldl_forecasts = ldl_scope->forecasts();
     result.ldl_handovers = ldl_scope->handovers();
   }
   result.status = StatusName(status);

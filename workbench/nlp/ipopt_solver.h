@@ -36,6 +36,14 @@ struct IpoptSettings {
   // "pivoting_ldl" (PivotingLdl throughout) or "mumps" (Debian's
   // sequential MUMPS, threshold pivoting).
   std::string linear_solver = "ldl";
+  // The inertia forecast of "ldl", "ldl_mumps" and "pivoting_ldl"
+  // (ipopt_ldl_bridge.h): Ipopt's unshifted attempt is answered "wrong
+  // inertia" without a factorization after an iteration whose unshifted
+  // system is known to have had it. Fewer factorizations per iteration,
+  // but a wrong forecast shifts a step that needed no shift, and the
+  // walker's homotopies then take other paths (docs/results.md), so off
+  // by default.
+  bool inertia_forecast = false;
   // Any other Ipopt option by name; the value is tried as an integer, a
   // number, then a string, as Ipopt's option type requires.
   std::vector<std::pair<std::string, std::string>> options;
@@ -77,10 +85,12 @@ struct IpoptResult {
   int inertia_corrections = 0;
   // The MA27-interface counts (linear_solver "ldl", "ldl_mumps",
   // "pivoting_ldl"): factorizations, those that stopped at a wrong inertia,
-  // and linear systems handed from SparseLdl to a factorization with
+  // unshifted attempts the inertia forecast answered without one, and
+  // linear systems handed from SparseLdl to a factorization with
   // pivoting (ipopt_ldl_bridge.h).
   int ldl_factorizations = 0;
   int ldl_early_stops = 0;
+  int ldl_forecasts = 0;  // unshifted attempts answered by the forecast
   int ldl_handovers = 0;
 };
 

@@ -143,6 +143,7 @@ nlohmann::json StagesJson(const TaskSolution& solution) {
     j["inertia_corrections"] = st.result.inertia_corrections;
     j["ldl_factorizations"] = st.result.ldl_factorizations;
     j["ldl_early_stops"] = st.result.ldl_early_stops;
+    j["ldl_forecasts"] = st.result.ldl_forecasts;
     j["ldl_handovers"] = st.result.ldl_handovers;
     j["variables"] = st.variables;
     j["constraints"] = st.constraints;
@@ -228,7 +229,7 @@ void WriteSolution(const TaskSpec& task, const TaskSolution& solution,
   // Ipopt's process CPU time and its parts (s).
   for (const char* key :
        {"iterations", "inertia_corrections", "ldl_factorizations",
-        "ldl_early_stops", "ldl_handovers"}) {
+        "ldl_early_stops", "ldl_forecasts", "ldl_handovers"}) {
     int total = 0;
     for (const nlohmann::json& st : stages) total += st[key].get<int>();
     summary[key] = total;

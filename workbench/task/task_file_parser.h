@@ -101,6 +101,9 @@
 //   carry_hessian_shift = false      # carry Ipopt's inertia correction to
 //                                    #   the next iteration's Hessian
 //                                    #   (workbench/nlp/ipopt_solver.h)
+//   inertia_forecast = false         # skip Ipopt's unshifted attempt after
+//                                    #   one known to have the wrong inertia
+//                                    #   (workbench/nlp/ipopt_ldl_bridge.h)
 //   linear_solver = "ldl"            # ldl | ldl_mumps | pivoting_ldl |
 //                                    #   mumps: Ipopt's augmented systems
 //                                    #   (workbench/nlp/ipopt_ldl_bridge.h)

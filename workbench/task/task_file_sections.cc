@@ -150,7 +150,8 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   const int line = LineOf(*table);
   CheckKeys(*table, "ipopt", line,
             {"max_iter", "tol", "acceptable_tol", "hessian", "max_wall_time",
-             "print_level", "carry_hessian_shift", "linear_solver", "options"});
+             "print_level", "carry_hessian_shift", "inertia_forecast",
+             "linear_solver", "options"});
   if (const toml::node* n = table->get("max_iter")) {
     ipopt->max_iterations = static_cast<int>(
         Integer(*n, "ipopt.max_iter", 0, std::numeric_limits<int>::max(),
@@ -176,6 +177,9 @@ void TaskFileParser::ParseIpopt(const toml::table* table,
   }
   if (const toml::node* n = table->get("carry_hessian_shift")) {
     ipopt->carry_hessian_shift = Bool(*n, "ipopt.carry_hessian_shift");
+  }
+  if (const toml::node* n = table->get("inertia_forecast")) {
+    ipopt->inertia_forecast = Bool(*n, "ipopt.inertia_forecast");
   }
   if (const toml::node* n = table->get("linear_solver")) {
     const std::vector<std::string> names = {"ldl", "ldl_mumps", "pivoting_ldl",
