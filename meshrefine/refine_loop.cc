@@ -44,6 +44,16 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
   record.refinement = refinement;
   if (solution.transcription != nullptr) {
     record.mesh = MeshOf(*solution.transcription);
+    // The mesh as t / T of the solved knot times, as a pass read back from
+    // its files has it (its knot times are all it keeps): the pass refines
+    // the same, to the last bit, either way. (The task's fractions times T
+    // and back differ from them by up to an ulp, which the multiplier
+    // transfer and every later Ipopt iteration amplify.)
+    if (solution.trajectory.has_value() &&
+        solution.trajectory->segment_count() == record.mesh.segments()) {
+      record.mesh.mesh.fractions =
+          MeshOfTrajectory(*solution.trajectory).fractions;
+    }
     if (static_cast<int>(origins.size()) == record.mesh.segments()) {
       record.mesh.origins = origins;
     }

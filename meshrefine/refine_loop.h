@@ -14,7 +14,10 @@
 //     mesh, solved by SolveTaskOnMesh warm-started from that pass's
 //     interpolant and its multipliers carried to the new mesh
 //     (Transcription::TransferMultipliers; primal only when the pass has
-//     none, e.g. read from files, or with transfer_multipliers = false); the
+//     none, e.g. a result read without multipliers.csv, or with
+//     transfer_multipliers = false); a pass's mesh is t / T of its solved
+//     knot times, so a pass read back from its files refines as it does in
+//     memory; the
 //     homotopy goes straight to its last value and runs in full, primal
 //     only, when that fails (HomotopyPlan::kLastStepThenAll);
 //

@@ -202,6 +202,58 @@ TEST_F(RefineCommandTest, FromAResultIsPassZero) {
   EXPECT_EQ(Column(from_rows, "knots"), Column(cold_rows, "knots"));
 }
 
+// --from DIR refines as the solve in memory does, to the last digit: a
+// pass read back from its files has its mesh rebuilt from its knot times,
+// and the pass in memory refines that mesh too. On a 3 s horizon the
+// task's knot fractions times T and back differ from them by an ulp (on
+// the shipped 2 s, a power of two, they do not), enough for the refined
+// passes to part.
+TEST_F(RefineCommandTest, FromAResultRefinesAsTheSolveInMemory) {
+  const fs::path task = dir_ / "swing_3s.toml";
+  std::string text = ReadTextFile(fs::path(WORKBENCH_TEST_SOURCE_DIR) /
+                                  "workbench/tasks/pendulum_swing_up.toml");
+  text.replace(text.find("duration = 2.0"), 14, "duration = 3.0");
+  std::ofstream(task) << text;
+  const fs::path solved = dir_ / "solved_3s";
+  ASSERT_EQ(Workbench({"solve", task.string(), "--knots", "11", "--out",
+                       solved.string()})
+                .exit_code,
+            0);
+  auto refine = [&](const std::string& name,
+                    const std::vector<std::string>& flags) {
+    std::vector<std::string> args = {"refine",
+                                     task.string(),
+                                     "--knots",
+                                     "11",
+                                     "--tol",
+                                     "1e-3",
+                                     "--strategy",
+                                     "h",
+                                     "--max-passes",
+                                     "2",
+                                     "--no-replay",
+                                     "--out",
+                                     (dir_ / name).string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    EXPECT_NE(Workbench(args).exit_code, 2);
+    return dir_ / name;
+  };
+  const fs::path cold = refine("cold_3s", {});
+  const fs::path from = refine("from_3s", {"--from", solved.string()});
+  const std::vector<std::string> cold_rows = Lines(cold / "refinement.csv");
+  const std::vector<std::string> from_rows = Lines(from / "refinement.csv");
+  ASSERT_EQ(cold_rows.size(), 3u);
+  ASSERT_EQ(from_rows.size(), 3u);
+  for (const char* column :
+       {"knots", "iterations", "objective", "max_relative_eta [-]"}) {
+    EXPECT_EQ(Column(from_rows, column)[1], Column(cold_rows, column)[1])
+        << column;
+  }
+  for (const char* file : {"trajectory.csv", "multipliers.csv"}) {
+    EXPECT_EQ(ReadTextFile(from / file), ReadTextFile(cold / file)) << file;
+  }
+}
+
 TEST_F(RefineCommandTest, FromErrors) {
   const fs::path out = dir_ / "out";
   // A result that did not converge (Ipopt stopped after 2 iterations).

@@ -12,6 +12,7 @@
 #include "workbench/common/input_error.h"
 #include "workbench/meshrefine/refine_loop.h"
 #include "workbench/task/nlp_size_estimate.h"
+#include "workbench/task/polish.h"
 #include "workbench/task/result_folder.h"
 #include "workbench/transcription/transcription.h"
 
@@ -228,10 +229,8 @@ TaskSolution ReadSolution(const std::string& program, const std::string& flag,
         << " s, got " << duration << " s in " << directory;
     ThrowInputError(program, 0, flag, why.str());
   }
-  TaskMesh mesh{result.scheme, {}, trajectory.degrees()};
-  for (double t : times) {
-    mesh.fractions.push_back((t - times.front()) / duration);
-  }
+  TaskMesh mesh = MeshOfTrajectory(trajectory);
+  mesh.scheme = result.scheme;
   TaskSolution solution;
   solution.transcription = std::make_shared<const Transcription>(
       task.model, OptionsOnMesh(task, mesh));

@@ -65,8 +65,9 @@ class LdlSolveScope {
  public:
   // `num_dual_rows`: the NLP's constraint count m, the last m rows of
   // every augmented system Ipopt factorizes (x, s, then c, d multipliers).
+  // `inertia_forecast`: each system's InertiaForecaster decides (above).
   LdlSolveScope(int num_dual_rows, LdlHandover handover,
-                bool inertia_forecast = true);
+                bool inertia_forecast = false);
   ~LdlSolveScope();
   LdlSolveScope(const LdlSolveScope&) = delete;
   LdlSolveScope& operator=(const LdlSolveScope&) = delete;
