@@ -60,11 +60,13 @@ class RefineCommandTest : public testing::WorkbenchCommandTest {
     EXPECT_FALSE(fs::exists(unwritten));
   }
   // The rows of refinement.csv of a two-pass h refinement of the pendulum
-  // swing-up from 11 knots with `flags` added, written to dir_/name.
-  std::vector<std::string> RefinePendulum(const std::string& name,
-                                          std::vector<std::string> flags) {
+  // swing-up (or the task file `task`) from 11 knots with `flags` added,
+  // written to dir_/name.
+  std::vector<std::string> RefinePendulum(
+      const std::string& name, std::vector<std::string> flags,
+      const std::string& task = "pendulum_swing_up") {
     std::vector<std::string> args = {"refine",
-                                     "pendulum_swing_up",
+                                     task,
                                      "--knots",
                                      "11",
                                      "--tol",
@@ -219,29 +221,10 @@ TEST_F(RefineCommandTest, FromAResultRefinesAsTheSolveInMemory) {
                        solved.string()})
                 .exit_code,
             0);
-  auto refine = [&](const std::string& name,
-                    const std::vector<std::string>& flags) {
-    std::vector<std::string> args = {"refine",
-                                     task.string(),
-                                     "--knots",
-                                     "11",
-                                     "--tol",
-                                     "1e-3",
-                                     "--strategy",
-                                     "h",
-                                     "--max-passes",
-                                     "2",
-                                     "--no-replay",
-                                     "--out",
-                                     (dir_ / name).string()};
-    args.insert(args.end(), flags.begin(), flags.end());
-    EXPECT_NE(Workbench(args).exit_code, 2);
-    return dir_ / name;
-  };
-  const fs::path cold = refine("cold_3s", {});
-  const fs::path from = refine("from_3s", {"--from", solved.string()});
-  const std::vector<std::string> cold_rows = Lines(cold / "refinement.csv");
-  const std::vector<std::string> from_rows = Lines(from / "refinement.csv");
+  const std::vector<std::string> cold_rows =
+      RefinePendulum("cold_3s", {}, task.string());
+  const std::vector<std::string> from_rows =
+      RefinePendulum("from_3s", {"--from", solved.string()}, task.string());
   ASSERT_EQ(cold_rows.size(), 3u);
   ASSERT_EQ(from_rows.size(), 3u);
   for (const char* column :
@@ -250,7 +233,9 @@ TEST_F(RefineCommandTest, FromAResultRefinesAsTheSolveInMemory) {
         << column;
   }
   for (const char* file : {"trajectory.csv", "multipliers.csv"}) {
-    EXPECT_EQ(ReadTextFile(from / file), ReadTextFile(cold / file)) << file;
+    EXPECT_EQ(ReadTextFile(dir_ / "from_3s" / file),
+              ReadTextFile(dir_ / "cold_3s" / file))
+        << file;
   }
 }
 
