@@ -110,11 +110,10 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
 }
 
 // A solve with free phase durations (contact/contact_schedule.h) moves
-// its knots: the pass's mesh and the schedule later passes impose are
-// those of its solved knot times (s / T), so refinement splits the solved
-// phases.
-void AdoptSolvedKnotTimes(const TaskSolution& solution, TaskSpec* active,
-                          RefinePass* record) {
+// its knots: the schedule later passes impose is that of its solved knot
+// times (s / T), as the pass's mesh is (RecordSolve), so refinement splits
+// the solved phases.
+void AdoptSolvedKnotTimes(const TaskSolution& solution, TaskSpec* active) {
   if (solution.transcription == nullptr || !solution.trajectory.has_value() ||
       solution.transcription->phase_duration_variables().empty()) {
     return;
@@ -133,7 +132,6 @@ void AdoptSolvedKnotTimes(const TaskSolution& solution, TaskSpec* active,
     }
   }
   active->transcription.contact.schedule = schedule;
-  record->mesh.mesh.fractions = solved;
 }
 
 bool SameMesh(const TaskMesh& a, const TaskMesh& b) {
@@ -423,7 +421,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
         RecordSolve(pass, strategy_name, refinement, origins, solution);
     if (record.converged) {
       Measure(active, options, *solution.trajectory, &record);
-      AdoptSolvedKnotTimes(solution, &active, &record);
+      AdoptSolvedKnotTimes(solution, &active);
     }
     record.wall_time = solution.wall_time + SecondsSince(measure_start);
     result.passes.push_back(record);
