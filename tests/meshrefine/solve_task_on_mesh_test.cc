@@ -99,6 +99,44 @@ TaskSpec SlidingBlockTask() {
   return testing::SlidingBlockTask("trapezoidal", 16);
 }
 
+// A converged solve warm-started primal-dual on its own mesh at its own
+// epsilon restarts next to where it stopped: Ipopt's pushes from the
+// bounds are 1e-9 there (solve.cc), so it takes a few iterations and
+// returns the same optimum. Reference: the first solve, and the same
+// restart with Ipopt's default pushes of 1e-3 (the task's own options win),
+// which move the point off its active bounds and take longer.
+TEST(SolveTaskOnMeshTest, ConvergedPointRestartsOnItsOwnMesh) {
+  TaskSpec task = SlidingBlockTask();
+  const TaskSolution first = SolveTask(task);
+  ASSERT_TRUE(first.converged);
+  TaskMesh mesh = UniformTrapezoidalMesh(15);
+  ASSERT_EQ(first.transcription->mesh(), mesh.fractions);
+  const MeshWarmStart warm = MeshWarmStart::FromSolution(first);
+  ASSERT_TRUE(warm.has_multipliers());
+  const TaskSolution again =
+      SolveTaskOnMesh(task, mesh, warm, HomotopyPlan::kLastStep);
+  ASSERT_TRUE(again.converged);
+  ASSERT_EQ(again.stages.size(), 1u);
+  const double objective = first.stages.back().result.objective;
+  EXPECT_NEAR(again.stages[0].result.objective, objective,
+              1e-8 * std::abs(objective));
+  EXPECT_LE(again.stages[0].result.iterations, 10);
+
+  for (const char* push :
+       {"warm_start_bound_push", "warm_start_bound_frac",
+        "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
+        "warm_start_mult_bound_push"}) {
+    task.ipopt.options.push_back({push, "1e-3"});
+  }
+  const TaskSolution pushed =
+      SolveTaskOnMesh(task, mesh, warm, HomotopyPlan::kLastStep);
+  ASSERT_TRUE(pushed.converged);
+  EXPECT_GT(pushed.stages[0].result.iterations,
+            again.stages[0].result.iterations);
+  RecordProperty("restart_iterations", again.stages[0].result.iterations);
+  RecordProperty("default_push_iterations", pushed.stages[0].result.iterations);
+}
+
 // The decision documented at HomotopyPlan: a warm start from a solution
 // converged at the last epsilon goes straight to that epsilon on the new
 // mesh. It must reach what the full homotopy reaches on the same mesh, in

@@ -195,6 +195,59 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
 }
 
+// Transcription::Pack of the solved trajectory returns the NLP vector it
+// came from, slip-speed slack gamma included: gamma is free wherever the
+// friction cone's product with it is zero (a point in flight, or inside
+// the cone), and a solve leaves it where the barrier put it, above |v_t|.
+// Reference: the solve's own NLP vector. A sample without gamma (a guess)
+// gets |v_t|, and a gamma below |v_t| is raised to it (gamma >= |v_t|,
+// eq. 4.3.1k).
+TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysSlipSlack) {
+  const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  const auto& points = transcription.points();
+  const int ne = transcription.contact_variables_per_point() / 4;
+  ASSERT_EQ(ne, 1);
+  auto gamma_of = [&](const Eigen::VectorXd& z, int point) {
+    return z[points[point].contact + 3 * ne];
+  };
+  // Knot 14 (t = 0.56 s, at rest): its gamma raised to 0.7 m/s, which
+  // keeps every row's value (its product with the cone's reserve and the
+  // slip rows gamma -/+ v_t >= 0 hold), and knot 3 (sliding) lowered below
+  // its slip speed.
+  Eigen::VectorXd z = solution.z;
+  z[points[14].contact + 3 * ne] = 0.7;
+  const double slip = gamma_of(solution.z, 3);
+  ASSERT_GT(slip, 1.0);  // m/s
+  z[points[3].contact + 3 * ne] = 0.5 * slip;
+  const Eigen::VectorXd packed = transcription.Pack(transcription.Unpack(z));
+  EXPECT_DOUBLE_EQ(gamma_of(packed, 14), 0.7);
+  EXPECT_NEAR(gamma_of(packed, 3), slip, 1e-6);
+  for (size_t p = 0; p < points.size(); ++p) {
+    if (p == 3 || points[p].contact < 0) continue;
+    EXPECT_NEAR(gamma_of(packed, static_cast<int>(p)),
+                gamma_of(solution.z, static_cast<int>(p)) +
+                    (p == 14 ? 0.7 - gamma_of(solution.z, 14) : 0.0),
+                1e-7)  // a gamma under |v_t| by the solve's tolerance is raised
+        << "point " << p;
+  }
+  // Samples without gamma: the slip speed.
+  const CollocationTrajectory trajectory = transcription.Unpack(z);
+  const double t0 = trajectory.start_time();
+  const double span = trajectory.end_time() - t0;
+  const Eigen::VectorXd guessed = transcription.Pack(
+      [&](double f) {
+        TrajectorySample sample = trajectory.Evaluate(t0 + f * span);
+        sample.gamma.resize(0);
+        return sample;
+      },
+      span);
+  EXPECT_LT(gamma_of(guessed, 14), 1e-3);
+  EXPECT_NEAR(gamma_of(guessed, 3), slip, 1e-6);
+}
+
 // Transcription::LargestRowViolation: a converged solve has no row
 // outside its bounds beyond Ipopt's tolerance, and an acceleration of knot
 // 5 (t = 0.2 s) pushed by 3 m/s^2 makes one of that knot's dynamics rows

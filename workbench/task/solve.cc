@@ -128,6 +128,21 @@ namespace {
 // iterations with mu_init 1e-6 as with 1e-4 (858, 684, 752).
 constexpr const char* kWarmMuInit = "1e-4";
 
+// Ipopt's pushes of a primal-dual warm start away from the bounds
+// (warm_start_bound_push and the four like it) when the warm start is a
+// converged point of this very NLP: the same mesh, degrees and scheme, at
+// the homotopy value its multipliers came from, under a strategy without a
+// shared slack (Pack sets an elastic slack to twice the largest product,
+// not to its solved value). Ipopt's default 1e-3 moves every force in
+// flight and every gap in contact 1e-3 inside its bound, which breaks the
+// products the last epsilon allows (1e-6) by orders of magnitude: the
+// shipped falling task's 60-knot solve, restarted on its own mesh, takes
+// 218 iterations to come back with the default pushes and 4 with these
+// (the gait's 151 and 29). On a refined mesh the new points are not at a
+// solution, and pushes this small stall the interior point
+// (docs/results.md), so they keep Ipopt's defaults there.
+constexpr const char* kRestartPush = "1e-9";
+
 // Complementarity excess (m x body weights, N-scaled NLP units) above which
 // a warm start's contact variables are repaired: a hundred times the 1e-4
 // constraint violation Ipopt accepts (constr_viol_tol), so the points of a
@@ -151,6 +166,26 @@ constexpr double kClosingRange = 10.0;
 // scheduled_strategy_test); on the perturbation's polish one that did not
 // ran 1849 iterations into the 600 s CPU limit.
 constexpr int kClosingIterations = 200;
+
+// True when `trajectory` lies on the mesh of `transcription`: the same
+// scheme, the same segment degrees and knot fractions t / T equal to 1e-12.
+bool OnTheSameMesh(const Transcription& transcription,
+                   const CollocationTrajectory& trajectory) {
+  const std::vector<double>& mesh = transcription.mesh();
+  const std::vector<double>& times = trajectory.knot_times();
+  if (trajectory.scheme().name() != transcription.scheme().name() ||
+      trajectory.degrees() != transcription.degrees() ||
+      times.size() != mesh.size() || times.size() < 2) {
+    return false;
+  }
+  const double span = times.back() - times.front();
+  for (size_t k = 0; k < mesh.size(); ++k) {
+    if (std::abs((times[k] - times.front()) / span - mesh[k]) > 1e-12) {
+      return false;
+    }
+  }
+  return true;
+}
 
 // The record of one Ipopt solve on `transcription` (its homotopy value
 // left 0): sizes, complementarity and, for a solve that failed, the row
@@ -288,6 +323,19 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
         settings.multipliers0 = m.constraints;
         settings.options.insert(settings.options.begin(),
                                 {"mu_init", kWarmMuInit});
+        const double value = schedule.empty() ? 0.0 : schedule[h];
+        if (value == warm_start.multipliers->homotopy &&
+            transcription->strategy_variables().slack < 0 &&
+            OnTheSameMesh(*transcription, *warm_start.trajectory)) {
+          // The task's own options come later and win.
+          for (const char* push :
+               {"warm_start_bound_push", "warm_start_bound_frac",
+                "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
+                "warm_start_mult_bound_push"}) {
+            settings.options.insert(settings.options.begin(),
+                                    {push, kRestartPush});
+          }
+        }
       }
     } else {
       if (task.guess.method == GuessMethod::kPhysics) {

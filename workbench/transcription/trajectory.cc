@@ -89,6 +89,15 @@ TrajectorySample CollocationTrajectory::EvaluateOnSegment(int segment,
     sample.u += w[i] * pts[i]->u;
     sample.lambda += w[i] * pts[i]->lambda;
   }
+  // The slip-speed slack like the forces, where every point has it.
+  const Eigen::Index nc = first.gamma.size();
+  if (nc > 0 && std::all_of(pts.begin(), pts.end(), [&](const auto* p) {
+        return p->gamma.size() == nc;
+      })) {
+    sample.gamma = Eigen::VectorXd::Zero(nc);
+    for (size_t i = 0; i < pts.size(); ++i)
+      sample.gamma += w[i] * pts[i]->gamma;
+  }
   return sample;
 }
 

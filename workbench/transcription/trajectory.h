@@ -22,9 +22,10 @@ struct TrajectoryPoint {
   Eigen::VectorXd gamma;   // slip-speed slack per contact point, m/s
 };
 
-// One sample of the continuous trajectory.
+// One sample of the continuous trajectory. `gamma` (slip-speed slack per
+// contact point, m/s) is empty where the source has none (guesses).
 struct TrajectorySample {
-  Eigen::VectorXd x, xdot, u, lambda;
+  Eigen::VectorXd x, xdot, u, lambda, gamma;
 };
 
 // A solved (or guessed) collocation trajectory: point values plus the

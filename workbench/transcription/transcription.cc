@@ -384,7 +384,11 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
         if (options_.contact.slip) {
           z[p.contact + ne + e] = std::max(tangent, 0.0) / force_scale_;
           z[p.contact + 2 * ne + e] = std::max(-tangent, 0.0) / force_scale_;
-          z[p.contact + 3 * ne + e] = std::abs(slip[c]);
+          // The sample's own slack where it has one (a solved trajectory:
+          // in flight gamma is free and sits far above |v_t|), at least |v_t|.
+          const double gamma =
+              s.gamma.size() == nc ? std::max(s.gamma[c], 0.0) : 0.0;
+          z[p.contact + 3 * ne + e] = std::max(gamma, std::abs(slip[c]));
         } else {
           z[p.contact + ne + e] = tangent / force_scale_;
         }

@@ -100,7 +100,8 @@ class Transcription {
 
   // The NLP vector of a trajectory given on any mesh: every point's
   // variables from the trajectory's interpolant at the point's time
-  // (contact forces converted to variables, gamma = |slip velocity|).
+  // (contact forces converted to variables; gamma the sample's slip-speed
+  // slack where it has one, at least the slip speed |v_t|).
   Eigen::VectorXd Pack(const CollocationTrajectory& trajectory) const;
   // The same from any sampler of fraction f = t / T in [0, 1]; `duration`
   // initializes a free horizon.
