@@ -195,6 +195,30 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
 }
 
+// Transcription::ProjectContacts on a slip-speed slack carried from a point
+// in flight (where gamma is free and a solve leaves it far above |v_t|) to
+// a sliding point: gamma goes back to the slip speed and the friction
+// force stays on the cone's edge, against the slip. Reference: the solve's
+// own point (lambda_par- = mu lambda_perp while sliding forward).
+TEST(SlidingBlockProjectionTest, LowersACarriedSlipSlackWhereForcesAct) {
+  const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
+  const TaskSolution solution = SolveTask(task);
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  const Transcription::PointLayout& knot = transcription.points()[3];
+  const int ne = 1;
+  Eigen::VectorXd z = solution.z;
+  const double slip = z[knot.contact + 3 * ne];
+  const double against = z[knot.contact + 2 * ne];
+  ASSERT_GT(slip, 1.0);                       // m/s, sliding forward
+  ASSERT_GT(against, 0.4 * z[knot.contact]);  // on the cone (mu = 0.5)
+  z[knot.contact + 3 * ne] = 50.0;            // m/s
+  transcription.ProjectContacts(&z, 1e-2);
+  EXPECT_NEAR(z[knot.contact + 3 * ne], slip, 1e-6);
+  EXPECT_NEAR(z[knot.contact + 2 * ne], against, 1e-9)
+      << "the friction force was cut instead of the slack";
+}
+
 // Transcription::Pack of the solved trajectory returns the NLP vector it
 // came from, slip-speed slack gamma included: gamma is free wherever the
 // friction cone's product with it is zero (a point in flight, or inside

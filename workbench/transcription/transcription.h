@@ -115,12 +115,15 @@ class Transcription {
   // exceed a small epsilon by orders of magnitude. Per contact, with phi at
   // the gap point and v_t at the point, and only where a product or the
   // cone exceeds its bound by more than `tolerance` (NLP units; points of
-  // a converged solve keep theirs): gamma >= |v_t|; lambda_perp = eps / (2
-  // phi) where phi > 0; lambda_par+ = eps / (2 (gamma + v_t)), lambda_par-
-  // = eps / (2 (gamma - v_t)); lambda_par+ + lambda_par- scaled down to mu
-  // lambda_perp; while slipping, the force against the slip raised to mu
-  // lambda_perp - eps / (2 gamma) (Coulomb). The dynamics rows then carry
-  // the change until SettleAccelerations moves it into the defect rows.
+  // a converged solve keep theirs): lambda_perp = eps / (2 phi) where
+  // phi > 0; gamma down to |v_t| where it is above and breaks a product
+  // with a force (gamma is free only in flight, and a slack interpolated
+  // from a point in flight is not); gamma >= |v_t|; lambda_par+ = eps / (2
+  // (gamma + v_t)), lambda_par- = eps / (2 (gamma - v_t)); lambda_par+ +
+  // lambda_par- scaled down to mu lambda_perp; while slipping, the force
+  // against the slip raised to mu lambda_perp - eps / (2 gamma) (Coulomb). The
+  // dynamics rows then carry the change until SettleAccelerations moves it into
+  // the defect rows.
   void ProjectContacts(Eigen::VectorXd* z, double tolerance) const;
   // Sets every collocated point's acceleration variables to what its own
   // dynamics rows give at its state, controls and contact forces: one
