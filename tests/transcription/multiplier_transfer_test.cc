@@ -90,6 +90,26 @@ TEST_P(MultiplierTransferTest, SameMeshReturnsTheMultipliers) {
   expect_same(back.constraints, duals.constraints);
 }
 
+// The elastic strategy's shared slack s sits on its lower bound at the
+// end of the homotopy, where its bound multiplier carries the weight rho
+// the products' rows do not: the same-mesh transfer returns it (a restart
+// without it starts dual-infeasible by about rho). Reference: Ipopt's own
+// multipliers of the solve.
+TEST(MultiplierTransferSlackTest, SameMeshReturnsTheSlacksBoundMultiplier) {
+  const TaskSolution solution = SolveTask(testing::SlidingBlockTask(
+      "trapezoidal", 9, DynamicsForm::kImplicit, "elastic"));
+  ASSERT_TRUE(solution.converged);
+  const Transcription& transcription = *solution.transcription;
+  const int slack = transcription.strategy_variables().slack;
+  ASSERT_GE(slack, 0);
+  const Transcription::Multipliers duals = MultipliersOf(solution);
+  ASSERT_GT(std::abs(duals.z_lower[slack]), 1.0);
+  const Transcription::Multipliers back =
+      transcription.TransferMultipliers(transcription, duals);
+  EXPECT_DOUBLE_EQ(back.z_lower[slack], duals.z_lower[slack]);
+  EXPECT_DOUBLE_EQ(back.z_upper[slack], duals.z_upper[slack]);
+}
+
 // From 11 knots to 21 (every segment halved): the carried defect and
 // dynamics multipliers are close to the ones Ipopt converges to on 21
 // knots. Not scaling the point-wise rows by the new quadrature weights

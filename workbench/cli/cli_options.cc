@@ -208,6 +208,15 @@ MeshWarmStart ReadWarmStart(const std::string& program, const std::string& flag,
   const SolveResult result = ReadResultOfModel(program, flag, directory, task);
   MeshWarmStart warm(result.trajectory);
   warm.multipliers = result.multipliers;
+  if (warm.multipliers != nullptr) {
+    // The slack of the last converged stage at the multipliers' value.
+    for (auto st = result.stages.rbegin(); st != result.stages.rend(); ++st) {
+      if (st->result.converged && st->homotopy == warm.multipliers->homotopy) {
+        warm.shared_slack = st->complementarity.slack;
+        break;
+      }
+    }
+  }
   return warm;
 }
 

@@ -100,6 +100,9 @@ std::vector<SolveStage> ReadStages(const nlohmann::json& summary,
       stage.complementarity.objective_term =
           stage.result.objective - number("task_objective");
     }
+    if (j.contains("complementarity_slack")) {
+      stage.complementarity.slack = number("complementarity_slack");
+    }
     stage.complementarity.normal = number("complementarity_normal_m_N");
     stage.complementarity.friction =
         number("complementarity_friction_N_m_per_s");

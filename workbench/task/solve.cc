@@ -131,9 +131,9 @@ constexpr const char* kWarmMuInit = "1e-4";
 // Ipopt's pushes of a primal-dual warm start away from the bounds
 // (warm_start_bound_push and the four like it) when the warm start is a
 // converged point of this very NLP: the same mesh, degrees and scheme, at
-// the homotopy value its multipliers came from, under a strategy without a
-// shared slack (Pack sets an elastic slack to twice the largest product,
-// not to its solved value). Ipopt's default 1e-3 moves every force in
+// the homotopy value its multipliers came from, with a shared slack (an
+// elastic product bound) set to its solved value (Pack sets it to twice
+// the largest product). Ipopt's default 1e-3 moves every force in
 // flight and every gap in contact 1e-3 inside its bound, which breaks the
 // products the last epsilon allows (1e-6) by orders of magnitude: the
 // shipped falling task's 60-knot solve, restarted on its own mesh, takes
@@ -225,6 +225,43 @@ void WarmStartFrom(const IpoptResult& last, IpoptSettings* settings) {
   settings->options.insert(settings->options.begin(), {"mu_init", kWarmMuInit});
 }
 
+// Starts `settings` on `transcription` from `warm_start`, a trajectory on
+// any mesh: its interpolant with the contacts repaired and the
+// accelerations settled, and with `duals` its multipliers carried over.
+// When it is a converged point of this very NLP at `homotopy_value`, its
+// shared slack is restored and the pushes are kRestartPush.
+void StartFrom(const MeshWarmStart& warm_start, bool duals,
+               double homotopy_value, const Transcription& transcription,
+               IpoptSettings* settings) {
+  settings->x0 = transcription.Pack(*warm_start.trajectory);
+  // Interpolated contact states at new points disagree with their own
+  // gaps and slip speeds (Transcription::ProjectContacts).
+  transcription.ProjectContacts(&settings->x0, kContactRepairTolerance);
+  transcription.SettleAccelerations(&settings->x0);
+  if (!duals || !warm_start.has_multipliers()) return;
+  const Transcription::Multipliers m =
+      transcription.ImportMultipliers(*warm_start.multipliers);
+  settings->z_lower0 = m.z_lower;
+  settings->z_upper0 = m.z_upper;
+  settings->multipliers0 = m.constraints;
+  auto& options = settings->options;
+  options.insert(options.begin(), {"mu_init", kWarmMuInit});
+  const int slack = transcription.strategy_variables().slack;
+  if (homotopy_value != warm_start.multipliers->homotopy ||
+      (slack >= 0 && warm_start.shared_slack < 0.0) ||
+      !OnTheSameMesh(transcription, *warm_start.trajectory)) {
+    return;
+  }
+  if (slack >= 0) settings->x0[slack] = warm_start.shared_slack;
+  // The task's own options come later and win.
+  for (const char* push :
+       {"warm_start_bound_push", "warm_start_bound_frac",
+        "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
+        "warm_start_mult_bound_push"}) {
+    options.insert(options.begin(), {push, kRestartPush});
+  }
+}
+
 // Appends `stage` (the solve `result` on `transcription`) to `solution`:
 // its iterate becomes the solution's trajectory, and a converged one the
 // last converged stage with its multipliers. A closing stage that failed
@@ -310,33 +347,8 @@ bool SolveMesh(const TaskSpec& task, const TranscriptionOptions& mesh_options,
       // Next homotopy step on the same layout: primal and dual warm start.
       WarmStartFrom(last, &settings);
     } else if (warm_start.trajectory.has_value()) {
-      settings.x0 = transcription->Pack(*warm_start.trajectory);
-      // Interpolated contact states at new points disagree with their own
-      // gaps and slip speeds (Transcription::ProjectContacts).
-      transcription->ProjectContacts(&settings.x0, kContactRepairTolerance);
-      transcription->SettleAccelerations(&settings.x0);
-      if (first_duals && warm_start.has_multipliers()) {
-        const Transcription::Multipliers m =
-            transcription->ImportMultipliers(*warm_start.multipliers);
-        settings.z_lower0 = m.z_lower;
-        settings.z_upper0 = m.z_upper;
-        settings.multipliers0 = m.constraints;
-        settings.options.insert(settings.options.begin(),
-                                {"mu_init", kWarmMuInit});
-        const double value = schedule.empty() ? 0.0 : schedule[h];
-        if (value == warm_start.multipliers->homotopy &&
-            transcription->strategy_variables().slack < 0 &&
-            OnTheSameMesh(*transcription, *warm_start.trajectory)) {
-          // The task's own options come later and win.
-          for (const char* push :
-               {"warm_start_bound_push", "warm_start_bound_frac",
-                "warm_start_slack_bound_push", "warm_start_slack_bound_frac",
-                "warm_start_mult_bound_push"}) {
-            settings.options.insert(settings.options.begin(),
-                                    {push, kRestartPush});
-          }
-        }
-      }
+      StartFrom(warm_start, first_duals, schedule.empty() ? 0.0 : schedule[h],
+                *transcription, &settings);
     } else {
       if (task.guess.method == GuessMethod::kPhysics) {
         // Fitted on this very transcription: its NLP vector as is.
@@ -487,6 +499,10 @@ MeshWarmStart MeshWarmStart::FromSolution(const TaskSolution& solution) {
   }
   MeshWarmStart warm(solution.converged_trajectory);
   warm.multipliers = solution.converged_multipliers;
+  if (solution.converged_stage >= 0) {
+    warm.shared_slack =
+        solution.stages[solution.converged_stage].complementarity.slack;
+  }
   return warm;
 }
 

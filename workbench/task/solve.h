@@ -137,6 +137,10 @@ HomotopyPlan WithoutFallback(HomotopyPlan plan);
 struct MeshWarmStart {
   std::optional<CollocationTrajectory> trajectory;
   std::shared_ptr<const MultiplierTracks> multipliers;  // null: primal only
+  // The strategy's shared slack (an elastic product bound, NLP units) at
+  // the multipliers' stage; -1 when it has none. Pack cannot recover it
+  // from the trajectory.
+  double shared_slack = -1.0;
 
   MeshWarmStart() = default;
   // Primal only.

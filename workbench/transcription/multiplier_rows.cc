@@ -140,6 +140,17 @@ Transcription::VariableBlocks(size_t index) const {
   return blocks;
 }
 
+std::vector<std::pair<std::string, std::vector<int>>>
+Transcription::SingleVariables() const {
+  std::vector<std::pair<std::string, std::vector<int>>> groups;
+  if (duration_var_ >= 0) groups.push_back({"duration", {duration_var_}});
+  if (strategy_variables_.slack >= 0) {
+    groups.push_back({"slack", {strategy_variables_.slack}});
+  }
+  if (!phase_vars_.empty()) groups.push_back({"phases", phase_vars_});
+  return groups;
+}
+
 MultiplierTracks Transcription::ExportMultipliers(
     const Multipliers& duals) const {
   const int n = nlp_.num_variables();
@@ -160,10 +171,13 @@ MultiplierTracks Transcription::ExportMultipliers(
       tracks.Add(key, p.fraction, density / scale);
     }
   }
-  if (duration_var_ >= 0) {
-    tracks.Add("duration", 0.0,
-               Eigen::Vector2d(duals.z_lower[duration_var_],
-                               duals.z_upper[duration_var_]));
+  for (const auto& [key, variables] : SingleVariables()) {
+    Eigen::VectorXd bounds(2 * variables.size());
+    for (size_t k = 0; k < variables.size(); ++k) {
+      bounds[2 * k] = duals.z_lower[variables[k]];
+      bounds[2 * k + 1] = duals.z_upper[variables[k]];
+    }
+    tracks.Add(key, 0.0, bounds);
   }
   for (const RowTag& tag : row_tags_) {
     tracks.Add("row." + tag.key, tag.fraction,
@@ -188,10 +202,13 @@ Transcription::Multipliers Transcription::ImportMultipliers(
       out.z_upper.segment(first, count) = z.tail(count);
     }
   }
-  if (duration_var_ >= 0) {
-    const Eigen::VectorXd z = tracks.At("duration", 0.0, 2);
-    out.z_lower[duration_var_] = z[0];
-    out.z_upper[duration_var_] = z[1];
+  for (const auto& [key, variables] : SingleVariables()) {
+    const int count = static_cast<int>(variables.size());
+    const Eigen::VectorXd z = tracks.At(key, 0.0, 2 * count);
+    for (int k = 0; k < count; ++k) {
+      out.z_lower[variables[k]] = z[2 * k];
+      out.z_upper[variables[k]] = z[2 * k + 1];
+    }
   }
   for (const RowTag& tag : row_tags_) {
     out.constraints.segment(tag.first_row, tag.count) =

@@ -201,8 +201,11 @@ class Transcription {
   // density is interpolated linearly in t / T between `from`'s entries of
   // the same key and scaled by the new weight; defect rows scale as their
   // scheme declares (DefectEquation::multiplier_scale: integral-form rows
-  // carry the costate unscaled). Rows and variables without a counterpart
-  // get zero. On the same mesh it returns `duals` (up to rounding).
+  // carry the costate unscaled). The free horizon, an elastic slack and a
+  // schedule's phase durations carry their bound multipliers as they are
+  // (a schedule with another phase count gets zero). Rows and variables
+  // without a counterpart get zero. On the same mesh it returns `duals`
+  // (up to rounding).
   Multipliers TransferMultipliers(const Transcription& from,
                                   const Multipliers& duals) const;
   // The mesh-free form of this NLP's multipliers, and back (homotopy left
@@ -250,6 +253,10 @@ class Transcription {
   std::vector<int> ScheduleColumns() const;
   std::vector<std::pair<std::string, std::pair<int, int>>> VariableBlocks(
       size_t index) const;
+  // Variables outside the points, by multiplier track: the free horizon
+  // ("duration"), the strategy's shared slack ("slack") and the phase
+  // durations of a schedule ("phases").
+  std::vector<std::pair<std::string, std::vector<int>>> SingleVariables() const;
 
   std::shared_ptr<const DynamicsModel> model_;
   TranscriptionOptions options_;
