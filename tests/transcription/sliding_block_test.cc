@@ -195,66 +195,47 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
 }
 
-// Transcription::ProjectContacts on a slip-speed slack carried from a point
-// in flight (where gamma is free and a solve leaves it far above |v_t|) to
-// a sliding point: gamma goes back to the slip speed and the friction
-// force stays on the cone's edge, against the slip. Reference: the solve's
-// own point (lambda_par- = mu lambda_perp while sliding forward).
-TEST(SlidingBlockProjectionTest, LowersACarriedSlipSlackWhereForcesAct) {
-  const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
-  const TaskSolution solution = SolveTask(task);
-  ASSERT_TRUE(solution.converged);
-  const Transcription& transcription = *solution.transcription;
-  const Transcription::PointLayout& knot = transcription.points()[3];
-  const int ne = 1;
-  Eigen::VectorXd z = solution.z;
-  const double slip = z[knot.contact + 3 * ne];
-  const double against = z[knot.contact + 2 * ne];
-  ASSERT_GT(slip, 1.0);                       // m/s, sliding forward
-  ASSERT_GT(against, 0.4 * z[knot.contact]);  // on the cone (mu = 0.5)
-  z[knot.contact + 3 * ne] = 50.0;            // m/s
-  transcription.ProjectContacts(&z, 1e-2);
-  EXPECT_NEAR(z[knot.contact + 3 * ne], slip, 1e-6);
-  EXPECT_NEAR(z[knot.contact + 2 * ne], against, 1e-9)
-      << "the friction force was cut instead of the slack";
-}
-
 // Transcription::Pack of the solved trajectory returns the NLP vector it
-// came from, slip-speed slack gamma included: gamma is free wherever the
-// friction cone's product with it is zero (a point in flight, or inside
-// the cone), and a solve leaves it where the barrier put it, above |v_t|.
-// Reference: the solve's own NLP vector. A sample without gamma (a guess)
-// gets |v_t|, and a gamma below |v_t| is raised to it (gamma >= |v_t|,
-// eq. 4.3.1k).
-TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysSlipSlack) {
+// came from, slip-speed slack gamma included where it is free: gamma may
+// sit anywhere above |v_t| where no force acts on it (in flight), and a
+// solve leaves it far above there. Where forces act, a slack above |v_t|
+// breaks a product and Pack gives |v_t| (as interpolation from a point in
+// flight onto one in contact would carry it). Reference: the solve's own
+// NLP vector; the products of eq. 4.3.1i and the slip pairs
+// (contact_constraints.h). A sample without gamma (a guess) gets |v_t|.
+TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysFreeSlipSlack) {
   const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged);
   const Transcription& transcription = *solution.transcription;
   const auto& points = transcription.points();
-  const int ne = transcription.contact_variables_per_point() / 4;
-  ASSERT_EQ(ne, 1);
+  ASSERT_EQ(transcription.contact_variables_per_point(), 4);
   auto gamma_of = [&](const Eigen::VectorXd& z, int point) {
-    return z[points[point].contact + 3 * ne];
+    return z[points[point].contact + 3];
   };
-  // Knot 14 (t = 0.56 s, at rest): its gamma raised to 0.7 m/s, which
-  // keeps every row's value (its product with the cone's reserve and the
-  // slip rows gamma -/+ v_t >= 0 hold), and knot 3 (sliding) lowered below
-  // its slip speed.
+  // Knot 14 (t = 0.56 s, at rest) made a point in flight (its forces
+  // zero) with gamma 0.7 m/s; knot 3 (sliding forward, friction on the
+  // cone) given gamma 50 m/s.
   Eigen::VectorXd z = solution.z;
-  z[points[14].contact + 3 * ne] = 0.7;
+  const int rest = points[14].contact, sliding = points[3].contact;
+  z.segment(rest, 3).setZero();
+  z[rest + 3] = 0.7;
   const double slip = gamma_of(solution.z, 3);
-  ASSERT_GT(slip, 1.0);  // m/s
-  z[points[3].contact + 3 * ne] = 0.5 * slip;
+  const double against = z[sliding + 2];
+  ASSERT_GT(slip, 1.0);                  // m/s
+  ASSERT_GT(against, 0.4 * z[sliding]);  // on the cone (mu = 0.5)
+  z[sliding + 3] = 50.0;                 // m/s
   const Eigen::VectorXd packed = transcription.Pack(transcription.Unpack(z));
   EXPECT_DOUBLE_EQ(gamma_of(packed, 14), 0.7);
   EXPECT_NEAR(gamma_of(packed, 3), slip, 1e-6);
+  // The net friction force as it was (Pack splits the net force, so the
+  // solve's tiny opposite part, 1e-8 body weights, moves into it).
+  EXPECT_NEAR(packed[sliding + 2], against, 1e-7) << "friction changed";
   for (size_t p = 0; p < points.size(); ++p) {
-    if (p == 3 || points[p].contact < 0) continue;
+    if (p == 3 || p == 14 || points[p].contact < 0) continue;
+    // A gamma under |v_t| by the solve's tolerance is raised to it.
     EXPECT_NEAR(gamma_of(packed, static_cast<int>(p)),
-                gamma_of(solution.z, static_cast<int>(p)) +
-                    (p == 14 ? 0.7 - gamma_of(solution.z, 14) : 0.0),
-                1e-7)  // a gamma under |v_t| by the solve's tolerance is raised
+                gamma_of(solution.z, static_cast<int>(p)), 1e-7)
         << "point " << p;
   }
   // Samples without gamma: the slip speed.

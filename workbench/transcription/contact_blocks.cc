@@ -182,16 +182,6 @@ void Transcription::ProjectContacts(Eigen::VectorXd* z,
       if (phi[c] > 0.0 && phi[c] * normal > eps + tolerance) {
         normal = 0.5 * eps / phi[c];
       }
-      // gamma above |v_t| is free only where no force acts on it (flight):
-      // a slack carried from a point in flight to one with forces is
-      // lowered to the slip speed before the forces are repaired.
-      const double excess_limit = eps + tolerance;
-      if (gamma > std::abs(vt) &&
-          ((gamma + vt) * plus > excess_limit ||
-           (gamma - vt) * minus > excess_limit ||
-           gamma * (mu * normal - plus - minus) > excess_limit)) {
-        gamma = std::abs(vt);
-      }
       gamma = std::max(gamma, std::abs(vt));
       if ((gamma + vt) * plus > eps + tolerance) {
         plus = 0.5 * eps / (gamma + vt);

@@ -100,8 +100,12 @@ class Transcription {
 
   // The NLP vector of a trajectory given on any mesh: every point's
   // variables from the trajectory's interpolant at the point's time
-  // (contact forces converted to variables; gamma the sample's slip-speed
-  // slack where it has one, at least the slip speed |v_t|).
+  // (contact forces converted to variables; gamma the slip speed |v_t|,
+  // or the sample's slip-speed slack where that is larger and its
+  // products with the sample's forces stay below 1e-2 NLP units: gamma is
+  // free above |v_t| only where no force acts on it, in flight, and a
+  // solve leaves it far above there, while a slack interpolated from a
+  // point in flight onto one with forces is not free).
   Eigen::VectorXd Pack(const CollocationTrajectory& trajectory) const;
   // The same from any sampler of fraction f = t / T in [0, 1]; `duration`
   // initializes a free horizon.
@@ -115,15 +119,12 @@ class Transcription {
   // exceed a small epsilon by orders of magnitude. Per contact, with phi at
   // the gap point and v_t at the point, and only where a product or the
   // cone exceeds its bound by more than `tolerance` (NLP units; points of
-  // a converged solve keep theirs): lambda_perp = eps / (2 phi) where
-  // phi > 0; gamma down to |v_t| where it is above and breaks a product
-  // with a force (gamma is free only in flight, and a slack interpolated
-  // from a point in flight is not); gamma >= |v_t|; lambda_par+ = eps / (2
-  // (gamma + v_t)), lambda_par- = eps / (2 (gamma - v_t)); lambda_par+ +
-  // lambda_par- scaled down to mu lambda_perp; while slipping, the force
-  // against the slip raised to mu lambda_perp - eps / (2 gamma) (Coulomb). The
-  // dynamics rows then carry the change until SettleAccelerations moves it into
-  // the defect rows.
+  // a converged solve keep theirs): gamma >= |v_t|; lambda_perp = eps / (2
+  // phi) where phi > 0; lambda_par+ = eps / (2 (gamma + v_t)), lambda_par-
+  // = eps / (2 (gamma - v_t)); lambda_par+ + lambda_par- scaled down to mu
+  // lambda_perp; while slipping, the force against the slip raised to mu
+  // lambda_perp - eps / (2 gamma) (Coulomb). The dynamics rows then carry
+  // the change until SettleAccelerations moves it into the defect rows.
   void ProjectContacts(Eigen::VectorXd* z, double tolerance) const;
   // Sets every collocated point's acceleration variables to what its own
   // dynamics rows give at its state, controls and contact forces: one
