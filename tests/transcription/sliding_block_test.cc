@@ -195,15 +195,14 @@ TEST(SlidingBlockProjectionTest, RepairsContactsAgainstTheirKinematics) {
   EXPECT_LT(broken[knot.contact + 1], 1e-5) << "friction along the slip";
 }
 
-// Transcription::Pack of the solved trajectory returns the NLP vector it
-// came from, slip-speed slack gamma included where it is free: gamma may
-// sit anywhere above |v_t| where no force acts on it (in flight), and a
-// solve leaves it far above there. Where forces act, a slack above |v_t|
-// breaks a product and Pack gives |v_t| (as interpolation from a point in
-// flight onto one in contact would carry it). Reference: the solve's own
-// NLP vector; the products of eq. 4.3.1i and the slip pairs
-// (contact_constraints.h). A sample without gamma (a guess) gets |v_t|.
-TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysFreeSlipSlack) {
+// Transcription::Pack of the solved trajectory with keep_slip_slack
+// returns the NLP vector it came from, slip-speed slack gamma included:
+// gamma may sit anywhere above |v_t| where no force acts on it (in
+// flight), and a solve leaves it far above there. Without it, as onto
+// another mesh, gamma is |v_t|. Reference: the solve's own NLP vector, and
+// the slip speeds (gamma = |v_t| while sliding, eq. 4.3.1i and the slip
+// pairs of contact_constraints.h).
+TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysSlipSlackOnItsMesh) {
   const TaskSpec task = testing::SlidingBlockTask("trapezoidal", 16);
   const TaskSolution solution = SolveTask(task);
   ASSERT_TRUE(solution.converged);
@@ -214,43 +213,26 @@ TEST(SlidingBlockProjectionTest, PackKeepsTheTrajectorysFreeSlipSlack) {
     return z[points[point].contact + 3];
   };
   // Knot 14 (t = 0.56 s, at rest) made a point in flight (its forces
-  // zero) with gamma 0.7 m/s; knot 3 (sliding forward, friction on the
-  // cone) given gamma 50 m/s.
+  // zero) with gamma 0.7 m/s.
   Eigen::VectorXd z = solution.z;
-  const int rest = points[14].contact, sliding = points[3].contact;
+  const int rest = points[14].contact;
   z.segment(rest, 3).setZero();
   z[rest + 3] = 0.7;
   const double slip = gamma_of(solution.z, 3);
-  const double against = z[sliding + 2];
-  ASSERT_GT(slip, 1.0);                  // m/s
-  ASSERT_GT(against, 0.4 * z[sliding]);  // on the cone (mu = 0.5)
-  z[sliding + 3] = 50.0;                 // m/s
-  const Eigen::VectorXd packed = transcription.Pack(transcription.Unpack(z));
-  EXPECT_DOUBLE_EQ(gamma_of(packed, 14), 0.7);
-  EXPECT_NEAR(gamma_of(packed, 3), slip, 1e-6);
-  // The net friction force as it was (Pack splits the net force, so the
-  // solve's tiny opposite part, 1e-8 body weights, moves into it).
-  EXPECT_NEAR(packed[sliding + 2], against, 1e-7) << "friction changed";
+  ASSERT_GT(slip, 1.0);  // m/s, sliding
+  const CollocationTrajectory trajectory = transcription.Unpack(z);
+  const Eigen::VectorXd kept = transcription.Pack(trajectory, true);
+  EXPECT_DOUBLE_EQ(gamma_of(kept, 14), 0.7);
   for (size_t p = 0; p < points.size(); ++p) {
-    if (p == 3 || p == 14 || points[p].contact < 0) continue;
+    if (p == 14 || points[p].contact < 0) continue;
     // A gamma under |v_t| by the solve's tolerance is raised to it.
-    EXPECT_NEAR(gamma_of(packed, static_cast<int>(p)),
+    EXPECT_NEAR(gamma_of(kept, static_cast<int>(p)),
                 gamma_of(solution.z, static_cast<int>(p)), 1e-7)
         << "point " << p;
   }
-  // Samples without gamma: the slip speed.
-  const CollocationTrajectory trajectory = transcription.Unpack(z);
-  const double t0 = trajectory.start_time();
-  const double span = trajectory.end_time() - t0;
-  const Eigen::VectorXd guessed = transcription.Pack(
-      [&](double f) {
-        TrajectorySample sample = trajectory.Evaluate(t0 + f * span);
-        sample.gamma.resize(0);
-        return sample;
-      },
-      span);
-  EXPECT_LT(gamma_of(guessed, 14), 1e-3);
-  EXPECT_NEAR(gamma_of(guessed, 3), slip, 1e-6);
+  const Eigen::VectorXd moved = transcription.Pack(trajectory);
+  EXPECT_LT(gamma_of(moved, 14), 1e-3);
+  EXPECT_NEAR(gamma_of(moved, 3), slip, 1e-6);
 }
 
 // Transcription::LargestRowViolation: a converged solve has no row

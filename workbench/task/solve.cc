@@ -233,7 +233,8 @@ void WarmStartFrom(const IpoptResult& last, IpoptSettings* settings) {
 void StartFrom(const MeshWarmStart& warm_start, bool duals,
                double homotopy_value, const Transcription& transcription,
                IpoptSettings* settings) {
-  settings->x0 = transcription.Pack(*warm_start.trajectory);
+  const bool same_mesh = OnTheSameMesh(transcription, *warm_start.trajectory);
+  settings->x0 = transcription.Pack(*warm_start.trajectory, same_mesh);
   // Interpolated contact states at new points disagree with their own
   // gaps and slip speeds (Transcription::ProjectContacts).
   transcription.ProjectContacts(&settings->x0, kContactRepairTolerance);
@@ -248,8 +249,7 @@ void StartFrom(const MeshWarmStart& warm_start, bool duals,
   options.insert(options.begin(), {"mu_init", kWarmMuInit});
   const int slack = transcription.strategy_variables().slack;
   if (homotopy_value != warm_start.multipliers->homotopy ||
-      (slack >= 0 && warm_start.shared_slack < 0.0) ||
-      !OnTheSameMesh(transcription, *warm_start.trajectory)) {
+      (slack >= 0 && warm_start.shared_slack < 0.0) || !same_mesh) {
     return;
   }
   if (slack >= 0) settings->x0[slack] = warm_start.shared_slack;

@@ -341,37 +341,17 @@ double Transcription::Duration(const Eigen::VectorXd& z) const {
   return duration_var_ >= 0 ? z[duration_var_] : options_.duration;
 }
 
-namespace {
-
-// Products of a carried slip-speed slack with its point's forces (NLP
-// units: m/s times body weights) above which the slack is not carried:
-// the repair tolerance of warm starts (solve.cc), orders of magnitude
-// above the products of a converged point.
-constexpr double kCarriedSlackProductLimit = 1e-2;
-
-// gamma of Pack: |v_t|, or `carried` where it is larger and its products
-// (eq. 4.3.1i and the slip pairs of contact_constraints.h: lambda_par+
-// (gamma + v_t), lambda_par- (gamma - v_t),
-// (mu lambda_perp - lambda_par+ - lambda_par-) gamma; forces in NLP
-// units) stay within kCarriedSlackProductLimit.
-double SlipSlack(double carried, double vt, double normal, double plus,
-                 double minus, double mu) {
-  const double slip_speed = std::abs(vt);
-  if (!(carried > slip_speed)) return slip_speed;
-  const double largest =
-      std::max({plus * (carried + vt), minus * (carried - vt),
-                carried * (mu * normal - plus - minus)});
-  return largest <= kCarriedSlackProductLimit ? carried : slip_speed;
-}
-
-}  // namespace
-
-Eigen::VectorXd Transcription::Pack(
-    const CollocationTrajectory& trajectory) const {
+Eigen::VectorXd Transcription::Pack(const CollocationTrajectory& trajectory,
+                                    bool keep_slip_slack) const {
   const double t0 = trajectory.start_time();
   const double span = trajectory.end_time() - t0;
-  return Pack([&](double f) { return trajectory.Evaluate(t0 + f * span); },
-              span);
+  return Pack(
+      [&](double f) {
+        TrajectorySample sample = trajectory.Evaluate(t0 + f * span);
+        if (!keep_slip_slack) sample.gamma.resize(0);
+        return sample;
+      },
+      span);
 }
 
 Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
@@ -409,10 +389,8 @@ Eigen::VectorXd Transcription::Pack(const Sampler& sampler,
         if (options_.contact.slip) {
           z[p.contact + ne + e] = std::max(tangent, 0.0) / force_scale_;
           z[p.contact + 2 * ne + e] = std::max(-tangent, 0.0) / force_scale_;
-          z[p.contact + 3 * ne + e] =
-              SlipSlack(s.gamma.size() == nc ? s.gamma[c] : 0.0, slip[c],
-                        z[p.contact + e], z[p.contact + ne + e],
-                        z[p.contact + 2 * ne + e], mb->friction());
+          const double gamma = s.gamma.size() == nc ? s.gamma[c] : 0.0;
+          z[p.contact + 3 * ne + e] = std::max(gamma, std::abs(slip[c]));
         } else {
           z[p.contact + ne + e] = tangent / force_scale_;
         }

@@ -100,15 +100,20 @@ class Transcription {
 
   // The NLP vector of a trajectory given on any mesh: every point's
   // variables from the trajectory's interpolant at the point's time
-  // (contact forces converted to variables; gamma the slip speed |v_t|,
-  // or the sample's slip-speed slack where that is larger and its
-  // products with the sample's forces stay below 1e-2 NLP units: gamma is
-  // free above |v_t| only where no force acts on it, in flight, and a
-  // solve leaves it far above there, while a slack interpolated from a
-  // point in flight onto one with forces is not free).
-  Eigen::VectorXd Pack(const CollocationTrajectory& trajectory) const;
+  // (contact forces converted to variables, gamma = |slip velocity|).
+  // With `keep_slip_slack`, for a trajectory on this very mesh, gamma is
+  // the trajectory's own where it is larger: in flight gamma is free above
+  // |v_t| and a solve leaves it far above, so only then does Pack return
+  // the NLP vector the trajectory came from. Onto another mesh the large
+  // values would be interpolated onto points in contact, and their
+  // gradients set Ipopt's row scaling at the start (falling, first two
+  // refined passes: 1815 to 2556 iterations against 1437, and 1146 to
+  // 2507 against 946).
+  Eigen::VectorXd Pack(const CollocationTrajectory& trajectory,
+                       bool keep_slip_slack = false) const;
   // The same from any sampler of fraction f = t / T in [0, 1]; `duration`
-  // initializes a free horizon.
+  // initializes a free horizon. A sample's gamma, where it has one, is
+  // taken where it is above |v_t|.
   using Sampler = std::function<TrajectorySample(double fraction)>;
   Eigen::VectorXd Pack(const Sampler& sampler, double duration) const;
   // Makes the contact variables of every point agree with that point's own
