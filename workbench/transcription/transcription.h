@@ -104,11 +104,11 @@ class Transcription {
   // With `keep_slip_slack`, for a trajectory on this very mesh, gamma is
   // the trajectory's own where it is larger: in flight gamma is free above
   // |v_t| and a solve leaves it far above, so only then does Pack return
-  // the NLP vector the trajectory came from. Onto another mesh the large
-  // values would be interpolated onto points in contact, and their
-  // gradients set Ipopt's row scaling at the start (falling, first two
-  // refined passes: 1815 to 2556 iterations against 1437, and 1146 to
-  // 2507 against 946).
+  // the NLP vector the trajectory came from. Carried onto another mesh,
+  // the large values cost the falling task's first two refined passes
+  // 1815 to 2556 iterations against 1437, and 1146 to 2507 against 946
+  // (docs/results.md; plausibly through Ipopt's row scaling, which their
+  // gradients set at the start).
   Eigen::VectorXd Pack(const CollocationTrajectory& trajectory,
                        bool keep_slip_slack = false) const;
   // The same from any sampler of fraction f = t / T in [0, 1]; `duration`
