@@ -44,19 +44,6 @@ TaskSpec ScheduledTask(const TaskSpec& task, const ContactSchedule& schedule,
   return scheduled;
 }
 
-TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory) {
-  TaskMesh mesh;
-  mesh.scheme = trajectory.scheme().name();
-  const std::vector<double>& t = trajectory.knot_times();
-  for (double time : t) {
-    mesh.fractions.push_back((time - t.front()) / (t.back() - t.front()));
-  }
-  mesh.fractions.front() = 0.0;
-  mesh.fractions.back() = 1.0;
-  mesh.degrees = trajectory.degrees();
-  return mesh;
-}
-
 void InsertKnot(double fraction, TaskMesh* mesh) {
   std::vector<double>& f = mesh->fractions;
   const auto next = std::upper_bound(f.begin(), f.end(), fraction);

@@ -46,10 +46,6 @@ TaskSpec ScheduledTask(
     const TaskSpec& task, const ContactSchedule& schedule,
     const std::string& strategy = kScheduledElasticStrategyName);
 
-// The task's mesh as the trajectory has it: its scheme, knot fractions and
-// degrees.
-TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory);
-
 // `mesh` with a knot at `fraction` (t / T, strictly inside the horizon):
 // the segment it falls in splits into two of its degree. Throws
 // std::invalid_argument for a fraction outside (0, 1).

@@ -171,18 +171,15 @@ constexpr int kClosingIterations = 200;
 // scheme, the same segment degrees and knot fractions t / T equal to 1e-12.
 bool OnTheSameMesh(const Transcription& transcription,
                    const CollocationTrajectory& trajectory) {
-  const std::vector<double>& mesh = transcription.mesh();
-  const std::vector<double>& times = trajectory.knot_times();
-  if (trajectory.scheme().name() != transcription.scheme().name() ||
-      trajectory.degrees() != transcription.degrees() ||
-      times.size() != mesh.size() || times.size() < 2) {
+  const TaskMesh mesh = MeshOfTrajectory(trajectory);
+  const std::vector<double>& fractions = transcription.mesh();
+  if (mesh.scheme != transcription.scheme().name() ||
+      mesh.degrees != transcription.degrees() ||
+      mesh.fractions.size() != fractions.size()) {
     return false;
   }
-  const double span = times.back() - times.front();
-  for (size_t k = 0; k < mesh.size(); ++k) {
-    if (std::abs((times[k] - times.front()) / span - mesh[k]) > 1e-12) {
-      return false;
-    }
+  for (size_t k = 0; k < fractions.size(); ++k) {
+    if (std::abs(mesh.fractions[k] - fractions[k]) > 1e-12) return false;
   }
   return true;
 }
@@ -504,6 +501,19 @@ MeshWarmStart MeshWarmStart::FromSolution(const TaskSolution& solution) {
         solution.stages[solution.converged_stage].complementarity.slack;
   }
   return warm;
+}
+
+TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory) {
+  TaskMesh mesh;
+  mesh.scheme = trajectory.scheme().name();
+  const std::vector<double>& t = trajectory.knot_times();
+  for (double time : t) {
+    mesh.fractions.push_back((time - t.front()) / (t.back() - t.front()));
+  }
+  mesh.fractions.front() = 0.0;
+  mesh.fractions.back() = 1.0;
+  mesh.degrees = trajectory.degrees();
+  return mesh;
 }
 
 TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh) {

@@ -93,6 +93,10 @@ struct TaskMesh {
   std::vector<int> degrees;
 };
 
+// The task's mesh as the trajectory has it: its scheme, knot fractions and
+// degrees.
+TaskMesh MeshOfTrajectory(const CollocationTrajectory& trajectory);
+
 // The task's transcription options on `mesh`: its scheme (when set), knot
 // fractions, degrees and knot count.
 TranscriptionOptions OptionsOnMesh(const TaskSpec& task, const TaskMesh& mesh);
