@@ -313,6 +313,7 @@ RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
   options.max_passes = task.refine.max_passes;
   options.max_knots = task.refine.max_knots;
   options.settings.max_new_knots = task.refine.max_new_knots;
+  options.retry_failed_passes = task.refine.retry;
   if (task.refine.reentry > 0.0) {
     options.homotopy = HomotopyPlan::kReentryThenAll;
   }

@@ -90,7 +90,7 @@ struct RefineOptions {
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
 
   // The task's [refine] settings (tol, strategy, passes, knots, max
-  // degree), N_min = the task's Radau degree.
+  // degree, re-entry, retry), N_min = the task's Radau degree.
   static RefineOptions FromTask(const TaskSpec& task);
   bool IsValid(std::string* why) const;
 };

@@ -1,6 +1,7 @@
 // Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
-// max_knots, max_new_knots, max_degree, reentry) and the path bounds [bounds]
-// lower / upper that the Bryson-Denham task needs (p <= 1/9 m at every point).
+// max_knots, max_new_knots, max_degree, reentry, retry) and the path bounds
+// [bounds] lower / upper that the Bryson-Denham task needs (p <= 1/9 m at
+// every point).
 // Bad values stop with one line naming the file, line and key.
 
 #include <gtest/gtest.h>
@@ -35,6 +36,7 @@ TEST(RefineTaskFileTest, DefaultsWithoutARefineSection) {
   EXPECT_EQ(task.refine.max_knots, 2000);
   EXPECT_EQ(task.refine.max_new_knots, 0);  // no limit
   EXPECT_EQ(task.refine.max_degree, 9);
+  EXPECT_TRUE(task.refine.retry);
   EXPECT_EQ(task.transcription.state_lower.size(), 0);  // the model's
 }
 
@@ -42,7 +44,7 @@ TEST(RefineTaskFileTest, RefineKeys) {
   const TaskSpec task =
       ParseTask(BlockMove("[refine]\ntol = 1e-5\nstrategy = \"uniform\"\n"
                           "max_passes = 3\nmax_knots = 300\nmax_degree = 6\n"
-                          "max_new_knots = 12\n"),
+                          "max_new_knots = 12\nretry = false\n"),
                 "t.toml");
   EXPECT_DOUBLE_EQ(task.refine.tol, 1e-5);
   EXPECT_EQ(task.refine.strategy, "uniform");
@@ -52,6 +54,8 @@ TEST(RefineTaskFileTest, RefineKeys) {
   EXPECT_EQ(task.refine.max_new_knots, 12);
   EXPECT_EQ(meshrefine::RefineOptions::FromTask(task).settings.max_new_knots,
             12);
+  EXPECT_FALSE(task.refine.retry);
+  EXPECT_FALSE(meshrefine::RefineOptions::FromTask(task).retry_failed_passes);
 }
 
 TEST(RefineTaskFileTest, ReentryIsOneOfTheHomotopyValues) {
@@ -127,6 +131,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "refine.max_new_knots", "knots"},
         BadCase{"UnknownRefineKey", "[refine]\nmerge = true\n", 12,
                 "refine.merge", "max_degree"},
+        BadCase{"RetryNotABoolean", "[refine]\nretry = 1\n", 12, "refine.retry",
+                "true or false"},
         BadCase{"ReentryWithoutHomotopy", "[refine]\nreentry = 1e-3\n", 12,
                 "refine.reentry", "homotopy"},
         BadCase{"ReentryNotAHomotopyValue",

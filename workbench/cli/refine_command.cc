@@ -117,7 +117,8 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "of pass 0's modes")("no-replay",
                            "skip the CVODE replay drift of each pass")(
       "no-retry",
-      "end at a refined pass that does not converge (default: retry it from "
+      "end at a refined pass that does not converge (default: the task's "
+      "[refine] retry, else retry it from "
       "the last converged pass with at most half the knots it added, that "
       "budget kept for later passes, until a retry converges or adds one "
       "knot; the passes that could still be retried solve their re-entry "
@@ -231,7 +232,7 @@ int RunRefine(const std::string& program,
   refine.settings.merge = vm.count("merge") > 0;
   refine.replay = vm.count("no-replay") == 0;
   refine.transfer_multipliers = vm.count("primal-warm-start") == 0;
-  refine.retry_failed_passes = vm.count("no-retry") == 0;
+  if (vm.count("no-retry")) refine.retry_failed_passes = false;
   refine.polish = vm.count("polish") > 0;
   if (vm.count("min-mode-duration")) {
     if (!std::isfinite(f.min_mode_duration) || f.min_mode_duration < 0.0) {

@@ -34,6 +34,9 @@ struct RefineSpec {
   // (one of its values, HomotopyPlan::kReentryThenAll; 0 = straight to the
   // last value first, kLastStepThenAll).
   double reentry = 0.0;
+  // Retry a refined pass that does not converge with fewer new knots
+  // (meshrefine::RefineOptions::retry_failed_passes).
+  bool retry = true;
 };
 
 // The mesh refinement strategies by their names ([refine] strategy,

@@ -122,6 +122,9 @@
 //   reentry = 1e-3                   # one of [contact] homotopy's values:
 //                                    #   refined passes solve from it down
 //                                    #   (default: the last value first)
+//   retry = true                     # a refined pass that fails is retried
+//                                    #   with half its new knots (false:
+//                                    #   the loop ends at it)
 //
 //   [[perturbation]]                 # external forces, any number
 //   body = "upper_body"              # required, a body of the model

@@ -381,7 +381,7 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   if (table == nullptr) return;
   CheckKeys(*table, "refine", LineOf(*table),
             {"tol", "strategy", "max_passes", "max_knots", "max_new_knots",
-             "max_degree", "reentry"});
+             "max_degree", "reentry", "retry"});
   if (const toml::node* n = table->get("reentry")) {
     const double value = Positive(*n, "refine.reentry", "a homotopy value");
     if (!IsHomotopyValue(homotopy, value)) {
@@ -413,6 +413,9 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   if (const toml::node* n = table->get("max_degree")) {
     refine->max_degree = static_cast<int>(
         Integer(*n, "refine.max_degree", 1, 9, "Radau degree"));
+  }
+  if (const toml::node* n = table->get("retry")) {
+    refine->retry = Bool(*n, "refine.retry");
   }
 }
 
