@@ -7,11 +7,13 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "workbench/nlp/ipopt_solver.h"
+#include "workbench/nlp/ruiz_scaling.h"
 #include "workbench/nlp/sparse_nlp.h"
 
 namespace workbench {
@@ -90,6 +92,66 @@ TEST(SparseLdlTest, SolvesQuasiDefiniteKktLikeDenseLu) {
   const Eigen::VectorXd reference = kkt.dense.partialPivLu().solve(b);
   EXPECT_LE((x - reference).cwiseAbs().maxCoeff(),
             1e-10 * reference.cwiseAbs().maxCoeff());
+}
+
+// The scaling by columns (SparseLdl's) against the scaling of the same
+// entries in input order (PivotingLdl's), an independent loop: a maximum
+// does not depend on its order, so both give the same S, S K S and row
+// maxima, to the bit. Entries of both signs spanning 12 orders of
+// magnitude, duplicates, an empty row and a diagonal entry of zero.
+TEST(SparseLdlTest, RuizByColumnsEqualsRuizByEntriesToTheBit) {
+  const int n = 40;
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> index(0, n - 2);  // row n - 1 empty
+  std::uniform_real_distribution<double> exponent(-6.0, 6.0), sign(-1.0, 1.0);
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  for (int e = 0; e < 300; ++e) {
+    const int a = index(rng), b = index(rng);
+    rows.push_back(std::min(a, b));
+    cols.push_back(std::max(a, b));
+    values.push_back((sign(rng) < 0.0 ? -1.0 : 1.0) *
+                     std::pow(10.0, exponent(rng)));
+  }
+  rows.push_back(5);
+  cols.push_back(5);
+  values.push_back(0.0);
+  const int nnz = static_cast<int>(values.size());
+  // The same entries grouped by columns, input order inside a column.
+  std::vector<int> start(n + 1, 0), order;
+  for (int e = 0; e < nnz; ++e) ++start[cols[e] + 1];
+  for (int j = 0; j < n; ++j) start[j + 1] += start[j];
+  for (int j = 0; j < n; ++j) {
+    for (int e = 0; e < nnz; ++e) {
+      if (cols[e] == j) order.push_back(e);
+    }
+  }
+  std::vector<int> column_rows;
+  std::vector<double> column_values;
+  for (int e : order) {
+    column_rows.push_back(rows[e]);
+    column_values.push_back(values[e]);
+  }
+  std::vector<double> s1, scaled1, max1, s2, scaled2, max2;
+  RuizEquilibrate(n, nnz, rows.data(), cols.data(), values.data(), 3, &s1,
+                  &scaled1, &max1);
+  RuizEquilibrateByColumns(n, start.data(), column_rows.data(),
+                           column_values.data(), 3, &s2, &scaled2, &max2);
+  for (int k = 0; k < n; ++k) {
+    EXPECT_EQ(s1[k], s2[k]) << k;
+    EXPECT_EQ(max1[k], max2[k]) << k;
+  }
+  for (int p = 0; p < nnz; ++p) EXPECT_EQ(scaled1[order[p]], scaled2[p]) << p;
+  EXPECT_EQ(max2[n - 1], 0.0);  // the empty row
+  EXPECT_EQ(s2[n - 1], 1.0);
+  // Equilibrated: every nonempty row's largest entry near 1 (three passes
+  // from 12 orders of magnitude).
+  for (int k = 0; k + 1 < n; ++k) {
+    if (max2[k] > 0.0) {
+      EXPECT_GT(max2[k], 1e-2) << k;
+      EXPECT_LT(max2[k], 1e2) << k;
+    }
+  }
 }
 
 TEST(SparseLdlTest, CountsNegativeCurvatureOfAnIndefiniteHessian) {

@@ -4,18 +4,38 @@
 #include <cmath>
 
 namespace workbench {
+namespace {
+
+// One Ruiz pass's update: S_k /= sqrt(max_j |(S K S)_kj|), rows without a
+// finite nonzero maximum left alone.
+void DivideByRootOfRowMaxima(const std::vector<double>& row_max,
+                             std::vector<double>* scaling) {
+  for (size_t k = 0; k < row_max.size(); ++k) {
+    if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
+      (*scaling)[k] /= std::sqrt(row_max[k]);
+    }
+  }
+}
+
+// S = I, and room for S K S's entries and the row maxima.
+void StartOutputs(int n, int entries, std::vector<double>* scaling,
+                  std::vector<double>* scaled, std::vector<double>* row_max) {
+  scaling->assign(n, 1.0);
+  scaled->resize(entries);
+  row_max->resize(n);
+}
+
+}  // namespace
 
 void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
                      const double* values, int passes,
                      std::vector<double>* scaling_out,
                      std::vector<double>* scaled_out,
                      std::vector<double>* row_max_out) {
+  StartOutputs(n, nnz, scaling_out, scaled_out, row_max_out);
   std::vector<double>& scaling = *scaling_out;
   std::vector<double>& scaled = *scaled_out;
   std::vector<double>& row_max = *row_max_out;
-  scaling.assign(n, 1.0);
-  scaled.resize(nnz);
-  row_max.resize(n);
   // The entries' two halves go to two arrays of row maxima (independent
   // chains of memory updates; a max is exact in any order).
   std::vector<double> row_max_second(n);
@@ -46,16 +66,43 @@ void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
     row_maxima([&](int e, int i, int j) {
       return std::abs(scaling[i] * values[e] * scaling[j]);
     });
-    for (int k = 0; k < n; ++k) {
-      if (row_max[k] > 0.0 && std::isfinite(row_max[k])) {
-        scaling[k] /= std::sqrt(row_max[k]);
-      }
-    }
+    DivideByRootOfRowMaxima(row_max, &scaling);
   }
   row_maxima([&](int e, int i, int j) {
     scaled[e] = scaling[i] * values[e] * scaling[j];
     return std::abs(scaled[e]);
   });
+}
+
+void RuizEquilibrateByColumns(int n, const int* column_start, const int* rows,
+                              const double* values, int passes,
+                              std::vector<double>* scaling_out,
+                              std::vector<double>* scaled_out,
+                              std::vector<double>* row_max_out) {
+  StartOutputs(n, column_start[n], scaling_out, scaled_out, row_max_out);
+  std::vector<double>& scaling = *scaling_out;
+  std::vector<double>& scaled = *scaled_out;
+  std::vector<double>& row_max = *row_max_out;
+  // `store` gets each entry's index and S K S value and returns the value.
+  auto row_maxima = [&](const auto& store) {
+    std::fill(row_max.begin(), row_max.end(), 0.0);
+    for (int j = 0; j < n; ++j) {
+      const double sj = scaling[j];
+      double column_max = 0.0;
+      for (int p = column_start[j]; p < column_start[j + 1]; ++p) {
+        const int i = rows[p];
+        const double a = std::abs(store(p, scaling[i] * values[p] * sj));
+        row_max[i] = std::max(row_max[i], a);
+        column_max = std::max(column_max, a);
+      }
+      row_max[j] = std::max(row_max[j], column_max);
+    }
+  };
+  for (int pass = 0; pass < passes; ++pass) {
+    row_maxima([](int, double v) { return v; });
+    DivideByRootOfRowMaxima(row_max, &scaling);
+  }
+  row_maxima([&](int p, double v) { return scaled[p] = v; });
 }
 
 }  // namespace workbench

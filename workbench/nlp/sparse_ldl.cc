@@ -39,6 +39,9 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   col_entries_.resize(nnz);
   std::vector<int> next(col_start_.begin(), col_start_.end() - 1);
   for (int e = 0; e < nnz; ++e) col_entries_[next[entry_col_[e]]++] = e;
+  col_rows_.resize(nnz);
+  for (int p = 0; p < nnz; ++p) col_rows_[p] = entry_row_[col_entries_[p]];
+  column_values_.assign(nnz, 0.0);
 
   AnalyzeFactor();
   pivots_.assign(n, 0.0);
@@ -57,8 +60,7 @@ void SparseLdl::AnalyzeFactor() {
   for (int k = 0; k < n_; ++k) {
     flag[k] = k;
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
-      for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != k;
-           i = parent[i]) {
+      for (int i = col_rows_[p]; i < k && flag[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
         ++count[i];
         flag[i] = k;
@@ -82,8 +84,7 @@ void SparseLdl::AnalyzeFactor() {
     flag[k] = -1 - k;  // a mark distinct from the tree pass's
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
       int length = 0;
-      for (int i = entry_row_[col_entries_[p]]; i < k && flag[i] != -1 - k;
-           i = parent[i]) {
+      for (int i = col_rows_[p]; i < k && flag[i] != -1 - k; i = parent[i]) {
         stack[length++] = i;
         flag[i] = -1 - k;
       }
@@ -101,7 +102,10 @@ void SparseLdl::AnalyzeFactor() {
 
 void SparseLdl::AnalyzeRows() {
   // Both triangles by rows, each row's entries in input order (an entry
-  // off the diagonal in its row and in its column).
+  // off the diagonal in its row and in its column), each named by its
+  // place in the column order.
+  std::vector<int> column_slot(nnz_);
+  for (int p = 0; p < nnz_; ++p) column_slot[col_entries_[p]] = p;
   kkt_row_start_.assign(n_ + 1, 0);
   for (int e = 0; e < nnz_; ++e) {
     ++kkt_row_start_[entry_row_[e] + 1];
@@ -114,19 +118,22 @@ void SparseLdl::AnalyzeRows() {
   std::vector<int> next(kkt_row_start_.begin(), kkt_row_start_.end() - 1);
   for (int e = 0; e < nnz_; ++e) {
     const int i = entry_row_[e], j = entry_col_[e];
-    kkt_row_entry_[next[i]] = e;
+    kkt_row_entry_[next[i]] = column_slot[e];
     kkt_row_column_[next[i]++] = j;
     if (i != j) {
-      kkt_row_entry_[next[j]] = e;
+      kkt_row_entry_[next[j]] = column_slot[e];
       kkt_row_column_[next[j]++] = i;
     }
   }
 }
 
 void SparseLdl::Scale(const double* values) {
-  // Symmetric Ruiz equilibration, in pivot order.
-  RuizEquilibrate(n_, nnz_, entry_row_.data(), entry_col_.data(), values,
-                  settings_.scaling_passes, &scaling_, &scaled_, &row_max_);
+  // Symmetric Ruiz equilibration, in pivot order, of the entries by
+  // columns.
+  for (int p = 0; p < nnz_; ++p) column_values_[p] = values[col_entries_[p]];
+  RuizEquilibrateByColumns(n_, col_start_.data(), col_rows_.data(),
+                           column_values_.data(), settings_.scaling_passes,
+                           &scaling_, &scaled_, &row_max_);
   for (int k = 0; k < n_; ++k) zero_row_[k] = row_max_[k] == 0.0;
   for (size_t p = 0; p < kkt_row_entry_.size(); ++p) {
     kkt_row_value_[p] = scaled_[kkt_row_entry_[p]];
@@ -142,8 +149,7 @@ SparseLdl::FactorInfo SparseLdl::Factorize(const double* values,
   for (int k = 0; k < n_; ++k) {
     // Row k of L, by sparse triangular solves with the rows above it.
     for (int p = col_start_[k]; p < col_start_[k + 1]; ++p) {
-      const int e = col_entries_[p];
-      y[entry_row_[e]] += scaled_[e];
+      y[col_rows_[p]] += scaled_[p];
     }
     double d = y[k];
     double magnitude = std::abs(d);  // of the terms d sums

@@ -94,12 +94,15 @@ class SparseLdl {
   std::vector<int> position_;   // inverse of order_
   std::vector<int> entry_row_;  // permuted (row ≤ column) of each entry
   std::vector<int> entry_col_;
-  // Upper triangle of the permuted K by columns: entries sorted by column,
-  // as indices into the input entries.
-  std::vector<int> col_start_, col_entries_;
+  // Upper triangle of the permuted K by columns: entries sorted by column
+  // (the column order), as indices into the input entries, with their rows
+  // and, for each factorization, their values in that order (read in
+  // sequence by the scaling and the factorization).
+  std::vector<int> col_start_, col_entries_, col_rows_;
+  std::vector<double> column_values_;
   // Both triangles of the permuted K by rows: row k's entries are
-  // kkt_row_entry_[kkt_row_start_[k] ...] (indices into the input entries,
-  // in input order), with their columns in kkt_row_column_ and their S K S
+  // kkt_row_entry_[kkt_row_start_[k] ...] (places in the column order, in
+  // input order), with their columns in kkt_row_column_ and their S K S
   // values in kkt_row_value_ (copied by Scale, so the residual reads them
   // in order).
   std::vector<int> kkt_row_start_, kkt_row_entry_, kkt_row_column_;
@@ -113,7 +116,7 @@ class SparseLdl {
   std::vector<double> l_values_;
   std::vector<double> pivots_;           // D
   std::vector<double> scaling_;          // S, in pivot order
-  std::vector<double> scaled_;           // S K S entries, in input order
+  std::vector<double> scaled_;           // S K S entries, column order
   std::vector<double> row_max_;          // S K S's largest |entry| per row
   std::vector<char> zero_row_;           // rows of K without a nonzero value
   mutable std::vector<double> work_[4];  // Solve's b, x, r, dx
