@@ -20,12 +20,13 @@ void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
 
 // The same equilibration of the entries of one triangle grouped by
 // columns: column j's entries are p = column_start[j] ..
-// column_start[j + 1] - 1, in rows rows[p] ≤ j, with values[p]; `scaled`
-// is written in that order. Every entry's |S K S| value is the same
-// product as RuizEquilibrate's, and a maximum does not depend on the
-// order it is taken in, so S, S K S and the row maxima equal
-// RuizEquilibrate's for the same entries, to the bit. Column j's own
-// maximum is kept in a register while its entries are read in sequence.
+// column_start[j + 1] - 1, in rows rows[p], with values[p]; `scaled` is
+// written in that order. Every entry's |S K S| value is the same product
+// as RuizEquilibrate's with rows[e] its row and cols[e] = j, and a maximum
+// does not depend on the order it is taken in, so S, S K S and the row
+// maxima equal RuizEquilibrate's for the same entries, to the bit. Column
+// j's own maximum is kept in a register while its entries are read in
+// sequence.
 void RuizEquilibrateByColumns(int n, const int* column_start, const int* rows,
                               const double* values, int passes,
                               std::vector<double>* scaling,
