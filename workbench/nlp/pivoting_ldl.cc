@@ -129,10 +129,60 @@ bool PivotingLdl::Analyze(int n, int nnz, const int* rows, const int* cols) {
   }
   BuildSupernodes(parent, ColumnPatterns(below, Children(parent)));
   fronts_.assign(supernodes_.size(), Front{});
-  position_.assign(n, -1);
+  // The column order, each column's entries in input order.
+  col_start_.assign(n + 1, 0);
+  for (int e = 0; e < nnz; ++e) ++col_start_[entry_col_[e] + 1];
+  for (int j = 0; j < n; ++j) col_start_[j + 1] += col_start_[j];
+  col_entries_.resize(nnz);
+  col_rows_.resize(nnz);
+  std::vector<int> slot(nnz);
+  std::vector<int> next(col_start_.begin(), col_start_.end() - 1);
+  for (int e = 0; e < nnz; ++e) {
+    slot[e] = next[entry_col_[e]]++;
+    col_entries_[slot[e]] = e;
+    col_rows_[slot[e]] = entry_row_[e];
+  }
+  column_values_.assign(nnz, 0.0);
+  LocateEntries(slot);
   scaling_.assign(n, 1.0);
   scaled_.assign(nnz, 0.0);
   return true;
+}
+
+void PivotingLdl::LocateEntries(const std::vector<int>& slot) {
+  // Local position of each index in its supernode's front, and in its
+  // parent's.
+  std::vector<int> local(n_, -1);
+  auto set_local = [&](const Supernode& node, bool set) {
+    for (int c = 0; c < node.columns; ++c) {
+      local[node.first + c] = set ? c : -1;
+    }
+    for (size_t r = 0; r < node.rows.size(); ++r) {
+      local[node.rows[r]] = set ? node.columns + static_cast<int>(r) : -1;
+    }
+  };
+  for (Supernode& node : supernodes_) {
+    set_local(node, true);
+    // In the column order: a stable sort keeps duplicates in input order,
+    // so each place of the front sums the same terms in the same order.
+    std::vector<int> entries = node.entries;
+    std::stable_sort(entries.begin(), entries.end(),
+                     [&](int e, int f) { return slot[e] < slot[f]; });
+    node.places.clear();
+    for (int e : entries) {
+      node.places.push_back(
+          {slot[e], local[entry_row_[e]], local[entry_col_[e]]});
+    }
+    set_local(node, false);
+  }
+  for (Supernode& node : supernodes_) {
+    node.rows_in_parent.clear();
+    if (node.parent < 0) continue;
+    const Supernode& parent = supernodes_[node.parent];
+    set_local(parent, true);
+    for (int r : node.rows) node.rows_in_parent.push_back(local[r]);
+    set_local(parent, false);
+  }
 }
 
 void PivotingLdl::BuildSupernodes(
@@ -195,9 +245,12 @@ void PivotingLdl::BuildSupernodes(
 }
 
 void PivotingLdl::Scale(const double* values) {
-  // Symmetric Ruiz equilibration, in pivot order.
-  RuizEquilibrate(n_, nnz_, entry_row_.data(), entry_col_.data(), values,
-                  settings_.scaling_passes, &scaling_, &scaled_, &row_max_);
+  // Symmetric Ruiz equilibration, in pivot order, of the entries by
+  // columns.
+  for (int p = 0; p < nnz_; ++p) column_values_[p] = values[col_entries_[p]];
+  RuizEquilibrateByColumns(n_, col_start_.data(), col_rows_.data(),
+                           column_values_.data(), settings_.scaling_passes,
+                           &scaling_, &scaled_, &row_max_);
 }
 
 PivotingLdl::FactorInfo PivotingLdl::Factorize(const double* values) {
@@ -215,37 +268,51 @@ PivotingLdl::FactorInfo PivotingLdl::Factorize(const double* values) {
       index.insert(index.end(), child.index.begin() + child.eliminated,
                    child.index.begin() + child.eliminated + child.delayed);
     }
+    const int delayed = static_cast<int>(index.size());
     for (int j = node.first; j < node.first + node.columns; ++j) {
       index.push_back(j);
     }
     const int summed = static_cast<int>(index.size());
     index.insert(index.end(), node.rows.begin(), node.rows.end());
-    for (size_t p = 0; p < index.size(); ++p) {
-      position_[index[p]] = static_cast<int>(p);
-    }
     const int size = static_cast<int>(index.size());
     std::vector<double>& f = front.f;
     f.assign(static_cast<size_t>(size) * size, 0.0);
-    for (int e : node.entries) {
-      const int a = position_[entry_row_[e]], b = position_[entry_col_[e]];
-      f[a + static_cast<size_t>(b) * size] += scaled_[e];
-      if (a != b) f[b + static_cast<size_t>(a) * size] += scaled_[e];
+    for (const Supernode::Place& place : node.places) {
+      const size_t a = delayed + place.row, b = delayed + place.col;
+      const double v = scaled_[place.slot];
+      f[a + b * size] += v;
+      if (a != b) f[b + a * size] += v;
     }
+    int child_delayed_at = 0;      // where the child's delayed columns sit
     for (int c : node.children) {  // extend-add of the trailing block
       const Front& child = fronts_[c];
+      const Supernode& child_node = supernodes_[c];
       const int child_size = static_cast<int>(child.index.size());
       const int k = child.eliminated;
       const int m = child_size - k;
       map_.resize(m);
-      for (int a = 0; a < m; ++a) map_[a] = position_[child.index[k + a]];
+      for (int a = 0; a < child.delayed; ++a) map_[a] = child_delayed_at + a;
+      child_delayed_at += child.delayed;
+      for (int a = child.delayed; a < m; ++a) {
+        map_[a] = delayed + child_node.rows_in_parent[a - child.delayed];
+      }
+      // Runs of rows consecutive in the parent, each one contiguous add.
+      runs_.clear();
+      for (int a = 0; a < m; ++a) {
+        if (a == 0 || map_[a] != map_[a - 1] + 1) runs_.push_back(a);
+      }
+      runs_.push_back(m);
       for (int b = 0; b < m; ++b) {
         double* column = &f[static_cast<size_t>(map_[b]) * size];
         const double* from =
             &child.f[k + static_cast<size_t>(k + b) * child_size];
-        for (int a = 0; a < m; ++a) column[map_[a]] += from[a];
+        for (size_t r = 0; r + 1 < runs_.size(); ++r) {
+          const int begin = runs_[r], length = runs_[r + 1] - begin;
+          double* to = column + map_[begin];
+          for (int t = 0; t < length; ++t) to[t] += from[begin + t];
+        }
       }
     }
-    for (int i : index) position_[i] = -1;
     const bool root = node.parent < 0;
     FactorFront(root ? size : summed, root, &front, &info);
   }

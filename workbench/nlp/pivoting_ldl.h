@@ -51,12 +51,23 @@ class PivotingLdl {
   void set_pivot_threshold(double u) { settings_.pivot_threshold = u; }
 
  private:
+  // A front's indices are the children's delayed columns, then its own
+  // columns and rows (its "local" part, in the order of `first` ..
+  // `first + columns - 1` and `rows`), so an index of the local part sits
+  // at its local position plus the number of delayed columns.
   struct Supernode {
     int first = 0, columns = 0;  // its columns, in pivot order
     std::vector<int> rows;       // structural rows below its columns
     std::vector<int> children;
     int parent = -1;           // -1 at a root
-    std::vector<int> entries;  // input entries of its columns
+    std::vector<int> entries;  // input entries of its columns, in order
+    // An entry's place in the column order (`scaled_`) and its row's and
+    // column's local positions; `places` has the entries in that order.
+    struct Place {
+      int slot, row, col;
+    };
+    std::vector<Place> places;
+    std::vector<int> rows_in_parent;  // local positions of `rows` there
   };
   // One front: its indices after pivoting (eliminated first) and its
   // dense matrix (column-major, both triangles), whose first `eliminated`
@@ -75,6 +86,10 @@ class PivotingLdl {
   // column patterns, amalgamated, and the input entries of each.
   void BuildSupernodes(const std::vector<int>& parent,
                        const std::vector<std::vector<int>>& pattern);
+  // Each supernode's entry slots and local positions, and its rows' local
+  // positions in its parent, from each input entry's `slot` in the column
+  // order.
+  void LocateEntries(const std::vector<int>& slot);
   void Scale(const double* values);
   // Eliminates the fully summed columns [0, summed) of `front` with
   // threshold pivoting; all of them when `force`.
@@ -88,13 +103,18 @@ class PivotingLdl {
   std::vector<int> entry_col_;
   std::vector<Supernode> supernodes_;  // children before parents
   std::vector<Front> fronts_;
+  // The lower triangle by columns: entries sorted by their column (the
+  // column order), as indices into the input entries, with their rows and,
+  // for each factorization, their values in that order.
+  std::vector<int> col_start_, col_entries_, col_rows_;
+  std::vector<double> column_values_;
   std::vector<double> scaling_;  // S, in pivot order
-  std::vector<double> scaled_;   // S K S entries, in input order
+  std::vector<double> scaled_;   // S K S entries, in the column order
   std::vector<double> row_max_;  // S K S's largest |entry| per row
   mutable std::vector<double> work_;
   mutable std::vector<double> scratch_[2];  // FactorFront's columns
-  std::vector<int> position_;  // front position of a permuted index, or -1
-  std::vector<int> map_;       // a child's contribution rows in its parent
+  std::vector<int> map_;   // a child's contribution rows in its parent
+  std::vector<int> runs_;  // where map_'s runs of consecutive rows start
 };
 
 }  // namespace workbench
