@@ -90,16 +90,32 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   record->max_eta = Eigen::VectorXd::Zero(nx);
   record->max_relative_eta_per_row = Eigen::VectorXd::Zero(nx);
   record->segment_error.clear();
+  // Each row's bound with absolute bounds (checked by RefineTask).
+  Eigen::VectorXd bound;
+  if (!options.absolute_tolerance.empty()) {
+    const std::vector<std::string> units = integrators::EtaUnits(model);
+    bound.resize(nx);
+    for (int i = 0; i < nx; ++i) {
+      bound[i] = options.absolute_tolerance.at(units[i]);
+    }
+  }
   bool finite = true;
   for (const integrators::SegmentError& e : report.errors) {
     finite = finite && e.relative_eta.allFinite() && e.eta.allFinite();
-    record->segment_error.push_back(nx > 0 ? e.relative_eta.maxCoeff() : 0.0);
+    const Eigen::VectorXd& error =
+        bound.size() > 0 ? e.eta.cwiseQuotient(bound) : e.relative_eta;
+    record->segment_error.push_back(nx > 0 ? error.maxCoeff() : 0.0);
     record->max_eta = record->max_eta.cwiseMax(e.eta);
     record->max_relative_eta_per_row =
         record->max_relative_eta_per_row.cwiseMax(e.relative_eta);
   }
   record->max_relative_eta =
       finite && nx > 0 ? record->max_relative_eta_per_row.maxCoeff() : kNaN;
+  record->max_error = kNaN;
+  if (finite && nx > 0) {
+    record->max_error = *std::max_element(record->segment_error.begin(),
+                                          record->segment_error.end());
+  }
   if (!report.replay.has_value()) {
     record->replay_status = "off";
     return;
@@ -270,26 +286,56 @@ std::optional<RefinementPlan> RetryOfFailedPass(
   return plan;
 }
 
+// Absolute bounds must name exactly the units of the model's state rows.
+void CheckAbsoluteTolerance(const TaskSpec& task,
+                            const RefineOptions& options) {
+  if (options.absolute_tolerance.empty()) return;
+  const std::vector<std::string> units = integrators::EtaUnits(*task.model);
+  std::string expected;
+  for (const std::string& unit : units) {
+    if (expected.find("'" + unit + "'") == std::string::npos) {
+      expected += (expected.empty() ? "'" : ", '") + unit + "'";
+    }
+  }
+  for (const std::string& unit : units) {
+    if (options.absolute_tolerance.count(unit) == 0) {
+      ThrowInputError(task.source, 0, "refine.absolute_tol",
+                      "expected a bound for every state unit (" + expected +
+                          "), missing '" + unit + "'");
+    }
+  }
+  for (const auto& [unit, bound] : options.absolute_tolerance) {
+    if (std::find(units.begin(), units.end(), unit) == units.end()) {
+      ThrowInputError(
+          task.source, 0, "refine.absolute_tol",
+          "expected state units (" + expected + "), got '" + unit + "'");
+    }
+  }
+}
+
 // Whether the loop ends after converged pass `record` (tolerance met,
 // non-finite eta, the pass or time budget spent: `elapsed` s so far),
 // setting result's stop and its one-line detail.
 bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
                    double elapsed, RefineResult* result) {
   const std::string where = "pass " + std::to_string(record.pass) + ": ";
-  const double tol = options.settings.tol;
-  if (std::isnan(record.max_relative_eta)) {
+  const bool absolute = !options.absolute_tolerance.empty();
+  const double tol = absolute ? 1.0 : options.settings.tol;
+  // "max relative eta 2e-3 > tol 1e-3", "max eta / bound 2.1 > 1".
+  auto compared = [&](const char* relation) {
+    return std::string(absolute ? "max eta / bound " : "max relative eta ") +
+           Scientific(record.max_error) + relation +
+           (absolute ? "1" : "tol " + Scientific(tol));
+  };
+  if (std::isnan(record.max_error)) {
     result->stop = RefineStop::kErrorFailure;
     result->stop_detail = where + "non-finite eta";
-  } else if (record.max_relative_eta <= tol) {
+  } else if (record.max_error <= tol) {
     result->stop = RefineStop::kTolerance;
-    result->stop_detail = where + "max relative eta " +
-                          Scientific(record.max_relative_eta) + " <= tol " +
-                          Scientific(tol);
+    result->stop_detail = where + compared(" <= ");
   } else if (record.pass + 1 >= options.max_passes) {
     result->stop = RefineStop::kMaxPasses;
-    result->stop_detail = where + "max relative eta " +
-                          Scientific(record.max_relative_eta) + " > tol " +
-                          Scientific(tol) + " after " +
+    result->stop_detail = where + compared(" > ") + " after " +
                           std::to_string(options.max_passes) + " passes";
   } else if (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) {
     result->stop = RefineStop::kMaxWallTime;
@@ -314,6 +360,7 @@ RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
   options.max_knots = task.refine.max_knots;
   options.settings.max_new_knots = task.refine.max_new_knots;
   options.retry_failed_passes = task.refine.retry;
+  options.absolute_tolerance = task.refine.absolute_tol;
   if (task.refine.reentry > 0.0) {
     options.homotopy = HomotopyPlan::kReentryThenAll;
   }
@@ -340,6 +387,12 @@ bool RefineOptions::IsValid(std::string* why) const {
   if (max_knots < 2) return fail("a knot budget >= 2");
   if (!(max_wall_time >= 0.0) || !std::isfinite(max_wall_time)) {
     return fail("a wall-time budget >= 0 s");
+  }
+  for (const auto& [unit, bound] : absolute_tolerance) {
+    if (!(bound > 0.0) || !std::isfinite(bound)) {
+      return fail("a positive absolute_tol bound for '" + unit + "', got " +
+                  Scientific(bound));
+    }
   }
   return true;
 }
@@ -381,6 +434,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   if (!options.IsValid(&why)) {
     ThrowInputError(task.source, 0, "refine", "expected " + why);
   }
+  CheckAbsoluteTolerance(task, options);
   const auto strategy = FindRefinementStrategy(options.strategy);
   const auto start = std::chrono::steady_clock::now();
   std::function<TaskSolution(const TaskSpec&)> solve_initial =
@@ -407,7 +461,9 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   TaskSolution latest;   // the last converged pass's solution
   int latest_pass = -1;  // its index in result.passes
   // The strategy's settings; a retried pass halves their knot budget.
+  // With absolute bounds e_k is already eta / bound: tol = 1.
   StrategySettings settings = options.settings;
+  if (!options.absolute_tolerance.empty()) settings.tol = 1.0;
   auto solve_from_latest = [&](const TaskMesh& mesh) {
     return SolveRefinedMesh(solve_on_mesh, active, options, latest,
                             result.passes[latest_pass],
@@ -496,8 +552,8 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
 int BestPass(const std::vector<RefinePass>& passes) {
   int best = -1;
   for (const RefinePass& p : passes) {
-    if (!p.converged || std::isnan(p.max_relative_eta)) continue;
-    if (best < 0 || p.max_relative_eta <= passes[best].max_relative_eta) {
+    if (!p.converged || std::isnan(p.max_error)) continue;
+    if (best < 0 || p.max_error <= passes[best].max_error) {
       best = p.pass;
     }
   }
@@ -509,9 +565,10 @@ std::string RefinementCsv(const DynamicsModel& model,
   const std::vector<std::string> units = integrators::EtaUnits(model);
   const std::vector<std::string> groups = UnitGroups(model);
   std::vector<std::string> header = {
-      "pass",    "strategy",   "scheme",
-      "knots",   "segments",   "variables",
-      "degrees", "refinement", "max_relative_eta [-]"};
+      "pass",         "strategy",   "scheme",
+      "knots",        "segments",   "variables",
+      "degrees",      "refinement", "max_relative_eta [-]",
+      "max_error [-]"};
   for (const std::string& unit : groups) {
     header.push_back("max_eta." + UnitToken(unit) + " [" + unit + "]");
   }
@@ -532,7 +589,8 @@ std::string RefinementCsv(const DynamicsModel& model,
                                     std::to_string(p.variables),
                                     p.DegreeDistribution(),
                                     p.refinement,
-                                    FormatCsvNumber(p.max_relative_eta)};
+                                    FormatCsvNumber(p.max_relative_eta),
+                                    FormatCsvNumber(p.max_error)};
     for (const std::string& unit : groups) {
       row.push_back(FormatCsvNumber(MaxOverUnit(p.max_eta, units, unit)));
     }

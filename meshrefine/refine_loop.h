@@ -44,6 +44,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +89,13 @@ struct RefineOptions {
   // 0's mesh (a phase emptied by moving its boundary to a knot).
   std::string schedule_source;
   integrators::CollocationErrorOptions errors;  // perturbations: the task's
+  // Bounds on eta per state unit (m, rad, m/s, rad/s: one for each unit of
+  // the model's state rows). Set, they replace the relative goal: then
+  //   e_k = max_i eta_k,i / bound(unit of row i),
+  // dimensionless, and the goal is max_k e_k <= 1 (the strategies see tol =
+  // 1; refinement_strategy.h's rules only use e_k / tol). Empty: e_k is the
+  // max relative eta and the goal is settings.tol.
+  std::map<std::string, double> absolute_tolerance;
 
   // The task's [refine] settings (tol, strategy, passes, knots, max
   // degree, re-entry, retry), N_min = the task's Radau degree.
@@ -96,7 +104,7 @@ struct RefineOptions {
 };
 
 enum class RefineStop {
-  kTolerance,      // max relative eta <= tol
+  kTolerance,      // max_k e_k <= tol (or every eta within its bound)
   kMaxPasses,      // pass budget used up
   kMaxKnots,       // the next mesh would exceed max_knots
   kMaxWallTime,    // time budget used up
@@ -114,6 +122,9 @@ struct RefinePass {
   int variables = 0, constraints = 0;
   // Measured on converged passes only (NaN / empty otherwise).
   double max_relative_eta = std::numeric_limits<double>::quiet_NaN();
+  // max_k e_k: the max relative eta, or with absolute bounds the largest
+  // eta / bound (RefineOptions::absolute_tolerance).
+  double max_error = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> segment_error;  // e_k per segment
   Eigen::VectorXd max_eta;            // per state row, the row's unit
   Eigen::VectorXd max_relative_eta_per_row;
@@ -134,7 +145,7 @@ struct RefinePass {
 
 struct RefineResult {
   std::vector<RefinePass> passes;
-  // The converged pass with the lowest max relative eta (BestPass: index
+  // The converged pass with the lowest max_k e_k (BestPass: index
   // into passes, -1 when none) and its solution: on a contact task each
   // refined mesh is a new complementarity problem, and a later pass may
   // find a less accurate motion than an earlier one.
@@ -160,8 +171,8 @@ struct RefineCallbacks {
   std::function<void(const SolveStage&)> on_stage;
 };
 
-// The converged pass of `passes` with the lowest max relative eta, the
-// later one on a tie (index, -1 when none converged).
+// The converged pass of `passes` with the lowest max_k e_k (max_error),
+// the later one on a tie (index, -1 when none converged).
 int BestPass(const std::vector<RefinePass>& passes);
 
 // Runs the loop. Never throws for solver failures; throws InputError for
@@ -173,7 +184,9 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
 RefinableMesh MeshOf(const Transcription& transcription);
 
 // refinement.csv, one row per pass: pass, strategy, scheme, knots,
-// segments, variables, degrees, refinement, max_relative_eta [-], then per
+// segments, variables, degrees, refinement, max_relative_eta [-],
+// max_error [-] (max_k e_k; the max relative eta again without absolute
+// bounds), then per
 // eta unit U of the model's state rows (in row order) max_eta.U [U] and
 // max_replay_drift.U [U] (max over the rows of that unit; "/" in U is
 // written "_per_" in the name), replay_status, iterations, status,

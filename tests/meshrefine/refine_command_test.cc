@@ -324,6 +324,10 @@ TEST_F(RefineCommandTest, BadInputWritesNothing) {
       {"--scheme", "euler"},
       {"--degree", "0"},
       {"--max-new-knots", "0"},
+      {"--absolute-tol", "m=abc"},
+      {"--absolute-tol", "m=1e-5,m=1e-4"},
+      {"--absolute-tol", "m=1e-5"},                    // no bound for m/s
+      {"--absolute-tol", "m=1e-5,m/s=1e-4,rad=1e-3"},  // no rad row
       {"--reentry", "1e-3"}};  // block_move has no homotopy
   for (const std::vector<std::string>& flags : cases) {
     std::vector<std::string> args = {"refine", "block_move"};

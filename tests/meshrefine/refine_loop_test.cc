@@ -21,6 +21,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -172,6 +173,60 @@ TEST(RefineLoopTest, BlockMoveFromTheTrapezoid) {
   EXPECT_NEAR(Final(uniform).objective, 12.0, 8e-3);
 }
 
+// With absolute bounds per state unit the loop ends at the first pass
+// whose max eta of every state row is within its unit's bound (the block
+// move's trapezoid halved uniformly), and each pass's max_error is the
+// largest max eta / bound.
+TEST(RefineLoopTest, AbsoluteBoundsEndTheLoopWhenEveryRowIsWithin) {
+  TaskSpec task = LoadTask("block_move");
+  task.transcription.scheme = "trapezoidal";
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "uniform";
+  options.replay = false;
+  constexpr double kPosition = 2e-5, kVelocity = 1e-3;  // m, m/s
+  options.absolute_tolerance = {{"m", kPosition}, {"m/s", kVelocity}};
+  const RefineResult r = RefineTask(task, options);
+  ASSERT_TRUE(r.reached_tolerance()) << History(r);
+  ASSERT_GE(r.passes.size(), 3u) << History(r);
+  auto within = [&](const RefinePass& p) {
+    return p.max_eta[0] <= kPosition && p.max_eta[1] <= kVelocity;
+  };
+  for (size_t k = 0; k < r.passes.size(); ++k) {
+    const RefinePass& p = r.passes[k];
+    EXPECT_EQ(within(p), k + 1 == r.passes.size()) << History(r);
+    EXPECT_DOUBLE_EQ(p.max_error, std::max(p.max_eta[0] / kPosition,
+                                           p.max_eta[1] / kVelocity));
+  }
+  EXPECT_EQ(r.best_pass, static_cast<int>(r.passes.size()) - 1);
+  EXPECT_NE(r.stop_detail.find("max eta / bound"), std::string::npos)
+      << r.stop_detail;
+}
+
+TEST(RefineLoopTest, AbsoluteBoundsNameEveryStateUnit) {
+  const TaskSpec task = LoadTask("block_move");
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.replay = false;
+  auto message = [&](const std::map<std::string, double>& bounds) {
+    options.absolute_tolerance = bounds;
+    try {
+      RefineTask(task, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string missing = message({{"m", 1e-5}});
+  EXPECT_NE(missing.find("refine.absolute_tol"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("missing 'm/s'"), std::string::npos) << missing;
+  const std::string unknown =
+      message({{"m", 1e-5}, {"m/s", 1e-4}, {"rad", 1e-3}});
+  EXPECT_NE(unknown.find("got 'rad'"), std::string::npos) << unknown;
+  const std::string negative = message({{"m", -1.0}, {"m/s", 1e-4}});
+  EXPECT_NE(negative.find("positive absolute_tol bound for 'm'"),
+            std::string::npos)
+      << negative;
+}
+
 // A pass whose solve fails (here: Ipopt stopped after one iteration) ends
 // the loop; the previous pass stays the result, in memory and on disk.
 TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
@@ -219,6 +274,7 @@ TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0].rfind("pass,strategy,scheme,knots,segments,variables,"
                            "degrees,refinement,max_relative_eta [-],"
+                           "max_error [-],"
                            "max_eta.m [m],max_eta.m_per_s [m/s],"
                            "max_replay_drift.m [m],"
                            "max_replay_drift.m_per_s [m/s],replay_status,",

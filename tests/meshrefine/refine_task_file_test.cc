@@ -1,5 +1,6 @@
 // Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
-// max_knots, max_new_knots, max_degree, reentry, retry) and the path bounds
+// max_knots, max_new_knots, max_degree, reentry, retry, absolute_tol) and
+// the path bounds
 // [bounds] lower / upper that the Bryson-Denham task needs (p <= 1/9 m at
 // every point).
 // Bad values stop with one line naming the file, line and key.
@@ -37,7 +38,19 @@ TEST(RefineTaskFileTest, DefaultsWithoutARefineSection) {
   EXPECT_EQ(task.refine.max_new_knots, 0);  // no limit
   EXPECT_EQ(task.refine.max_degree, 9);
   EXPECT_TRUE(task.refine.retry);
+  EXPECT_TRUE(task.refine.absolute_tol.empty());        // the relative tol
   EXPECT_EQ(task.transcription.state_lower.size(), 0);  // the model's
+}
+
+TEST(RefineTaskFileTest, AbsoluteBoundsPerStateUnit) {
+  const TaskSpec task = ParseTask(
+      BlockMove("[refine]\nabsolute_tol = { m = 1e-4, \"m/s\" = 2e-3 }\n"),
+      "t.toml");
+  ASSERT_EQ(task.refine.absolute_tol.size(), 2u);
+  EXPECT_DOUBLE_EQ(task.refine.absolute_tol.at("m"), 1e-4);
+  EXPECT_DOUBLE_EQ(task.refine.absolute_tol.at("m/s"), 2e-3);
+  EXPECT_EQ(meshrefine::RefineOptions::FromTask(task).absolute_tolerance,
+            task.refine.absolute_tol);
 }
 
 TEST(RefineTaskFileTest, RefineKeys) {
@@ -133,6 +146,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "refine.merge", "max_degree"},
         BadCase{"RetryNotABoolean", "[refine]\nretry = 1\n", 12, "refine.retry",
                 "true or false"},
+        BadCase{"AbsoluteBoundForAUnitNotInTheState",
+                "[refine]\nabsolute_tol = { m = 1e-4, \"m/s\" = 1e-3, rad = "
+                "1e-3 }\n",
+                12, "refine.absolute_tol.rad", "m/s"},
+        BadCase{"AbsoluteBoundMissingForAStateUnit",
+                "[refine]\nabsolute_tol = { m = 1e-4 }\n", 12,
+                "refine.absolute_tol", "missing 'm/s'"},
+        BadCase{"AbsoluteBoundNotPositive",
+                "[refine]\nabsolute_tol = { m = 0.0, \"m/s\" = 1e-3 }\n", 12,
+                "refine.absolute_tol.m", "m"},
+        BadCase{"AbsoluteBoundsNotATable", "[refine]\nabsolute_tol = 1e-3\n",
+                12, "refine.absolute_tol", "table"},
         BadCase{"ReentryWithoutHomotopy", "[refine]\nreentry = 1e-3\n", 12,
                 "refine.reentry", "homotopy"},
         BadCase{"ReentryNotAHomotopyValue",

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -65,6 +66,17 @@ bool ParseTaskCommandLine(const std::string& program,
 
 namespace {
 
+// Whether all of `item` is one finite number, written to `value`.
+bool ParseFiniteNumber(const std::string& item, double* value) {
+  size_t used = 0;
+  try {
+    *value = std::stod(item, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  return used > 0 && used == item.size() && std::isfinite(*value);
+}
+
 // Splits a comma-separated option value into finite numbers, each accepted
 // by `accept`; throws InputError naming `option` and `expected` otherwise.
 std::vector<double> ParseNumberList(const std::string& program,
@@ -76,15 +88,8 @@ std::vector<double> ParseNumberList(const std::string& program,
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    size_t used = 0;
     double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value) ||
-        !accept(value)) {
+    if (!ParseFiniteNumber(item, &value) || !accept(value)) {
       ThrowInputError(program, 0, option,
                       "expected " + expected + ", got '" + text + "'");
     }
@@ -97,6 +102,33 @@ std::vector<double> ParseNumberList(const std::string& program,
 }
 
 }  // namespace
+
+std::map<std::string, double> ParseUnitBounds(const std::string& program,
+                                              const std::string& option,
+                                              const std::string& text) {
+  std::map<std::string, double> bounds;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const size_t equals = item.find('=');
+    const std::string unit = item.substr(0, equals);
+    double bound = 0.0;
+    if (equals == std::string::npos || unit.empty() ||
+        !ParseFiniteNumber(item.substr(equals + 1), &bound) || !(bound > 0.0) ||
+        bounds.count(unit) > 0) {
+      ThrowInputError(program, 0, option,
+                      "expected UNIT=BOUND pairs with distinct units and "
+                      "finite bounds > 0, e.g. m=1e-3,rad/s=1e-2; got '" +
+                          item + "'");
+    }
+    bounds[unit] = bound;
+  }
+  if (bounds.empty()) {
+    ThrowInputError(program, 0, option,
+                    "expected UNIT=BOUND pairs, e.g. m=1e-3,rad/s=1e-2");
+  }
+  return bounds;
+}
 
 std::vector<int> ParseKnots(const std::string& program,
                             const std::string& text) {

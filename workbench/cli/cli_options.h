@@ -3,6 +3,7 @@
 
 #include <boost/program_options.hpp>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,13 @@ bool ParseTaskCommandLine(
     const boost::program_options::options_description& visible,
     const std::string& synopsis, const std::string& description,
     std::string* task_name, boost::program_options::variables_map* vm);
+
+// "m=1e-3,rad/s=1e-2" -> {{"m", 1e-3}, {"rad/s", 1e-2}}: bounds per unit,
+// each finite and > 0, each unit once. Throws InputError naming `program`
+// and `option` otherwise.
+std::map<std::string, double> ParseUnitBounds(const std::string& program,
+                                              const std::string& option,
+                                              const std::string& text);
 
 // "4,49" -> {4, 49}: a --knots value, each count >= 2. Throws InputError
 // naming `program` and --knots otherwise.

@@ -18,6 +18,7 @@
 #include "workbench/collocation/collocation_scheme.h"
 #include "workbench/common/file_output.h"
 #include "workbench/common/input_error.h"
+#include "workbench/common/number_format.h"
 #include "workbench/integrators/collocation_error.h"
 #include "workbench/io/csv_table.h"
 #include "workbench/meshrefine/refine_loop.h"
@@ -49,6 +50,9 @@ void PrintPass(const RefinePass& p) {
       p.iterations);
   if (p.converged) {
     std::printf("; max relative eta %.3g", p.max_relative_eta);
+    if (p.max_error != p.max_relative_eta && !std::isnan(p.max_error)) {
+      std::printf(", max eta / bound %.3g", p.max_error);
+    }
   }
   std::printf("; %.2f s\n", p.wall_time);
   if (p.pass > 0)
@@ -78,6 +82,7 @@ void PrintFinalErrors(const DynamicsModel& model, const RefinePass& p) {
 // The flags of `refine`, bound to their option names.
 struct RefineFlags {
   std::string strategy, scheme, knots, out, warm_start, from, schedule;
+  std::string absolute_tol;
   double tol = 0.0, max_time = 0.0, reentry = 0.0, min_mode_duration = 0.0;
   int max_passes = 0, max_knots = 0, max_new_knots = 0, max_degree = 0;
   int degree = 0;
@@ -89,6 +94,11 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "tol", po::value(&f->tol),
       "tolerance on the max relative eta (default: the task's [refine] tol, "
       "else 1e-3)")(
+      "absolute-tol", po::value(&f->absolute_tol),
+      "bounds on eta per state unit instead, one for each unit of the "
+      "model's state rows, e.g. m=1e-3,rad=1e-3,m/s=1e-2,rad/s=1e-2 "
+      "(default: the task's [refine] absolute_tol, else the relative "
+      "tolerance)")(
       "strategy", po::value(&f->strategy),
       ("refinement strategy: " + JoinNames(RefinementStrategyNames())).c_str())(
       "max-passes", po::value(&f->max_passes),
@@ -169,9 +179,9 @@ ContactSchedule ReadScheduleFile(const std::string& path,
   return schedule;
 }
 
-// --tol, --strategy, --max-passes, --max-knots, --max-new-knots,
-// --max-degree and --reentry
-// over the task's [refine] settings.
+// --tol, --absolute-tol, --strategy, --max-passes, --max-knots,
+// --max-new-knots, --max-degree and --reentry over the task's [refine]
+// settings (--tol alone drops the task's absolute bounds).
 void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
                       const RefineFlags& f, TaskSpec* task) {
   if (vm.count("tol")) {
@@ -181,6 +191,11 @@ void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
                           FormatCsvNumber(f.tol));
     }
     task->refine.tol = f.tol;
+    task->refine.absolute_tol.clear();
+  }
+  if (vm.count("absolute-tol")) {
+    task->refine.absolute_tol =
+        ParseUnitBounds(program, "--absolute-tol", f.absolute_tol);
   }
   if (vm.count("strategy")) task->refine.strategy = f.strategy;
   if (vm.count("max-passes")) task->refine.max_passes = f.max_passes;
@@ -275,10 +290,17 @@ int RunRefine(const std::string& program,
   std::optional<TaskSolution> given;
   if (vm.count("from")) given = ReadSolution(program, "--from", f.from, task);
 
+  std::string goal =
+      "max relative eta <= " + FormatSignificant(refine.settings.tol, 3);
+  if (!refine.absolute_tolerance.empty()) {
+    goal = "eta within";
+    for (const auto& [unit, bound] : refine.absolute_tolerance) {
+      goal += " " + FormatSignificant(bound, 3) + " " + unit;
+    }
+  }
   std::printf(
-      "%s: refining to max relative eta <= %.3g with strategy %s, "
-      "at most %d passes and %d knots\n",
-      task.name.c_str(), refine.settings.tol, refine.strategy.c_str(),
+      "%s: refining to %s with strategy %s, at most %d passes and %d knots\n",
+      task.name.c_str(), goal.c_str(), refine.strategy.c_str(),
       refine.max_passes, refine.max_knots);
   meshrefine::RefineCallbacks callbacks;
   callbacks.on_stage = PrintStage;

@@ -2,6 +2,7 @@
 #define WORKBENCH_TASK_TASK_H_
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -37,6 +38,11 @@ struct RefineSpec {
   // Retry a refined pass that does not converge with fewer new knots
   // (meshrefine::RefineOptions::retry_failed_passes).
   bool retry = true;
+  // Bounds on eta per state unit ("m", "rad", "m/s", "rad/s"; one per unit
+  // of the model's state rows): set, refinement ends when every eta is
+  // within its bound, and `tol` is not used
+  // (meshrefine::RefineOptions::absolute_tolerance).
+  std::map<std::string, double> absolute_tol;
 };
 
 // The mesh refinement strategies by their names ([refine] strategy,

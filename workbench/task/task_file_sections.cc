@@ -381,7 +381,7 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   if (table == nullptr) return;
   CheckKeys(*table, "refine", LineOf(*table),
             {"tol", "strategy", "max_passes", "max_knots", "max_new_knots",
-             "max_degree", "reentry", "retry"});
+             "max_degree", "reentry", "retry", "absolute_tol"});
   if (const toml::node* n = table->get("reentry")) {
     const double value = Positive(*n, "refine.reentry", "a homotopy value");
     if (!IsHomotopyValue(homotopy, value)) {
@@ -416,6 +416,28 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   }
   if (const toml::node* n = table->get("retry")) {
     refine->retry = Bool(*n, "refine.retry");
+  }
+  if (const toml::node* n = table->get("absolute_tol")) {
+    // One bound per unit of the model's state rows.
+    std::vector<std::string> units;
+    for (const std::string& unit : model_->StateUnits()) {
+      if (std::find(units.begin(), units.end(), unit) == units.end()) {
+        units.push_back(unit);
+      }
+    }
+    const toml::table& bounds =
+        Table(*n, "refine.absolute_tol", "of eta bounds per state unit");
+    CheckKeys(bounds, "refine.absolute_tol", LineOf(*n), units);
+    for (const std::string& unit : units) {
+      const toml::node* v = bounds.get(unit);
+      if (v == nullptr) {
+        Fail(LineOf(*n), "refine.absolute_tol",
+             "expected a bound for every state unit (" + JoinOrNone(units) +
+                 "), missing '" + unit + "'");
+      }
+      refine->absolute_tol[unit] =
+          Positive(*v, "refine.absolute_tol." + unit, unit);
+    }
   }
 }
 
