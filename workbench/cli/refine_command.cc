@@ -194,6 +194,10 @@ void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
     task->refine.absolute_tol.clear();
   }
   if (vm.count("absolute-tol")) {
+    if (vm.count("tol")) {
+      ThrowInputError(program, 0, "--absolute-tol",
+                      "expected either --tol or --absolute-tol, not both");
+    }
     task->refine.absolute_tol =
         ParseUnitBounds(program, "--absolute-tol", f.absolute_tol);
   }
@@ -230,10 +234,12 @@ int RunRefine(const std::string& program,
   po::variables_map vm;
   if (!ParseTaskCommandLine(
           program, args, options,
-          "TASK [--tol T] [--strategy S] [--max-passes N] "
+          "TASK [--tol T | --absolute-tol UNIT=B,..] [--strategy S] "
+          "[--max-passes N] "
           "[--from DIR | --warm-start DIR] [options]",
           "Refines the mesh of a task file (or shipped task name) until the "
-          "max relative eta is <= T; writes the last converged pass's "
+          "max relative eta is <= T (or every eta is within its unit's "
+          "bound); writes the most accurate converged pass's "
           "trajectory.csv, dense.csv, summary.json and refinement.csv (one "
           "row per pass).\n",
           &task_name, &vm)) {
