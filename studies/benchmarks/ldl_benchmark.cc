@@ -1,6 +1,9 @@
-// Cost of the sparse LDLᵀ (workbench/nlp/sparse_ldl.h) on a task's KKT
-// matrix: median process CPU time (ms) of Analyze, Scale + Factorize, and
-// one Solve with its iterative refinement, over REPETITIONS.
+// Cost of the sparse LDLᵀs on a task's KKT matrix: median process CPU time
+// (ms) over REPETITIONS of SparseLdl's (workbench/nlp/sparse_ldl.h)
+// Analyze, Scale + Factorize and one Solve with its iterative refinement,
+// and of PivotingLdl's (workbench/nlp/pivoting_ldl.h) Scale + Factorize and
+// Solve at the pivot thresholds Ipopt's MA27 interface sets once it asks
+// for better solutions (1e-6, then 3.2e-5 and 1e-4).
 //
 //   ldl_benchmark [TASK] [KNOTS] [REPETITIONS]
 //
@@ -24,6 +27,7 @@
 #include <vector>
 
 #include "studies/benchmarks/benchmark_common.h"
+#include "workbench/nlp/pivoting_ldl.h"
 #include "workbench/nlp/sparse_ldl.h"
 #include "workbench/nlp/sparse_nlp.h"
 
@@ -89,8 +93,12 @@ int main(int argc, char** argv) {
     solution = rhs;
     residual = ldl.Solve(solution.data());
   });
-  double error = 0.0;
-  for (double v : solution) error = std::max(error, std::abs(v - 1.0));
+  auto max_error = [&] {
+    double error = 0.0;
+    for (double v : solution) error = std::max(error, std::abs(v - 1.0));
+    return error;
+  };
+  const double error = max_error();
   std::printf(
       "task %s, %d knots: K %d x %d (%d primal), %d entries, L %ld "
       "entries, %d negative pivots, %d perturbed\n",
@@ -100,5 +108,26 @@ int main(int argc, char** argv) {
       "analyze %.3f ms, factorize %.3f ms, solve %.3f ms (median CPU time "
       "over %d); solve: relative residual %.1e, max |x - 1| %.1e\n",
       analyze_ms, factorize_ms, solve_ms, repetitions, residual, error);
+
+  workbench::PivotingLdl pivoting;
+  pivoting.Analyze(dimension, entries, rows.data(), cols.data());
+  for (double threshold : {1e-6, 3.1623e-5, 1e-4}) {
+    pivoting.set_pivot_threshold(threshold);
+    workbench::PivotingLdl::FactorInfo pivoting_info;
+    const double pivoting_factorize_ms = MedianMilliseconds(repetitions, [&] {
+      pivoting_info = pivoting.Factorize(values.data());
+    });
+    const double pivoting_solve_ms = MedianMilliseconds(repetitions, [&] {
+      solution = rhs;
+      pivoting.Solve(solution.data());
+    });
+    std::printf(
+        "pivoting LDL, u = %g: factorize %.3f ms, solve %.3f ms (median CPU "
+        "time over %d); %d negative pivots, %d delayed, %d 2x2; solve: max "
+        "|x - 1| %.1e\n",
+        threshold, pivoting_factorize_ms, pivoting_solve_ms, repetitions,
+        pivoting_info.negative_pivots, pivoting_info.delayed_pivots,
+        pivoting_info.two_by_two, max_error());
+  }
   return 0;
 }
