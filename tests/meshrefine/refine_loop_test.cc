@@ -296,7 +296,9 @@ TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {
                    json.at("task_objective").get<double>());
   EXPECT_NEAR(table.Numbers("cpu_time")[1], json.at("cpu_time_s").get<double>(),
               1e-9);
-  EXPECT_GT(table.Numbers("cpu_time")[1], 0.0);
+  // Not > 0: this 17-knot solve can take less than the process clock's
+  // tick, and then Ipopt reports 0 s.
+  EXPECT_GE(table.Numbers("cpu_time")[1], 0.0);
   std::filesystem::remove_all(dir);
 }
 
