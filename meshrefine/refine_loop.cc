@@ -155,17 +155,6 @@ bool SameMesh(const TaskMesh& a, const TaskMesh& b) {
          a.degrees == b.degrees;
 }
 
-// Eta units of the model's rows, each once, in row order.
-std::vector<std::string> UnitGroups(const DynamicsModel& model) {
-  std::vector<std::string> groups;
-  for (const std::string& unit : integrators::EtaUnits(model)) {
-    if (std::find(groups.begin(), groups.end(), unit) == groups.end()) {
-      groups.push_back(unit);
-    }
-  }
-  return groups;
-}
-
 // "m/s" -> "m_per_s", "rad/s^2" -> "rad_per_s2".
 std::string UnitToken(const std::string& unit) {
   std::string token;
@@ -290,12 +279,10 @@ std::optional<RefinementPlan> RetryOfFailedPass(
 void CheckAbsoluteTolerance(const TaskSpec& task,
                             const RefineOptions& options) {
   if (options.absolute_tolerance.empty()) return;
-  const std::vector<std::string> units = integrators::EtaUnits(*task.model);
+  const std::vector<std::string> units = DistinctStateUnits(*task.model);
   std::string expected;
   for (const std::string& unit : units) {
-    if (expected.find("'" + unit + "'") == std::string::npos) {
-      expected += (expected.empty() ? "'" : ", '") + unit + "'";
-    }
+    expected += (expected.empty() ? "'" : ", '") + unit + "'";
   }
   for (const std::string& unit : units) {
     if (options.absolute_tolerance.count(unit) == 0) {
@@ -563,7 +550,7 @@ int BestPass(const std::vector<RefinePass>& passes) {
 std::string RefinementCsv(const DynamicsModel& model,
                           const std::vector<RefinePass>& passes) {
   const std::vector<std::string> units = integrators::EtaUnits(model);
-  const std::vector<std::string> groups = UnitGroups(model);
+  const std::vector<std::string> groups = DistinctStateUnits(model);
   std::vector<std::string> header = {
       "pass",         "strategy",   "scheme",
       "knots",        "segments",   "variables",

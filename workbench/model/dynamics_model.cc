@@ -1,8 +1,20 @@
 #include "workbench/model/dynamics_model.h"
 
+#include <algorithm>
+
 #include "workbench/model/multibody_algorithms.h"
 
 namespace workbench {
+
+std::vector<std::string> DistinctStateUnits(const DynamicsModel& model) {
+  std::vector<std::string> units;
+  for (const std::string& unit : model.StateUnits()) {
+    if (std::find(units.begin(), units.end(), unit) == units.end()) {
+      units.push_back(unit);
+    }
+  }
+  return units;
+}
 
 MultibodyDynamics::MultibodyDynamics(
     std::shared_ptr<const MultibodyModel> model)

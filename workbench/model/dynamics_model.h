@@ -55,6 +55,10 @@ class DynamicsModel {
 #undef WORKBENCH_DECLARE_STATE_DERIVATIVE
 };
 
+// The units of `model`'s state rows, each once, in row order ("m", "rad",
+// "m/s", "rad/s" for a walker).
+std::vector<std::string> DistinctStateUnits(const DynamicsModel& model);
+
 // The multibody tree as a DynamicsModel: x = (q, qd), u the actuated
 // torques/forces, f = (qd, M^-1 (B u + J^T lambda - C qd - g)) (eq. 3.3.2).
 class MultibodyDynamics final : public DynamicsModel {

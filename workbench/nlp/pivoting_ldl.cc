@@ -130,18 +130,13 @@ bool PivotingLdl::Analyze(int n, int nnz, const int* rows, const int* cols) {
   BuildSupernodes(parent, ColumnPatterns(below, Children(parent)));
   fronts_.assign(supernodes_.size(), Front{});
   // The column order, each column's entries in input order.
-  col_start_.assign(n + 1, 0);
-  for (int e = 0; e < nnz; ++e) ++col_start_[entry_col_[e] + 1];
-  for (int j = 0; j < n; ++j) col_start_[j + 1] += col_start_[j];
-  col_entries_.resize(nnz);
-  col_rows_.resize(nnz);
-  std::vector<int> slot(nnz);
-  std::vector<int> next(col_start_.begin(), col_start_.end() - 1);
-  for (int e = 0; e < nnz; ++e) {
-    slot[e] = next[entry_col_[e]]++;
-    col_entries_[slot[e]] = e;
-    col_rows_[slot[e]] = entry_row_[e];
-  }
+  EntriesByColumn grouped =
+      GroupEntriesByColumn(n, nnz, entry_row_.data(), entry_col_.data());
+  col_start_ = std::move(grouped.start);
+  col_entries_ = std::move(grouped.entries);
+  col_rows_ = std::move(grouped.row_of);
+  std::vector<int> slot(nnz);  // each input entry's place
+  for (int p = 0; p < nnz; ++p) slot[col_entries_[p]] = p;
   column_values_.assign(nnz, 0.0);
   LocateEntries(slot);
   scaling_.assign(n, 1.0);

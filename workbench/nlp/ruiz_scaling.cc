@@ -74,6 +74,23 @@ void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
   });
 }
 
+EntriesByColumn GroupEntriesByColumn(int n, int nnz, const int* rows,
+                                     const int* cols) {
+  EntriesByColumn grouped;
+  grouped.start.assign(n + 1, 0);
+  for (int e = 0; e < nnz; ++e) ++grouped.start[cols[e] + 1];
+  for (int j = 0; j < n; ++j) grouped.start[j + 1] += grouped.start[j];
+  grouped.entries.resize(nnz);
+  grouped.row_of.resize(nnz);
+  std::vector<int> next(grouped.start.begin(), grouped.start.end() - 1);
+  for (int e = 0; e < nnz; ++e) {
+    const int p = next[cols[e]]++;
+    grouped.entries[p] = e;
+    grouped.row_of[p] = rows[e];
+  }
+  return grouped;
+}
+
 void RuizEquilibrateByColumns(int n, const int* column_start, const int* rows,
                               const double* values, int passes,
                               std::vector<double>* scaling_out,

@@ -18,6 +18,16 @@ void RuizEquilibrate(int n, int nnz, const int* rows, const int* cols,
                      std::vector<double>* scaling, std::vector<double>* scaled,
                      std::vector<double>* row_max);
 
+// The `nnz` entries (rows[e], cols[e]) of a matrix with n columns grouped
+// by column (a counting sort), each column's in input order: column j's
+// are places p = start[j] .. start[j + 1] - 1, input entry entries[p] in
+// row row_of[p]. The layout RuizEquilibrateByColumns reads.
+struct EntriesByColumn {
+  std::vector<int> start, entries, row_of;
+};
+EntriesByColumn GroupEntriesByColumn(int n, int nnz, const int* rows,
+                                     const int* cols);
+
 // The same equilibration of the entries of one triangle grouped by
 // columns: column j's entries are p = column_start[j] ..
 // column_start[j + 1] - 1, in rows rows[p], with values[p]; `scaled` is

@@ -28,19 +28,16 @@ bool SparseLdl::Analyze(int n, int num_primal, int nnz, const int* rows,
   // Upper triangle of the permuted matrix, by columns.
   entry_row_.resize(nnz);
   entry_col_.resize(nnz);
-  col_start_.assign(n + 1, 0);
   for (int e = 0; e < nnz; ++e) {
     const int a = position_[rows[e]], b = position_[cols[e]];
     entry_row_[e] = std::min(a, b);
     entry_col_[e] = std::max(a, b);
-    ++col_start_[entry_col_[e] + 1];
   }
-  for (int j = 0; j < n; ++j) col_start_[j + 1] += col_start_[j];
-  col_entries_.resize(nnz);
-  std::vector<int> next(col_start_.begin(), col_start_.end() - 1);
-  for (int e = 0; e < nnz; ++e) col_entries_[next[entry_col_[e]]++] = e;
-  col_rows_.resize(nnz);
-  for (int p = 0; p < nnz; ++p) col_rows_[p] = entry_row_[col_entries_[p]];
+  EntriesByColumn grouped =
+      GroupEntriesByColumn(n, nnz, entry_row_.data(), entry_col_.data());
+  col_start_ = std::move(grouped.start);
+  col_entries_ = std::move(grouped.entries);
+  col_rows_ = std::move(grouped.row_of);
   column_values_.assign(nnz, 0.0);
 
   AnalyzeFactor();

@@ -419,12 +419,7 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   }
   if (const toml::node* n = table->get("absolute_tol")) {
     // One bound per unit of the model's state rows.
-    std::vector<std::string> units;
-    for (const std::string& unit : model_->StateUnits()) {
-      if (std::find(units.begin(), units.end(), unit) == units.end()) {
-        units.push_back(unit);
-      }
-    }
+    const std::vector<std::string> units = DistinctStateUnits(*model_);
     const toml::table& bounds =
         Table(*n, "refine.absolute_tol", "of eta bounds per state unit");
     CheckKeys(bounds, "refine.absolute_tol", LineOf(*n), units);
