@@ -125,6 +125,9 @@
 //   retry = true                     # a refined pass that fails is retried
 //                                    #   with half its new knots (false:
 //                                    #   the loop ends at it)
+//   absolute_tol = { m = 1e-3, rad = 1e-3, "m/s" = 1e-2, "rad/s" = 1e-2 }
+//                                    # > 0 each, one per state unit: eta
+//                                    #   bounds instead of tol
 //
 //   [[perturbation]]                 # external forces, any number
 //   body = "upper_body"              # required, a body of the model
