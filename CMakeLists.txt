@@ -28,6 +28,12 @@ option(WORKBENCH_PRECOMPILED_HEADERS "Precompile the common headers" ON)
 # GNU ld's CPU time (docs/reliability.md). OFF, or a toolchain without it,
 # links with the compiler's default.
 option(WORKBENCH_FAST_LINKER "Link with gold (GCC) or lld (clang) when available" ON)
+# jemalloc (Debian's libjemalloc-dev) as the workbench command's malloc:
+# Ipopt allocates and frees its iterates' vectors at every iteration, and
+# the thesis tasks solve in about 5 % less CPU time with it, to the same
+# bits (docs/results.md). Not with the sanitizers, whose runtime replaces
+# malloc itself; OFF, or without the library, glibc's malloc.
+option(WORKBENCH_JEMALLOC "Link the workbench command with jemalloc when available" ON)
 
 if(WORKBENCH_FAST_LINKER)
   include(CheckLinkerFlag)
@@ -70,6 +76,17 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+set(WORKBENCH_JEMALLOC_LIBRARY "")
+if(WORKBENCH_JEMALLOC AND NOT WORKBENCH_SANITIZE)
+  find_library(WORKBENCH_JEMALLOC_LIBRARY_PATH jemalloc)
+  if(WORKBENCH_JEMALLOC_LIBRARY_PATH)
+    set(WORKBENCH_JEMALLOC_LIBRARY "${WORKBENCH_JEMALLOC_LIBRARY_PATH}")
+    message(STATUS "workbench command: jemalloc (${WORKBENCH_JEMALLOC_LIBRARY})")
+  else()
+    message(STATUS "workbench command: glibc's malloc (no libjemalloc found; "
+                   "apt-get install libjemalloc-dev)")
+  endif()
+endif()
 
 include(GNUInstallDirs)
 

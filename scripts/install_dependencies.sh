@@ -11,6 +11,7 @@ packages=(
   libgnuplot-iostream-dev gnuplot-nox
   libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev
+  libjemalloc-dev                   # the workbench command's malloc
   clang libclang-rt-14-dev          # sanitizer build and libFuzzer targets
   lld                               # its linker (WORKBENCH_FAST_LINKER)
   slurm-wlm munge                   # tests/slurm/slurm_study_test.sh

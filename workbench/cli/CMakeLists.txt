@@ -12,4 +12,4 @@ add_executable(workbench
 )
 target_link_libraries(workbench PRIVATE workbench_task workbench_integrators
   workbench_plots workbench_meshrefine workbench_studies
-  Boost::program_options workbench_warnings)
+  Boost::program_options workbench_warnings ${WORKBENCH_JEMALLOC_LIBRARY})
