@@ -3,6 +3,7 @@
 add_library(workbench_meshrefine STATIC
   refinement_strategy.cc
   refine_loop.cc
+  replay_goal.cc
 )
 add_library(workbench::meshrefine ALIAS workbench_meshrefine)
 set_target_properties(workbench_meshrefine PROPERTIES EXPORT_NAME meshrefine)

@@ -17,6 +17,7 @@
 #include "workbench/common/name_table.h"
 #include "workbench/common/number_format.h"
 #include "workbench/integrators/replay.h"
+#include "workbench/meshrefine/replay_goal.h"
 #include "workbench/task/nlp_size_estimate.h"
 #include "workbench/task/polish.h"
 #include "workbench/task/result_folder.h"
@@ -74,6 +75,45 @@ RefinePass RecordSolve(int pass, const std::string& strategy,
   return record;
 }
 
+// The replay goal on a measured pass (replay_goal.h): how long its
+// whole-horizon replay stays within 1 cm / 1 degree and the growth rate of
+// its errors; e_k becomes e_k / tol, and while the replay does not hold for
+// the goal's horizon, max(e_k / tol, max_i eta_k,i / b_k,i) (R1-R2).
+void ApplyReplayGoal(const DynamicsModel& model, const RefineOptions& options,
+                     const CollocationTrajectory& trajectory,
+                     const AnalysisReport& report, RefinePass* record) {
+  const double tol =
+      options.absolute_tolerance.empty() ? options.settings.tol : 1.0;
+  for (double& e : record->segment_error) e /= tol;
+  const integrators::ReplayResult& replay = *report.replay;
+  const integrators::ThresholdCrossing crossing = integrators::FirstCrossing(
+      replay.times, replay.drift, integrators::DivergenceThresholds(model));
+  // A replay that fails before leaving the thresholds held as far as it
+  // got.
+  const double t0 = trajectory.start_time();
+  record->replay_hold = crossing.crossed()     ? crossing.time - t0
+                        : replay.times.empty() ? 0.0
+                                               : replay.times.back() - t0;
+  if (report.replay_growth.has_value() && report.replay_growth->reached()) {
+    record->replay_growth = report.replay_growth->rate;
+  }
+  if (record->replay_hold >= options.replay_horizon) return;
+  std::vector<double> knot_times;
+  for (const integrators::SegmentError& e : report.errors) {
+    knot_times.push_back(e.t_start);
+  }
+  knot_times.push_back(report.errors.back().t_end);
+  const Eigen::MatrixXd bounds = ReplayGoalBounds(
+      model, knot_times, options.replay_horizon, record->replay_growth);
+  for (size_t k = 0; k < report.errors.size(); ++k) {
+    const double replay_error =
+        report.errors[k]
+            .eta.cwiseQuotient(bounds.row(static_cast<int>(k)).transpose())
+            .maxCoeff();
+    record->segment_error[k] = std::max(record->segment_error[k], replay_error);
+  }
+}
+
 // eta per segment and row, its maxima, and the replay drift
 // (AnalyzeTrajectory without the per-segment replay and the rollout).
 void Measure(const TaskSpec& task, const RefineOptions& options,
@@ -82,6 +122,7 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   AnalysisOptions analysis;
   analysis.errors = options.errors;
   analysis.whole_replay = options.replay;
+  analysis.replay_growth = options.replay_horizon > 0.0;
   analysis.segment_replay = false;
   analysis.rollout_enabled = false;
   analysis.SetPerturbations(task.transcription.perturbations);
@@ -111,6 +152,10 @@ void Measure(const TaskSpec& task, const RefineOptions& options,
   }
   record->max_relative_eta =
       finite && nx > 0 ? record->max_relative_eta_per_row.maxCoeff() : kNaN;
+  if (finite && nx > 0 && options.replay_horizon > 0.0 &&
+      report.replay.has_value() && !report.errors.empty()) {
+    ApplyReplayGoal(model, options, trajectory, report, record);
+  }
   record->max_error = kNaN;
   if (finite && nx > 0) {
     record->max_error = *std::max_element(record->segment_error.begin(),
@@ -300,6 +345,27 @@ void CheckAbsoluteTolerance(const TaskSpec& task,
   }
 }
 
+// The options' own checks, the absolute bounds' units, and a replay goal
+// within the task's horizon (a free horizon's longest, when bounded).
+void CheckOptions(const TaskSpec& task, const RefineOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    ThrowInputError(task.source, 0, "refine", "expected " + why);
+  }
+  CheckAbsoluteTolerance(task, options);
+  const TranscriptionOptions& horizon = task.transcription;
+  const double longest = !horizon.free_final_time ? horizon.duration
+                         : horizon.max_duration > 0
+                             ? horizon.max_duration
+                             : std::numeric_limits<double>::infinity();
+  if (options.replay_horizon > longest) {
+    ThrowInputError(task.source, 0, "refine.replay_horizon",
+                    "expected at most the task's horizon " +
+                        Scientific(longest) + " s, got " +
+                        Scientific(options.replay_horizon) + " s");
+  }
+}
+
 // Whether the loop ends after converged pass `record` (tolerance met,
 // non-finite eta, the pass or time budget spent: `elapsed` s so far),
 // setting result's stop and its one-line detail.
@@ -307,19 +373,38 @@ bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
                    double elapsed, RefineResult* result) {
   const std::string where = "pass " + std::to_string(record.pass) + ": ";
   const bool absolute = !options.absolute_tolerance.empty();
-  const double tol = absolute ? 1.0 : options.settings.tol;
-  // "max relative eta 2e-3 > tol 1e-3", "max eta / bound 2.1 > 1".
+  const bool replay_goal = options.replay_horizon > 0.0;
+  const double tol = absolute || replay_goal ? 1.0 : options.settings.tol;
+  // "max relative eta 2e-3 > tol 1e-3", "max eta / bound 2.1 > 1",
+  // "max e_k 2.1 > 1, the replay within 1 cm / 1 deg for 0.04 s of 0.17 s".
   auto compared = [&](const char* relation) {
-    return std::string(absolute ? "max eta / bound " : "max relative eta ") +
-           Scientific(record.max_error) + relation +
-           (absolute ? "1" : "tol " + Scientific(tol));
+    std::string text =
+        std::string(replay_goal ? "max e_k "
+                    : absolute  ? "max eta / bound "
+                                : "max relative eta ") +
+        Scientific(record.max_error) + relation +
+        (absolute || replay_goal ? "1" : "tol " + Scientific(tol));
+    if (replay_goal) {
+      text += ", the replay within 1 cm / 1 deg for " +
+              Scientific(record.replay_hold) + " s of " +
+              Scientific(options.replay_horizon) + " s";
+    }
+    return text;
   };
+  const bool replay_holds =
+      !replay_goal || record.replay_hold >= options.replay_horizon;
   if (std::isnan(record.max_error)) {
     result->stop = RefineStop::kErrorFailure;
     result->stop_detail = where + "non-finite eta";
-  } else if (record.max_error <= tol) {
+  } else if (record.max_error <= tol && replay_holds) {
     result->stop = RefineStop::kTolerance;
     result->stop_detail = where + compared(" <= ");
+  } else if (record.max_error <= tol) {
+    // Every segment within R1-R2 while the replay leaves its thresholds
+    // early: the error model asks for nothing more.
+    result->stop = RefineStop::kNoProgress;
+    result->stop_detail =
+        where + compared(" <= ") + ": every segment within its replay bound";
   } else if (record.pass + 1 >= options.max_passes) {
     result->stop = RefineStop::kMaxPasses;
     result->stop_detail = where + compared(" > ") + " after " +
@@ -348,6 +433,7 @@ RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
   options.settings.max_new_knots = task.refine.max_new_knots;
   options.retry_failed_passes = task.refine.retry;
   options.absolute_tolerance = task.refine.absolute_tol;
+  options.replay_horizon = task.refine.replay_horizon;
   if (task.refine.reentry > 0.0) {
     options.homotopy = HomotopyPlan::kReentryThenAll;
   }
@@ -380,6 +466,12 @@ bool RefineOptions::IsValid(std::string* why) const {
       return fail("a positive absolute_tol bound for '" + unit + "', got " +
                   Scientific(bound));
     }
+  }
+  if (!(replay_horizon >= 0.0) || !std::isfinite(replay_horizon)) {
+    return fail("a replay horizon >= 0 s, got " + Scientific(replay_horizon));
+  }
+  if (replay_horizon > 0.0 && !replay) {
+    return fail("the replay measured with a replay horizon");
   }
   return true;
 }
@@ -417,11 +509,7 @@ RefinableMesh MeshOf(const Transcription& transcription) {
 
 RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
                         const RefineCallbacks& callbacks) {
-  std::string why;
-  if (!options.IsValid(&why)) {
-    ThrowInputError(task.source, 0, "refine", "expected " + why);
-  }
-  CheckAbsoluteTolerance(task, options);
+  CheckOptions(task, options);
   const auto strategy = FindRefinementStrategy(options.strategy);
   const auto start = std::chrono::steady_clock::now();
   std::function<TaskSolution(const TaskSpec&)> solve_initial =
@@ -448,9 +536,12 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
   TaskSolution latest;   // the last converged pass's solution
   int latest_pass = -1;  // its index in result.passes
   // The strategy's settings; a retried pass halves their knot budget.
-  // With absolute bounds e_k is already eta / bound: tol = 1.
+  // With absolute bounds or a replay goal e_k is already normalized:
+  // tol = 1.
   StrategySettings settings = options.settings;
-  if (!options.absolute_tolerance.empty()) settings.tol = 1.0;
+  if (!options.absolute_tolerance.empty() || options.replay_horizon > 0.0) {
+    settings.tol = 1.0;
+  }
   auto solve_from_latest = [&](const TaskMesh& mesh) {
     return SolveRefinedMesh(solve_on_mesh, active, options, latest,
                             result.passes[latest_pass],
@@ -562,8 +653,9 @@ std::string RefinementCsv(const DynamicsModel& model,
   for (const std::string& unit : groups) {
     header.push_back("max_replay_drift." + UnitToken(unit) + " [" + unit + "]");
   }
-  for (const char* name : {"replay_status", "iterations", "status", "converged",
-                           "objective", "cpu_time [s]", "wall_time [s]"}) {
+  for (const char* name :
+       {"replay_status", "replay_hold [s]", "replay_growth [1/s]", "iterations",
+        "status", "converged", "objective", "cpu_time [s]", "wall_time [s]"}) {
     header.push_back(name);
   }
   std::string text = CsvLine(header);
@@ -586,6 +678,8 @@ std::string RefinementCsv(const DynamicsModel& model,
           FormatCsvNumber(MaxOverUnit(p.max_replay_drift, units, unit)));
     }
     row.push_back(p.replay_status.empty() ? "-" : p.replay_status);
+    row.push_back(FormatCsvNumber(p.replay_hold));
+    row.push_back(FormatCsvNumber(p.replay_growth));
     row.push_back(std::to_string(p.iterations));
     row.push_back(p.status);
     row.push_back(p.converged ? "true" : "false");

@@ -9,8 +9,9 @@
 //   pass 1 with `polish`: pass 0's contact modes imposed as a schedule
 //     (task/polish.h), solved on pass 0's mesh from its solution; later
 //     passes refine that scheduled task;
-//   pass n: measure e_k per segment (refinement_strategy.h) on the last
-//     converged pass; stop when max_k e_k <= tol; else the strategy's next
+//   pass n: measure e_k per segment (refinement_strategy.h; with a replay
+//     goal, replay_goal.h) on the last converged pass; stop when
+//     max_k e_k <= tol (and the replay holds); else the strategy's next
 //     mesh, solved by SolveTaskOnMesh warm-started from that pass's
 //     interpolant and its multipliers carried to the new mesh
 //     (Transcription::TransferMultipliers; primal only when the pass has
@@ -96,6 +97,13 @@ struct RefineOptions {
   // 1; refinement_strategy.h's rules only use e_k / tol). Empty: e_k is the
   // max relative eta and the goal is settings.tol.
   std::map<std::string, double> absolute_tolerance;
+  // Replay goal (replay_goal.h), s; 0 = none. Set, the whole-horizon
+  // replay must also stay within 1 cm / 1 degree of the plan for this long
+  // from its start: while a pass's replay does not,
+  //   e_k = max(e_k / tol, max_i eta_k,i / b_k,i),   b of R1-R2,
+  // with the replay's growth rate measured on the pass, and the strategies
+  // see tol = 1; once it does, e_k = e_k / tol. Needs `replay`.
+  double replay_horizon = 0.0;
 
   // The task's [refine] settings (tol, strategy, passes, knots, max
   // degree, re-entry, retry), N_min = the task's Radau degree.
@@ -129,9 +137,15 @@ struct RefinePass {
   Eigen::VectorXd max_eta;            // per state row, the row's unit
   Eigen::VectorXd max_relative_eta_per_row;
   Eigen::VectorXd max_replay_drift;  // per state row; empty if not run
-  std::string replay_status;         // "ok", CVODE's message, or "off"
-  int iterations = 0;                // Ipopt, every stage of the pass
-  std::string status;                // Ipopt status of the pass's last stage
+  // How long the whole-horizon replay stays within 1 cm / 1 degree of the
+  // plan (s from its start; the replayed span when it never leaves) and the
+  // growth rate of its errors (1/s, integrators::MeasureReplayGrowth);
+  // measured with a replay goal only, NaN otherwise.
+  double replay_hold = std::numeric_limits<double>::quiet_NaN();
+  double replay_growth = std::numeric_limits<double>::quiet_NaN();
+  std::string replay_status;  // "ok", CVODE's message, or "off"
+  int iterations = 0;         // Ipopt, every stage of the pass
+  std::string status;         // Ipopt status of the pass's last stage
   bool converged = false;
   // The last stage's task objective, in the task's units (without the
   // contact strategy's penalty or slack terms).
@@ -186,11 +200,12 @@ RefinableMesh MeshOf(const Transcription& transcription);
 // refinement.csv, one row per pass: pass, strategy, scheme, knots,
 // segments, variables, degrees, refinement, max_relative_eta [-],
 // max_error [-] (max_k e_k; the max relative eta again without absolute
-// bounds), then per
+// bounds or a replay goal), then per
 // eta unit U of the model's state rows (in row order) max_eta.U [U] and
 // max_replay_drift.U [U] (max over the rows of that unit; "/" in U is
-// written "_per_" in the name), replay_status, iterations, status,
-// converged, wall_time [s].
+// written "_per_" in the name), replay_status, replay_hold [s],
+// replay_growth [1/s] (nan without a replay goal), iterations,
+// status, converged, objective, cpu_time [s], wall_time [s].
 std::string RefinementCsv(const DynamicsModel& model,
                           const std::vector<RefinePass>& passes);
 

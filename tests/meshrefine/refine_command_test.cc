@@ -329,7 +329,11 @@ TEST_F(RefineCommandTest, BadInputWritesNothing) {
       {"--absolute-tol", "m=1e-5"},                    // no bound for m/s
       {"--absolute-tol", "m=1e-5,m/s=1e-4,rad=1e-3"},  // no rad row
       {"--absolute-tol", "m=1e-5,m/s=1e-4", "--tol", "1e-3"},
-      {"--reentry", "1e-3"}};  // block_move has no homotopy
+      {"--replay-horizon", "0"},
+      {"--replay-horizon", "nan"},
+      {"--replay-horizon", "0.5", "--no-replay"},
+      {"--replay-horizon", "5"},  // longer than the 1 s horizon
+      {"--reentry", "1e-3"}};     // block_move has no homotopy
   for (const std::vector<std::string>& flags : cases) {
     std::vector<std::string> args = {"refine", "block_move"};
     args.insert(args.end(), flags.begin(), flags.end());

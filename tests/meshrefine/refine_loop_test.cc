@@ -227,6 +227,77 @@ TEST(RefineLoopTest, AbsoluteBoundsNameEveryStateUnit) {
       << negative;
 }
 
+// The replay goal (meshrefine/replay_goal.h) on the pendulum swing-up at
+// 11 knots, whose whole-horizon replay leaves 1 degree at 0.2 s: with the
+// relative goal met from pass 0 (tol 1), only R1-R2 ask for knots, and
+// only in the segments starting before the goal's 1 s (the later ones are
+// unbounded); the loop ends once the measured replay stays within 1 degree
+// for 1 s, and refinement.csv records how long each pass's replay held.
+TEST(RefineLoopTest, ReplayGoalRefinesBeforeItsHorizonUntilTheReplayHolds) {
+  TaskSpec task = LoadTask("pendulum_swing_up");
+  task.knots = {11};
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.strategy = "h";
+  options.settings.tol = 1.0;
+  options.replay_horizon = 1.0;  // s
+  const RefineResult r = RefineTask(task, options);
+  ASSERT_TRUE(r.reached_tolerance()) << History(r) << r.stop_detail;
+  ASSERT_GE(r.passes.size(), 2u) << History(r);
+  const RefinePass& first = r.passes.front();
+  EXPECT_LT(first.replay_hold, 1.0);
+  EXPECT_LE(first.max_relative_eta, 1.0);
+  EXPECT_GT(first.max_error, 1.0);  // R1-R2's bounds only
+  for (size_t k = 0; k + 1 < r.passes.size(); ++k) {
+    EXPECT_LT(r.passes[k].replay_hold, 1.0) << "pass " << k;
+  }
+  const RefinePass& last = r.passes.back();
+  EXPECT_GE(last.replay_hold, 1.0);
+  EXPECT_DOUBLE_EQ(last.max_error, last.max_relative_eta / 1.0);
+  // Pass 1 keeps pass 0's knots at and after 1 s and adds none there.
+  const std::vector<double>& before = first.mesh.mesh.fractions;
+  const std::vector<double>& after = r.passes[1].mesh.mesh.fractions;
+  const double goal = 1.0 / task.transcription.duration;  // fraction
+  auto from_goal_on = [&](const std::vector<double>& fractions) {
+    std::vector<double> kept;
+    for (double f : fractions) {
+      if (f >= goal - 1e-12) kept.push_back(f);
+    }
+    return kept;
+  };
+  EXPECT_GT(after.size(), before.size());
+  EXPECT_EQ(from_goal_on(after).size(), from_goal_on(before).size());
+  const std::string csv = RefinementCsv(*task.model, r.passes);
+  const CsvTable table = CsvTable::Parse(csv, "refinement.csv");
+  EXPECT_DOUBLE_EQ(table.Numbers("replay_hold")[0], first.replay_hold);
+  EXPECT_DOUBLE_EQ(table.Numbers("replay_hold").back(), last.replay_hold);
+  EXPECT_EQ(table.Unit("replay_growth"), "1/s");
+  EXPECT_NE(r.stop_detail.find("the replay within 1 cm / 1 deg"),
+            std::string::npos)
+      << r.stop_detail;
+}
+
+TEST(RefineLoopTest, ReplayGoalNeedsTheReplayAndFitsTheHorizon) {
+  const TaskSpec task = LoadTask("pendulum_swing_up");  // 2 s
+  RefineOptions options = RefineOptions::FromTask(task);
+  options.replay_horizon = 2.5;
+  try {
+    RefineTask(task, options);
+    ADD_FAILURE() << "a replay horizon past the task's was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("refine.replay_horizon"),
+              std::string::npos)
+        << e.what();
+  }
+  options.replay_horizon = 1.0;
+  options.replay = false;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("replay"), std::string::npos) << why;
+  options.replay = true;
+  options.replay_horizon = -1.0;
+  EXPECT_FALSE(options.IsValid(&why));
+}
+
 // A pass whose solve fails (here: Ipopt stopped after one iteration) ends
 // the loop; the previous pass stays the result, in memory and on disk.
 TEST(RefineLoopTest, FailedPassKeepsThePreviousResult) {

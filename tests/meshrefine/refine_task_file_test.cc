@@ -1,5 +1,6 @@
 // Task-file keys of mesh refinement: [refine] (tol, strategy, max_passes,
-// max_knots, max_new_knots, max_degree, reentry, retry, absolute_tol) and
+// max_knots, max_new_knots, max_degree, reentry, retry, absolute_tol,
+// replay_horizon) and
 // the path bounds
 // [bounds] lower / upper that the Bryson-Denham task needs (p <= 1/9 m at
 // every point).
@@ -51,6 +52,16 @@ TEST(RefineTaskFileTest, AbsoluteBoundsPerStateUnit) {
   EXPECT_DOUBLE_EQ(task.refine.absolute_tol.at("m/s"), 2e-3);
   EXPECT_EQ(meshrefine::RefineOptions::FromTask(task).absolute_tolerance,
             task.refine.absolute_tol);
+}
+
+TEST(RefineTaskFileTest, ReplayHorizon) {
+  const TaskSpec plain = ParseTask(BlockMove(""), "t.toml");
+  EXPECT_EQ(plain.refine.replay_horizon, 0.0);  // no replay goal
+  const TaskSpec task =
+      ParseTask(BlockMove("[refine]\nreplay_horizon = 0.25\n"), "t.toml");
+  EXPECT_DOUBLE_EQ(task.refine.replay_horizon, 0.25);
+  EXPECT_DOUBLE_EQ(meshrefine::RefineOptions::FromTask(task).replay_horizon,
+                   0.25);
 }
 
 TEST(RefineTaskFileTest, RefineKeys) {
@@ -156,6 +167,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"AbsoluteBoundNotPositive",
                 "[refine]\nabsolute_tol = { m = 0.0, \"m/s\" = 1e-3 }\n", 12,
                 "refine.absolute_tol.m", "m"},
+        BadCase{"ReplayHorizonNotPositive", "[refine]\nreplay_horizon = 0.0\n",
+                12, "refine.replay_horizon", "s"},
         BadCase{"AbsoluteBoundsNotATable", "[refine]\nabsolute_tol = 1e-3\n",
                 12, "refine.absolute_tol", "table"},
         BadCase{"ReentryWithoutHomotopy", "[refine]\nreentry = 1e-3\n", 12,

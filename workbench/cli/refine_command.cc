@@ -50,7 +50,10 @@ void PrintPass(const RefinePass& p) {
       p.iterations);
   if (p.converged) {
     std::printf("; max relative eta %.3g", p.max_relative_eta);
-    if (p.max_error != p.max_relative_eta && !std::isnan(p.max_error)) {
+    if (!std::isnan(p.replay_hold)) {
+      std::printf(", max e_k %.3g, replay within 1 cm / 1 deg for %.3g s",
+                  p.max_error, p.replay_hold);
+    } else if (p.max_error != p.max_relative_eta && !std::isnan(p.max_error)) {
       std::printf(", max eta / bound %.3g", p.max_error);
     }
   }
@@ -84,6 +87,7 @@ struct RefineFlags {
   std::string strategy, scheme, knots, out, warm_start, from, schedule;
   std::string absolute_tol;
   double tol = 0.0, max_time = 0.0, reentry = 0.0, min_mode_duration = 0.0;
+  double replay_horizon = 0.0;
   int max_passes = 0, max_knots = 0, max_new_knots = 0, max_degree = 0;
   int degree = 0;
 };
@@ -99,6 +103,11 @@ po::options_description RefineFlagDescription(RefineFlags* f) {
       "model's state rows, e.g. m=1e-3,rad=1e-3,m/s=1e-2,rad/s=1e-2 "
       "(default: the task's [refine] absolute_tol, else the relative "
       "tolerance)")(
+      "replay-horizon", po::value(&f->replay_horizon),
+      "also refine until the whole-horizon replay stays within 1 cm / 1 deg "
+      "of the plan this long (s), knots going where the replay's growth "
+      "makes errors cost most (default: the task's [refine] replay_horizon, "
+      "else none)")(
       "strategy", po::value(&f->strategy),
       ("refinement strategy: " + JoinNames(RefinementStrategyNames())).c_str())(
       "max-passes", po::value(&f->max_passes),
@@ -201,6 +210,19 @@ void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
     task->refine.absolute_tol =
         ParseUnitBounds(program, "--absolute-tol", f.absolute_tol);
   }
+  if (vm.count("replay-horizon")) {
+    if (!std::isfinite(f.replay_horizon) || !(f.replay_horizon > 0.0)) {
+      ThrowInputError(program, 0, "--replay-horizon",
+                      "expected a finite duration > 0 s, got " +
+                          FormatCsvNumber(f.replay_horizon));
+    }
+    task->refine.replay_horizon = f.replay_horizon;
+  }
+  if (vm.count("no-replay") && task->refine.replay_horizon > 0.0) {
+    ThrowInputError(program, 0, "--no-replay",
+                    "expected no replay goal with it (--replay-horizon or "
+                    "the task's [refine] replay_horizon)");
+  }
   if (vm.count("strategy")) task->refine.strategy = f.strategy;
   if (vm.count("max-passes")) task->refine.max_passes = f.max_passes;
   if (vm.count("max-knots")) task->refine.max_knots = f.max_knots;
@@ -234,12 +256,14 @@ int RunRefine(const std::string& program,
   po::variables_map vm;
   if (!ParseTaskCommandLine(
           program, args, options,
-          "TASK [--tol T | --absolute-tol UNIT=B,..] [--strategy S] "
+          "TASK [--tol T | --absolute-tol UNIT=B,..] [--replay-horizon S] "
+          "[--strategy S] "
           "[--max-passes N] "
           "[--from DIR | --warm-start DIR] [options]",
           "Refines the mesh of a task file (or shipped task name) until the "
           "max relative eta is <= T (or every eta is within its unit's "
-          "bound); writes the most accurate converged pass's "
+          "bound, and with --replay-horizon the replay holds for S s); writes "
+          "the most accurate converged pass's "
           "trajectory.csv, dense.csv, summary.json and refinement.csv (one "
           "row per pass).\n",
           &task_name, &vm)) {
@@ -303,6 +327,10 @@ int RunRefine(const std::string& program,
     for (const auto& [unit, bound] : refine.absolute_tolerance) {
       goal += " " + FormatSignificant(bound, 3) + " " + unit;
     }
+  }
+  if (refine.replay_horizon > 0.0) {
+    goal += ", the replay within 1 cm / 1 deg for " +
+            FormatSignificant(refine.replay_horizon, 3) + " s";
   }
   std::printf(
       "%s: refining to %s with strategy %s, at most %d passes and %d knots\n",

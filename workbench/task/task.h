@@ -43,6 +43,10 @@ struct RefineSpec {
   // within its bound, and `tol` is not used
   // (meshrefine::RefineOptions::absolute_tolerance).
   std::map<std::string, double> absolute_tol;
+  // Replay goal (s, 0 = none): refinement also ends only when the
+  // whole-horizon replay stays within 1 cm / 1 degree this long
+  // (meshrefine::RefineOptions::replay_horizon).
+  double replay_horizon = 0.0;
 };
 
 // The mesh refinement strategies by their names ([refine] strategy,

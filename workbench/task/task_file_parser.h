@@ -128,6 +128,10 @@
 //   absolute_tol = { m = 1e-3, rad = 1e-3, "m/s" = 1e-2, "rad/s" = 1e-2 }
 //                                    # > 0 each, one per state unit: eta
 //                                    #   bounds instead of tol
+//   replay_horizon = 0.2             # s, > 0, at most the horizon: also
+//                                    #   until the whole-horizon replay
+//                                    #   stays within 1 cm / 1 deg this
+//                                    #   long (default: no replay goal)
 //
 //   [[perturbation]]                 # external forces, any number
 //   body = "upper_body"              # required, a body of the model

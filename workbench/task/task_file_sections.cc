@@ -379,9 +379,10 @@ void TaskFileParser::ParseRefine(const toml::table* table,
                                  const std::vector<double>& homotopy,
                                  RefineSpec* refine) const {
   if (table == nullptr) return;
-  CheckKeys(*table, "refine", LineOf(*table),
-            {"tol", "strategy", "max_passes", "max_knots", "max_new_knots",
-             "max_degree", "reentry", "retry", "absolute_tol"});
+  CheckKeys(
+      *table, "refine", LineOf(*table),
+      {"tol", "strategy", "max_passes", "max_knots", "max_new_knots",
+       "max_degree", "reentry", "retry", "absolute_tol", "replay_horizon"});
   if (const toml::node* n = table->get("reentry")) {
     const double value = Positive(*n, "refine.reentry", "a homotopy value");
     if (!IsHomotopyValue(homotopy, value)) {
@@ -416,6 +417,9 @@ void TaskFileParser::ParseRefine(const toml::table* table,
   }
   if (const toml::node* n = table->get("retry")) {
     refine->retry = Bool(*n, "refine.retry");
+  }
+  if (const toml::node* n = table->get("replay_horizon")) {
+    refine->replay_horizon = Positive(*n, "refine.replay_horizon", "s");
   }
   if (const toml::node* n = table->get("absolute_tol")) {
     // One bound per unit of the model's state rows.
