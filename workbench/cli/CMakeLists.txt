@@ -13,3 +13,6 @@ add_executable(workbench
 target_link_libraries(workbench PRIVATE workbench_task workbench_integrators
   workbench_plots workbench_meshrefine workbench_studies
   Boost::program_options workbench_warnings ${WORKBENCH_JEMALLOC_LIBRARY})
+if(WORKBENCH_JEMALLOC_LIBRARY)
+  target_compile_definitions(workbench PRIVATE WORKBENCH_WITH_JEMALLOC)
+endif()

@@ -10,6 +10,18 @@
 #include "workbench/cli/commands.h"
 #include "workbench/common/input_error.h"
 
+#ifdef WORKBENCH_WITH_JEMALLOC
+// jemalloc's options, read when it starts (its documented global; the
+// environment's MALLOC_CONF comes after and overrides them): freed pages
+// stay with the process instead of going back to the kernel after a
+// decay time. MUMPS allocates its factorization's workspace at every
+// factorization; returned pages come back as page faults, which cost the
+// `mumps` and `ldl_mumps` solvers about a third of their CPU time
+// (docs/results.md, "The allocator"). The process keeps its peak memory.
+extern "C" const char* malloc_conf;
+const char* malloc_conf = "dirty_decay_ms:-1,muzzy_decay_ms:-1";
+#endif
+
 namespace {
 
 struct Subcommand {
