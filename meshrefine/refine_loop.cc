@@ -419,6 +419,20 @@ bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
   return true;
 }
 
+// Appends to the stop detail which pass is the result when it is not the
+// last (a failure's detail names the result already).
+void NameTheBestPass(const RefineOptions& options, RefineResult* result) {
+  if (result->stop == RefineStop::kSolverFailure || result->best_pass < 0 ||
+      result->best_pass == result->passes.back().pass) {
+    return;
+  }
+  const bool normalized =
+      !options.absolute_tolerance.empty() || options.replay_horizon > 0.0;
+  result->stop_detail +=
+      "; the result is pass " + std::to_string(result->best_pass) +
+      (normalized ? ", the lowest max e_k" : ", the lowest max relative eta");
+}
+
 }  // namespace
 
 RefineOptions RefineOptions::FromTask(const TaskSpec& task) {
@@ -616,13 +630,7 @@ RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
     origins = plan.next.origins;
     solution = solve_from_latest(plan.next.mesh);
   }
-  // A failure's detail names the result already.
-  if (result.stop != RefineStop::kSolverFailure && result.best_pass >= 0 &&
-      result.best_pass != result.passes.back().pass) {
-    result.stop_detail += "; the result is pass " +
-                          std::to_string(result.best_pass) +
-                          ", the lowest max relative eta";
-  }
+  NameTheBestPass(options, &result);
   result.wall_time = SecondsSince(start);
   return result;
 }
