@@ -188,9 +188,10 @@ ContactSchedule ReadScheduleFile(const std::string& path,
   return schedule;
 }
 
-// --tol, --absolute-tol, --strategy, --max-passes, --max-knots,
-// --max-new-knots, --max-degree and --reentry over the task's [refine]
-// settings (--tol alone drops the task's absolute bounds).
+// --tol, --absolute-tol, --replay-horizon, --strategy, --max-passes,
+// --max-knots, --max-new-knots, --max-degree and --reentry over the task's
+// [refine] settings (--tol alone drops the task's absolute bounds;
+// --no-replay with a replay goal is an error).
 void ApplyRefineFlags(const std::string& program, const po::variables_map& vm,
                       const RefineFlags& f, TaskSpec* task) {
   if (vm.count("tol")) {
