@@ -345,27 +345,6 @@ void CheckAbsoluteTolerance(const TaskSpec& task,
   }
 }
 
-// The options' own checks, the absolute bounds' units, and a replay goal
-// within the task's horizon (a free horizon's longest, when bounded).
-void CheckOptions(const TaskSpec& task, const RefineOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) {
-    ThrowInputError(task.source, 0, "refine", "expected " + why);
-  }
-  CheckAbsoluteTolerance(task, options);
-  const TranscriptionOptions& horizon = task.transcription;
-  const double longest = !horizon.free_final_time ? horizon.duration
-                         : horizon.max_duration > 0
-                             ? horizon.max_duration
-                             : std::numeric_limits<double>::infinity();
-  if (options.replay_horizon > longest) {
-    ThrowInputError(task.source, 0, "refine.replay_horizon",
-                    "expected at most the task's horizon " +
-                        Scientific(longest) + " s, got " +
-                        Scientific(options.replay_horizon) + " s");
-  }
-}
-
 // Whether the loop ends after converged pass `record` (tolerance met,
 // non-finite eta, the pass or time budget spent: `elapsed` s so far),
 // setting result's stop and its one-line detail.
@@ -521,9 +500,28 @@ RefinableMesh MeshOf(const Transcription& transcription) {
   return mesh;
 }
 
+void CheckRefineOptions(const TaskSpec& task, const RefineOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    ThrowInputError(task.source, 0, "refine", "expected " + why);
+  }
+  CheckAbsoluteTolerance(task, options);
+  const TranscriptionOptions& horizon = task.transcription;
+  const double longest = !horizon.free_final_time ? horizon.duration
+                         : horizon.max_duration > 0
+                             ? horizon.max_duration
+                             : std::numeric_limits<double>::infinity();
+  if (options.replay_horizon > longest) {
+    ThrowInputError(task.source, 0, "refine.replay_horizon",
+                    "expected at most the task's horizon " +
+                        Scientific(longest) + " s, got " +
+                        Scientific(options.replay_horizon) + " s");
+  }
+}
+
 RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,
                         const RefineCallbacks& callbacks) {
-  CheckOptions(task, options);
+  CheckRefineOptions(task, options);
   const auto strategy = FindRefinementStrategy(options.strategy);
   const auto start = std::chrono::steady_clock::now();
   std::function<TaskSolution(const TaskSpec&)> solve_initial =

@@ -189,6 +189,13 @@ struct RefineCallbacks {
 // the later one on a tie (index, -1 when none converged).
 int BestPass(const std::vector<RefinePass>& passes);
 
+// Throws InputError naming the task file and its [refine] key for options
+// the loop cannot run: IsValid's checks, absolute bounds in units the
+// model's state does not have, a replay goal longer than the task's
+// horizon (a free horizon's longest, when bounded). RefineTask checks
+// first; a caller that prints before it runs checks here.
+void CheckRefineOptions(const TaskSpec& task, const RefineOptions& options);
+
 // Runs the loop. Never throws for solver failures; throws InputError for
 // invalid options or a mesh the transcription rejects.
 RefineResult RefineTask(const TaskSpec& task, const RefineOptions& options,

@@ -344,6 +344,7 @@ TEST_F(RefineCommandTest, BadInputWritesNothing) {
     EXPECT_EQ(run.err.rfind("error: ", 0), 0u) << run.err;
     EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
     EXPECT_NE(run.err.find("expected"), std::string::npos) << run.err;
+    EXPECT_EQ(run.out, "") << flags[0] << ": the banner came before the error";
     EXPECT_FALSE(fs::exists(out)) << flags[0];
   }
   const RunResult missing = Workbench({"refine", "no_such_task"});

@@ -321,6 +321,7 @@ int RunRefine(const std::string& program,
   std::optional<TaskSolution> given;
   if (vm.count("from")) given = ReadSolution(program, "--from", f.from, task);
 
+  meshrefine::CheckRefineOptions(task, refine);  // before the banner
   std::string goal =
       "max relative eta <= " + FormatSignificant(refine.settings.tol, 3);
   if (!refine.absolute_tolerance.empty()) {
