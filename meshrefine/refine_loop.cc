@@ -345,59 +345,6 @@ void CheckAbsoluteTolerance(const TaskSpec& task,
   }
 }
 
-// Whether the loop ends after converged pass `record` (tolerance met,
-// non-finite eta, the pass or time budget spent: `elapsed` s so far),
-// setting result's stop and its one-line detail.
-bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
-                   double elapsed, RefineResult* result) {
-  const std::string where = "pass " + std::to_string(record.pass) + ": ";
-  const bool absolute = !options.absolute_tolerance.empty();
-  const bool replay_goal = options.replay_horizon > 0.0;
-  const double tol = absolute || replay_goal ? 1.0 : options.settings.tol;
-  // "max relative eta 2e-3 > tol 1e-3", "max eta / bound 2.1 > 1",
-  // "max e_k 2.1 > 1, the replay within 1 cm / 1 deg for 0.04 s of 0.17 s".
-  auto compared = [&](const char* relation) {
-    std::string text =
-        std::string(replay_goal ? "max e_k "
-                    : absolute  ? "max eta / bound "
-                                : "max relative eta ") +
-        Scientific(record.max_error) + relation +
-        (absolute || replay_goal ? "1" : "tol " + Scientific(tol));
-    if (replay_goal) {
-      text += ", the replay within 1 cm / 1 deg for " +
-              Scientific(record.replay_hold) + " s of " +
-              Scientific(options.replay_horizon) + " s";
-    }
-    return text;
-  };
-  const bool replay_holds =
-      !replay_goal || record.replay_hold >= options.replay_horizon;
-  if (std::isnan(record.max_error)) {
-    result->stop = RefineStop::kErrorFailure;
-    result->stop_detail = where + "non-finite eta";
-  } else if (record.max_error <= tol && replay_holds) {
-    result->stop = RefineStop::kTolerance;
-    result->stop_detail = where + compared(" <= ");
-  } else if (record.max_error <= tol) {
-    // Every segment within R1-R2 while the replay leaves its thresholds
-    // early: the error model asks for nothing more.
-    result->stop = RefineStop::kNoProgress;
-    result->stop_detail =
-        where + compared(" <= ") + ": every segment within its replay bound";
-  } else if (record.pass + 1 >= options.max_passes) {
-    result->stop = RefineStop::kMaxPasses;
-    result->stop_detail = where + compared(" > ") + " after " +
-                          std::to_string(options.max_passes) + " passes";
-  } else if (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) {
-    result->stop = RefineStop::kMaxWallTime;
-    result->stop_detail = where + Scientific(elapsed) +
-                          " s >= " + Scientific(options.max_wall_time) + " s";
-  } else {
-    return false;
-  }
-  return true;
-}
-
 // Appends to the stop detail which pass is the result when it is not the
 // last (a failure's detail names the result already).
 void NameTheBestPass(const RefineOptions& options, RefineResult* result) {
@@ -498,6 +445,56 @@ RefinableMesh MeshOf(const Transcription& transcription) {
   mesh.mesh.fractions = transcription.mesh();
   mesh.mesh.degrees = transcription.degrees();
   return mesh;
+}
+
+bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
+                   double elapsed, RefineResult* result) {
+  const std::string where = "pass " + std::to_string(record.pass) + ": ";
+  const bool absolute = !options.absolute_tolerance.empty();
+  const bool replay_goal = options.replay_horizon > 0.0;
+  const double tol = absolute || replay_goal ? 1.0 : options.settings.tol;
+  // "max relative eta 2e-3 > tol 1e-3", "max eta / bound 2.1 > 1",
+  // "max e_k 2.1 > 1, the replay within 1 cm / 1 deg for 0.04 s of 0.17 s".
+  auto compared = [&](const char* relation) {
+    std::string text =
+        std::string(replay_goal ? "max e_k "
+                    : absolute  ? "max eta / bound "
+                                : "max relative eta ") +
+        Scientific(record.max_error) + relation +
+        (absolute || replay_goal ? "1" : "tol " + Scientific(tol));
+    if (replay_goal) {
+      text += ", the replay within 1 cm / 1 deg for " +
+              Scientific(record.replay_hold) + " s of " +
+              Scientific(options.replay_horizon) + " s";
+    }
+    return text;
+  };
+  const bool replay_holds =
+      !replay_goal || record.replay_hold >= options.replay_horizon;
+  if (std::isnan(record.max_error)) {
+    result->stop = RefineStop::kErrorFailure;
+    result->stop_detail = where + "non-finite eta";
+  } else if (record.max_error <= tol && replay_holds) {
+    result->stop = RefineStop::kTolerance;
+    result->stop_detail = where + compared(" <= ");
+  } else if (record.max_error <= tol) {
+    // Every segment within R1-R2 while the replay leaves its thresholds
+    // early: the error model asks for nothing more.
+    result->stop = RefineStop::kNoProgress;
+    result->stop_detail =
+        where + compared(" <= ") + ": every segment within its replay bound";
+  } else if (record.pass + 1 >= options.max_passes) {
+    result->stop = RefineStop::kMaxPasses;
+    result->stop_detail = where + compared(" > ") + " after " +
+                          std::to_string(options.max_passes) + " passes";
+  } else if (options.max_wall_time > 0.0 && elapsed >= options.max_wall_time) {
+    result->stop = RefineStop::kMaxWallTime;
+    result->stop_detail = where + Scientific(elapsed) +
+                          " s >= " + Scientific(options.max_wall_time) + " s";
+  } else {
+    return false;
+  }
+  return true;
 }
 
 void CheckRefineOptions(const TaskSpec& task, const RefineOptions& options) {

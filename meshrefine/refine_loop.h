@@ -117,7 +117,8 @@ enum class RefineStop {
   kMaxKnots,       // the next mesh would exceed max_knots
   kMaxWallTime,    // time budget used up
   kSolverFailure,  // a pass did not converge (its fallback included)
-  kNoProgress,     // the strategy returned the same mesh
+  kNoProgress,     // the strategy returned the same mesh, or every segment
+                   // is within its replay bound while the replay is not
   kErrorFailure,   // eta could not be evaluated (non-finite)
 };
 const char* RefineStopName(RefineStop stop);
@@ -188,6 +189,15 @@ struct RefineCallbacks {
 // The converged pass of `passes` with the lowest max_k e_k (max_error),
 // the later one on a tie (index, -1 when none converged).
 int BestPass(const std::vector<RefinePass>& passes);
+
+// The loop's stop rule after converged pass `record`, `elapsed` s into
+// the run: true, with result's stop and its one-line detail set, when
+// eta is non-finite (kErrorFailure), max_k e_k meets the goal and a
+// replay goal's replay holds (kTolerance), max_k e_k meets it while the
+// replay does not (kNoProgress: the error model asks for nothing more),
+// or the pass or time budget is spent (kMaxPasses, kMaxWallTime).
+bool EndsAfterPass(const RefinePass& record, const RefineOptions& options,
+                   double elapsed, RefineResult* result);
 
 // Throws InputError naming the task file and its [refine] key for options
 // the loop cannot run: IsValid's checks, absolute bounds in units the

@@ -276,6 +276,56 @@ TEST(RefineLoopTest, ReplayGoalRefinesBeforeItsHorizonUntilTheReplayHolds) {
       << r.stop_detail;
 }
 
+// The stop rule on hand-made passes (no solve): each branch of
+// EndsAfterPass's contract, the replay goal's kNoProgress included (every
+// segment within its replay bound, the replay still leaving early).
+TEST(RefineLoopTest, StopRuleAfterAConvergedPass) {
+  RefineOptions options;
+  options.settings.tol = 1e-3;
+  options.max_passes = 10;
+  RefinePass record;
+  record.pass = 3;
+  RefineResult result;
+  auto ends = [&](double max_error, double elapsed = 0.0) {
+    record.max_error = max_error;
+    result = RefineResult{};
+    return EndsAfterPass(record, options, elapsed, &result);
+  };
+  // Relative goal: e_k = relative eta, compared with tol.
+  EXPECT_FALSE(ends(2e-3));
+  ASSERT_TRUE(ends(9e-4));
+  EXPECT_EQ(result.stop, RefineStop::kTolerance);
+  EXPECT_EQ(result.stop_detail.rfind("pass 3: max relative eta", 0), 0u)
+      << result.stop_detail;
+  ASSERT_TRUE(ends(std::nan("")));
+  EXPECT_EQ(result.stop, RefineStop::kErrorFailure);
+  record.pass = 9;  // the last pass the budget allows
+  ASSERT_TRUE(ends(2e-3));
+  EXPECT_EQ(result.stop, RefineStop::kMaxPasses);
+  record.pass = 3;
+  options.max_wall_time = 60.0;  // s
+  EXPECT_FALSE(ends(2e-3, 59.0));
+  ASSERT_TRUE(ends(2e-3, 61.0));
+  EXPECT_EQ(result.stop, RefineStop::kMaxWallTime);
+  options.max_wall_time = 0.0;
+  // Replay goal: e_k already normalized (tol 1), and the replay must hold.
+  options.replay_horizon = 0.17;  // s
+  record.replay_hold = 0.05;      // s
+  EXPECT_FALSE(ends(1.5));
+  ASSERT_TRUE(ends(0.8));
+  EXPECT_EQ(result.stop, RefineStop::kNoProgress);
+  EXPECT_NE(result.stop_detail.find("every segment within its replay bound"),
+            std::string::npos)
+      << result.stop_detail;
+  EXPECT_NE(result.stop_detail.find("for 0.05 s of 0.17 s"), std::string::npos)
+      << result.stop_detail;
+  record.replay_hold = 0.2;  // s
+  ASSERT_TRUE(ends(0.8));
+  EXPECT_EQ(result.stop, RefineStop::kTolerance);
+  EXPECT_EQ(result.stop_detail.rfind("pass 3: max e_k", 0), 0u)
+      << result.stop_detail;
+}
+
 TEST(RefineLoopTest, ReplayGoalNeedsTheReplayAndFitsTheHorizon) {
   const TaskSpec task = LoadTask("pendulum_swing_up");  // 2 s
   RefineOptions options = RefineOptions::FromTask(task);
