@@ -182,6 +182,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME results_page_test
            COMMAND ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/tests/scripts/results_page_test.py)
+  # compare_builds.py's seed copies of task files.
+  add_test(NAME compare_builds_test
+           COMMAND ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/tests/scripts/compare_builds_test.py)
   # Source sizes: no file over 800 lines, no function outside tests/ over 120.
   add_test(NAME code_size_test
            COMMAND ${Python3_EXECUTABLE}

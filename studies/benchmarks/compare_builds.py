@@ -11,13 +11,21 @@ the Ipopt iterations and task objectives of the last round, and whether
 the two builds' trajectory.csv and multipliers.csv are equal byte for
 byte (then their paths are the same and the ratio is the cost alone).
 
+A change of the numerics moves a contact task's homotopy to another path,
+and one instance's iterations then say little: `--seeds 1,2,3,4` solves
+each task once per guess seed (a copy of its file with `[guess] seed`
+set), and the table ends with the sums over all instances (the medians'
+CPU time, iterations) and how many instances need fewer and more
+iterations after.
+
 usage: studies/benchmarks/compare_builds.py --before BIN --after BIN
            [--runs 3] [--tasks gait,perturbation,falling,getting_up]
-           [--flags "--linear-solver ldl"]
+           [--flags "--linear-solver ldl"] [--seeds 1,2,3,4]
 """
 import argparse
 import filecmp
 import os
+import re
 import shlex
 import statistics
 import sys
@@ -27,6 +35,49 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import thesis_tasks  # noqa: E402  (solve, child_cpu_seconds, task_name)
 
 COMPARED_FILES = ("trajectory.csv", "multipliers.csv")
+SHIPPED_TASKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                             "..", "workbench", "tasks")
+SECTION = re.compile(r"^\s*\[([^\]]+)\]")
+SEED = re.compile(r"^\s*seed\s*=")
+
+
+def task_file(task):
+    """The file of a task given by name (a shipped task) or by path."""
+    if task.endswith(".toml"):
+        return task
+    return os.path.join(SHIPPED_TASKS, task + ".toml")
+
+
+def with_seed(task, seed, directory):
+    """A copy of the task's file in `directory` with `[guess] seed = seed`
+    (the line replaced, or added to [guess], or a [guess] table added)."""
+    source = task_file(task)
+    try:
+        with open(source) as f:
+            lines = f.read().splitlines()
+    except OSError as error:
+        sys.exit(f"--tasks: cannot read '{source}': {error.strerror}")
+    out, section, written = [], None, False
+    for line in lines:
+        header = SECTION.match(line)
+        if header:
+            if section == "guess" and not written:
+                out.append(f"seed = {seed}")
+                written = True
+            section = header.group(1).strip()
+        elif section == "guess" and SEED.match(line):
+            line = f"seed = {seed}"
+            written = True
+        out.append(line)
+    if not written:
+        if section != "guess":
+            out.append("[guess]")
+        out.append(f"seed = {seed}")
+    path = os.path.join(directory,
+                        f"{thesis_tasks.task_name(source)}_seed{seed}.toml")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+    return path
 
 
 def same_results(before_dir, after_dir):
@@ -60,6 +111,18 @@ def comparison_table(rows):
             f"{max(ratios):.3f} | {last[0]['iterations']} / "
             f"{last[1]['iterations']} | {objective} | "
             f"{'yes' if equal else 'no'} |")
+    if len(rows) > 1:
+        sums = [sum(statistics.median(row[k]) for row in rows) for k in (1, 2)]
+        iterations = [sum(row[4][k]["iterations"] for row in rows)
+                      for k in (0, 1)]
+        fewer = sum(row[4][1]["iterations"] < row[4][0]["iterations"]
+                    for row in rows)
+        more = sum(row[4][1]["iterations"] > row[4][0]["iterations"]
+                   for row in rows)
+        lines.append(
+            f"| all {len(rows)} | {sums[0]:.1f} | {sums[1]:.1f} | "
+            f"{sums[1] / sums[0]:.3f} | | {iterations[0]} / {iterations[1]} "
+            f"({fewer} instances with fewer after, {more} with more) | | |")
     return "\n".join(lines)
 
 
@@ -72,15 +135,24 @@ def main():
                         default="gait,perturbation,falling,getting_up")
     parser.add_argument("--flags", default="",
                         help="options added to every solve")
+    parser.add_argument("--seeds", default="",
+                        help="guess seeds, each task solved once per seed")
     args = parser.parse_args()
     if args.runs < 1:
         sys.exit("--runs: expected a positive number of rounds")
+    try:
+        seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else []
+    except ValueError:
+        sys.exit(f"--seeds: expected integers separated by commas, got "
+                 f"'{args.seeds}'")
     for option, path in (("--before", args.before), ("--after", args.after)):
         if not os.access(path, os.X_OK):
             sys.exit(f"{option}: no executable file '{path}'")
     flags = shlex.split(args.flags)
-    tasks = args.tasks.split(",")
     scratch = tempfile.mkdtemp(prefix="compare_builds_")
+    tasks = args.tasks.split(",")
+    if seeds:
+        tasks = [with_seed(t, s, scratch) for t in tasks for s in seeds]
     cpu = {(t, b): [] for t in tasks for b in ("before", "after")}
     last = {}
     for r in range(args.runs):
