@@ -100,8 +100,6 @@ struct LdlSolveScope::System {
   std::unique_ptr<MumpsSystem> mumps;
   std::unique_ptr<PivotingLdl> pivoting;
   double first_pivot_tolerance = -1.0;  // MA27's CNTL(1) at the first call
-  double last_pivot_tolerance = -1.0;
-  bool pivoting_current = false;
   // The inertia forecast (ipopt_ldl_bridge.h): its decisions, the values
   // last handed to the factorization, and whether the values in Ipopt's
   // A are still to be factorized.
@@ -154,47 +152,6 @@ void FactorizeSystem(LdlSolveScope* scope, LdlSolveScope::System* system,
   // with threshold pivoting.
   if (system->first_pivot_tolerance < 0.0) {
     system->first_pivot_tolerance = cntl[0];
-  }
-  static const bool on_demand = getenv("WB_ONDEMAND") != nullptr;
-  if (on_demand && scope->handover() == LdlHandover::kPivoting) {
-    const bool raised = system->last_pivot_tolerance >= 0.0 &&
-                        cntl[0] > system->last_pivot_tolerance;
-    system->last_pivot_tolerance = cntl[0];
-    system->pivoting_current = false;
-    if (!raised) {
-      const SparseLdl::FactorInfo factor = system->ldl.Factorize(
-          a, stop_at_wrong_inertia ? scope->num_dual_rows() : -1);
-      scope->CountFactorization(factor.stopped_early);
-      info[14] = factor.negative_pivots;
-      if (factor.singular_pivots > 0 && !factor.stopped_early) {
-        info[0] = 3;
-        info[1] = n - factor.singular_pivots;
-      }
-      static const bool check_perturbed = getenv("WB_PERTURBED") != nullptr;
-      if (!(check_perturbed && factor.perturbed_pivots > 0 && !factor.stopped_early)) return;
-      info[0] = 0;
-      info[1] = 0;
-    }
-    if (system->pivoting == nullptr) {
-      scope->CountHandover();
-      system->pivoting = std::make_unique<PivotingLdl>();
-      if (!system->pivoting->Analyze(
-              system->n, static_cast<int>(system->rows.size()),
-              system->rows.data(), system->cols.data())) {
-        info[0] = -1;
-        return;
-      }
-    }
-    system->pivoting->set_pivot_threshold(cntl[0]);
-    const PivotingLdl::FactorInfo factor = system->pivoting->Factorize(a);
-    info[14] = factor.negative_pivots;
-    if (factor.zero_pivots > 0) {
-      info[0] = 3;
-      info[1] = n - factor.zero_pivots;
-    }
-    scope->CountFactorization(false);
-    system->pivoting_current = true;
-    return;
   }
   const bool handed_over =
       system->mumps != nullptr || system->pivoting != nullptr;
@@ -302,33 +259,6 @@ void LdlSolve(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw,
   }
   if (system->mumps != nullptr) {
     if (system->mumps->factorized()) system->mumps->Solve(rhs);
-    return;
-  }
-  static const bool on_demand = getenv("WB_ONDEMAND") != nullptr;
-  if (on_demand && scope->handover() == LdlHandover::kPivoting) {
-    if (system->pivoting_current) {
-      system->pivoting->Solve(rhs);
-      return;
-    }
-    if (!system->ldl.complete()) {
-      system->ldl.Factorize(a);
-      scope->CountFactorization(false);
-    }
-    std::vector<double> saved(rhs, rhs + system->n);
-    static const double limit = getenv("WB_ONDEMAND_TOL") ? atof(getenv("WB_ONDEMAND_TOL")) : 1e-8;
-    if (system->ldl.Solve(rhs) <= limit) return;
-    std::copy(saved.begin(), saved.end(), rhs);
-    if (system->pivoting == nullptr) {
-      scope->CountHandover();
-      system->pivoting = std::make_unique<PivotingLdl>();
-      system->pivoting->Analyze(system->n, static_cast<int>(system->rows.size()),
-                                system->rows.data(), system->cols.data());
-    }
-    system->pivoting->set_pivot_threshold(std::max(cntl[0], 1e-6));
-    system->pivoting->Factorize(a);
-    scope->CountFactorization(false);
-    system->pivoting_current = true;
-    system->pivoting->Solve(rhs);
     return;
   }
   if (system->pivoting != nullptr) {
